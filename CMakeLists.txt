@@ -1,0 +1,69 @@
+# srl: reinforcement learning from high-dimensional sensor data.
+cmake_minimum_required(VERSION 3.25)
+project(srl VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SRL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SRL_WERROR "Treat warnings as errors" OFF)
+option(SRL_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(SRL_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(SRL_BUILD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+option(SRL_NATIVE "Optimise for the build machine (-march=native); off keeps results portable" OFF)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow=local -Wno-unused-parameter)
+if(SRL_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(SRL_NATIVE)
+  add_compile_options(-march=native)
+endif()
+if(SRL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+add_link_options(LINKER:--as-needed)
+
+include(cmake/Dependencies.cmake)
+include(cmake/Version.cmake)
+
+if(SRL_BUILD_TESTS)
+  enable_testing()
+  include(GoogleTest)
+endif()
+
+# One library target per folder; dependencies point down:
+# cli -> batch -> run -> {graph, world, sense, encode, learn, report} -> lang.
+set(SRL_MODULES
+    lang
+    runtime/core
+    runtime/world
+    runtime/sense
+    runtime/encode
+    runtime/learn
+    runtime/report
+    runtime/graph
+    runtime/run
+    runtime/batch
+    cli)
+foreach(module IN LISTS SRL_MODULES)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()
+
+if(SRL_BUILD_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/CMakeLists.txt)
+  add_subdirectory(tests)
+endif()
+if(SRL_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()
+if(SRL_BUILD_FUZZ AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/fuzz/CMakeLists.txt)
+  add_subdirectory(tests/fuzz)
+endif()
