@@ -32,6 +32,7 @@ add_link_options(LINKER:--as-needed)
 
 include(cmake/Dependencies.cmake)
 include(cmake/Version.cmake)
+include(cmake/Modules.cmake)
 
 if(SRL_BUILD_TESTS)
   enable_testing()

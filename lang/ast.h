@@ -36,16 +36,17 @@ struct Number {
   SourceRange range;
 };
 
-/// A unit after a number: `m`, `N*m*s`, `%`, `iterations`, `rad/s`. Factors in order,
-/// each with its operator ('*' or '/'; the first factor's op is '*').
+/// A unit after a number: `m`, `N*m*s`, `%`, `iterations`, `rad/s`, `m/s^2`. Factors in
+/// order, each with its operator ('*' or '/'; the first factor's op is '*') and exponent.
 struct Unit {
   struct Factor {
     char op = '*';
     Identifier name;
+    int exponent = 1;  // `s^2`
   };
   std::vector<Factor> factors;
   SourceRange range;
-  std::string ToString() const;  // canonical spelling, e.g. "N*m*s"
+  std::string ToString() const;  // canonical spelling, e.g. "N*m*s", "m/s^2"
 };
 
 /// `20 x 20`, `0.5 m`, `3 iterations` or a bare `30`.

@@ -1,1 +1,1 @@
-srl_add_test(NAME srl_core_tests SOURCES random_test.cc LIBS srl_core)
+srl_add_module_tests(NAME srl_core_tests LIBS srl_core)
