@@ -1,0 +1,149 @@
+#include "runtime/report/iteration_record.h"
+
+#include <charconv>
+#include <cmath>
+#include <functional>
+#include <sstream>
+
+namespace srl::runtime {
+namespace {
+
+// One column: its name, how to print it from a record, how to read it back.
+struct Column {
+  const char* name;
+  std::function<std::string(const IterationRecord&)> get;
+  std::function<bool(const std::string&, IterationRecord&)> set;
+};
+
+bool ParseDouble(const std::string& text, double& out) {
+  if (text == "nan") return out = std::nan(""), true;
+  if (text == "inf") return out = INFINITY, true;
+  if (text == "-inf") return out = -INFINITY, true;
+  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), out);
+  return ec == std::errc() && ptr == text.data() + text.size();
+}
+
+bool ParseInt(const std::string& text, int& out) {
+  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), out);
+  return ec == std::errc() && ptr == text.data() + text.size();
+}
+
+#define SRL_INT_COLUMN(field)                                                    \
+  Column{#field, [](const IterationRecord& r) { return std::to_string(r.field); }, \
+         [](const std::string& s, IterationRecord& r) { return ParseInt(s, r.field); }}
+#define SRL_DOUBLE_COLUMN(field)                                                \
+  Column{#field, [](const IterationRecord& r) { return FormatDouble(r.field); }, \
+         [](const std::string& s, IterationRecord& r) { return ParseDouble(s, r.field); }}
+
+const std::vector<Column>& Columns() {
+  static const std::vector<Column> columns = {
+      SRL_INT_COLUMN(iteration),
+      SRL_INT_COLUMN(rollouts),
+      SRL_INT_COLUMN(samples),
+      SRL_DOUBLE_COLUMN(eval_reward),
+      SRL_DOUBLE_COLUMN(eval_reward_std),
+      SRL_DOUBLE_COLUMN(eval_mean_policy_reward),
+      SRL_DOUBLE_COLUMN(eval_mean_steps),
+      SRL_DOUBLE_COLUMN(kl),
+      SRL_DOUBLE_COLUMN(eta),
+      SRL_DOUBLE_COLUMN(ess),
+      SRL_DOUBLE_COLUMN(feature_violation),
+      SRL_DOUBLE_COLUMN(dual_value),
+      Column{"solver_status", [](const IterationRecord& r) { return r.solver_status; },
+             [](const std::string& s, IterationRecord& r) {
+               r.solver_status = s;
+               return s.find_first_of(",\"\n") == std::string::npos;
+             }},
+      SRL_INT_COLUMN(solver_iterations),
+      SRL_DOUBLE_COLUMN(lambda),
+      SRL_DOUBLE_COLUMN(encoder_loss),
+      SRL_DOUBLE_COLUMN(encoder_reconstruction),
+  };
+  return columns;
+}
+
+#undef SRL_INT_COLUMN
+#undef SRL_DOUBLE_COLUMN
+
+std::vector<std::string> SplitCsvLine(const std::string& line) {
+  std::vector<std::string> cells;
+  std::string cell;
+  for (char c : line) {
+    if (c == ',') {
+      cells.push_back(cell);
+      cell.clear();
+    } else {
+      cell += c;
+    }
+  }
+  cells.push_back(cell);
+  return cells;
+}
+
+}  // namespace
+
+std::string FormatDouble(double value) {
+  if (std::isnan(value)) return "nan";
+  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  char buffer[64];
+  const auto [ptr, ec] = std::to_chars(buffer, buffer + sizeof(buffer), value);
+  return std::string(buffer, ptr);
+}
+
+std::string CurveCsv(const std::vector<IterationRecord>& records) {
+  std::string out;
+  const auto& columns = Columns();
+  for (size_t c = 0; c < columns.size(); ++c) {
+    if (c) out += ',';
+    out += columns[c].name;
+  }
+  out += '\n';
+  for (const IterationRecord& record : records) {
+    for (size_t c = 0; c < columns.size(); ++c) {
+      if (c) out += ',';
+      out += columns[c].get(record);
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+std::optional<std::vector<IterationRecord>> ParseCurveCsv(const std::string& text,
+                                                          std::string* error) {
+  std::istringstream in(text);
+  std::string line;
+  const auto& columns = Columns();
+  if (!std::getline(in, line) || SplitCsvLine(line).size() != columns.size()) {
+    *error = "missing or unexpected header";
+    return std::nullopt;
+  }
+  std::vector<IterationRecord> records;
+  int line_number = 1;
+  while (std::getline(in, line)) {
+    ++line_number;
+    const std::vector<std::string> cells = SplitCsvLine(line);
+    IterationRecord record;
+    bool ok = cells.size() == columns.size();
+    for (size_t c = 0; ok && c < columns.size(); ++c) ok = columns[c].set(cells[c], record);
+    if (!ok) {
+      *error = "malformed row at line " + std::to_string(line_number);
+      return std::nullopt;
+    }
+    records.push_back(record);
+  }
+  return records;
+}
+
+std::string TimingsCsv(const std::vector<StageTimes>& times) {
+  std::ostringstream out;
+  out << "iteration,encoder_s,kernels_s,cv_s,embedding_s,dual_s,policy_s,evaluate_s,collect_s\n";
+  for (const StageTimes& t : times) {
+    out << t.iteration << ',' << FormatDouble(t.encoder_s) << ',' << FormatDouble(t.kernels_s)
+        << ',' << FormatDouble(t.cv_s) << ',' << FormatDouble(t.embedding_s) << ','
+        << FormatDouble(t.dual_s) << ',' << FormatDouble(t.policy_s) << ','
+        << FormatDouble(t.evaluate_s) << ',' << FormatDouble(t.collect_s) << '\n';
+  }
+  return out.str();
+}
+
+}  // namespace srl::runtime

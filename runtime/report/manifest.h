@@ -1,0 +1,53 @@
+// A run's manifest.json: what ran (resolved configuration and its hash, seed), with what
+// (srl version, git revision, compiler, libraries, host), how long, and how it ended.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+
+namespace srl::runtime {
+
+enum class RunStatus { kRunning, kCompleted, kFailed };
+std::string ToString(RunStatus status);
+
+struct RunFailure {
+  std::string stage;    // e.g. "learn.dual", "world.pendulum"
+  std::string message;
+  int iteration = -1;   // -1 when not inside an iteration
+};
+
+struct Manifest {
+  std::string run_name;        // stable name, e.g. "fig4/vae5/seed-2"
+  std::string experiment;
+  std::string experiment_file;
+  std::string variant;
+  int seed_index = 0;
+  uint64_t seed = 0;
+  std::string config_hash;     // hex of the canonical configuration's hash
+  std::string canonical_config;
+  int iterations_planned = 0;
+  int iterations_completed = 0;
+  RunStatus status = RunStatus::kRunning;
+  std::optional<RunFailure> failure;
+  std::string srl_version, git_revision, compiler, cxx_flags, build_type;
+  std::map<std::string, std::string> libraries;  // name -> version
+  std::string host;
+  std::string started_at;  // ISO 8601, UTC
+  std::string finished_at;
+  double wall_seconds = 0.0;
+  std::optional<double> final_reward;
+};
+
+/// Pretty-printed JSON, keys in a fixed order.
+std::string ManifestJson(const Manifest& manifest);
+/// Reads ManifestJson output; nullopt with *error set when malformed.
+std::optional<Manifest> ParseManifestJson(const std::string& text, std::string* error);
+
+/// Build facts of this binary (version, revision, compiler, flags) filled into `manifest`.
+void FillBuildInfo(Manifest& manifest);
+/// Current UTC time as ISO 8601 ("2026-12-14T18:02:03Z") and the host name.
+std::string UtcNowIso8601();
+std::string HostName();
+
+}  // namespace srl::runtime

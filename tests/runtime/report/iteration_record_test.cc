@@ -1,0 +1,62 @@
+#include "runtime/report/iteration_record.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+
+namespace srl::runtime {
+namespace {
+
+TEST(IterationRecordTest, FormatDoubleRoundTripsExactly) {
+  for (double v : {0.1, -97.123456789012345, 1e-300, 5e-324, 1.0 / 3.0, 123456789.0, -0.0}) {
+    const std::string text = FormatDouble(v);
+    EXPECT_EQ(std::strtod(text.c_str(), nullptr), v) << text;
+  }
+  EXPECT_EQ(FormatDouble(2.5), "2.5");
+  EXPECT_EQ(FormatDouble(std::numeric_limits<double>::quiet_NaN()), "nan");
+  EXPECT_EQ(FormatDouble(-INFINITY), "-inf");
+}
+
+TEST(IterationRecordTest, CurveCsvRoundTripsEveryField) {
+  IterationRecord a;
+  a.iteration = 3;
+  a.rollouts = 50;
+  a.samples = 1512;
+  a.eval_reward = -33.25;
+  a.eval_reward_std = 4.0 / 3.0;
+  a.eval_mean_policy_reward = -30.5;
+  a.eval_mean_steps = 49.7;
+  a.kl = 0.4999;
+  a.eta = 12.5;
+  a.ess = 800.25;
+  a.feature_violation = 1e-7;
+  a.dual_value = -20.0;
+  a.solver_status = "Solve_Succeeded";
+  a.solver_iterations = 17;
+  a.lambda = 0.01;
+  a.encoder_loss = 3.5;
+  a.encoder_reconstruction = 0.125;
+  IterationRecord b;
+  const std::string csv = CurveCsv({a, b});
+  std::string error;
+  const auto parsed = ParseCurveCsv(csv, &error);
+  ASSERT_TRUE(parsed) << error;
+  ASSERT_EQ(parsed->size(), 2u);
+  EXPECT_EQ(CurveCsv(*parsed), csv);
+  EXPECT_EQ((*parsed)[0].solver_status, "Solve_Succeeded");
+  EXPECT_EQ((*parsed)[0].eval_reward_std, 4.0 / 3.0);
+}
+
+TEST(IterationRecordTest, ParseRejectsTruncatedRow) {
+  IterationRecord a;
+  std::string csv = CurveCsv({a});
+  csv.resize(csv.size() - 5);
+  std::string error;
+  EXPECT_FALSE(ParseCurveCsv(csv, &error));
+  EXPECT_EQ(error, "malformed row at line 2");
+}
+
+}  // namespace
+}  // namespace srl::runtime

@@ -1,0 +1,56 @@
+#include "runtime/report/manifest.h"
+
+#include <gtest/gtest.h>
+
+namespace srl::runtime {
+namespace {
+
+TEST(ManifestTest, JsonRoundTripsAllFields) {
+  Manifest m;
+  m.run_name = "fig4/vae5/seed-2";
+  m.experiment = "fig4";
+  m.experiment_file = "experiments/fig4_encoders.srl";
+  m.variant = "vae5";
+  m.seed_index = 2;
+  m.seed = 18446744073709551557ULL;
+  m.config_hash = "0123456789abcdef";
+  m.canonical_config = "world.pendulum.mass = 10\n";
+  m.iterations_planned = 20;
+  m.iterations_completed = 7;
+  m.status = RunStatus::kFailed;
+  m.failure = RunFailure{"learn.dual", "ipopt: Infeasible_Problem_Detected", 7};
+  FillBuildInfo(m);
+  m.libraries = {{"eigen", "3.4.0"}, {"ipopt", "3.11.9"}};
+  m.host = "node1";
+  m.started_at = "2026-12-14T18:00:00Z";
+  m.finished_at = "2026-12-14T18:05:00Z";
+  m.wall_seconds = 300.5;
+  m.final_reward = -28.5;
+  const std::string json = ManifestJson(m);
+  std::string error;
+  const auto parsed = ParseManifestJson(json, &error);
+  ASSERT_TRUE(parsed) << error;
+  EXPECT_EQ(ManifestJson(*parsed), json);
+  EXPECT_EQ(parsed->seed, m.seed);
+  ASSERT_TRUE(parsed->failure);
+  EXPECT_EQ(parsed->failure->stage, "learn.dual");
+}
+
+TEST(ManifestTest, MalformedJsonIsAnErrorNotACrash) {
+  std::string error;
+  EXPECT_FALSE(ParseManifestJson("{\"run\": ", &error));
+  EXPECT_FALSE(error.empty());
+  EXPECT_FALSE(ParseManifestJson("{}", &error));
+  EXPECT_FALSE(ParseManifestJson("[1,2]", &error));
+}
+
+TEST(ManifestTest, TimestampsAreIso8601Utc) {
+  const std::string now = UtcNowIso8601();
+  ASSERT_EQ(now.size(), 20u);
+  EXPECT_EQ(now[4], '-');
+  EXPECT_EQ(now[10], 'T');
+  EXPECT_EQ(now.back(), 'Z');
+}
+
+}  // namespace
+}  // namespace srl::runtime
