@@ -1,0 +1,158 @@
+#include "runtime/learn/dual.h"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "runtime/core/errors.h"
+#include "runtime/learn/dual_ipopt.h"
+
+namespace srl::runtime::learn {
+namespace {
+
+double SampleStd(const Eigen::VectorXd& v) {
+  if (v.size() < 2) return 0.0;
+  return std::sqrt((v.array() - v.mean()).square().sum() / static_cast<double>(v.size() - 1));
+}
+
+void CheckFinite(const DualProblem& problem) {
+  for (Eigen::Index i = 0; i < problem.rewards.size(); ++i) {
+    if (!std::isfinite(problem.rewards[i])) {
+      throw NumericalError("learn.dual", "non-finite reward at transition " + std::to_string(i));
+    }
+  }
+  if (!problem.bellman.allFinite()) {
+    throw NumericalError("learn.dual", "non-finite entry in the Bellman-error matrix");
+  }
+  if (problem.bellman.rows() != problem.rewards.size()) {
+    throw std::invalid_argument("learn.dual: Bellman matrix has " +
+                                std::to_string(problem.bellman.rows()) + " rows for " +
+                                std::to_string(problem.rewards.size()) + " rewards");
+  }
+}
+
+}  // namespace
+
+Eigen::VectorXd SoftmaxWeights(const Eigen::VectorXd& delta, double eta) {
+  const double top = delta.maxCoeff();
+  Eigen::VectorXd u = ((delta.array() - top) / eta).exp().matrix();
+  return u / u.sum();
+}
+
+double KlFromUniform(const Eigen::VectorXd& p) {
+  const double n = static_cast<double>(p.size());
+  double kl = 0.0;
+  for (Eigen::Index i = 0; i < p.size(); ++i) {
+    if (p[i] > 0.0) kl += p[i] * std::log(n * p[i]);
+  }
+  return kl;
+}
+
+DualEvaluation EvaluateDual(const DualProblem& problem, double eta, const Eigen::VectorXd& alpha,
+                            bool with_hessian) {
+  const Eigen::MatrixXd& d = problem.bellman;
+  const double n = static_cast<double>(d.rows());
+  const Eigen::VectorXd delta = problem.rewards + d * alpha;
+  // Stable log-sum-exp: M = max delta, u = exp((delta - M)/eta), g = eta eps + M + eta log(U/n).
+  const double top = delta.maxCoeff();
+  const Eigen::ArrayXd u = ((delta.array() - top) / eta).exp();
+  const double total = u.sum();
+  DualEvaluation out;
+  out.p = (u / total).matrix();
+  out.value = eta * problem.epsilon + top + eta * std::log(total / n) +
+              0.5 * problem.ridge * alpha.squaredNorm();
+  out.kl = KlFromUniform(out.p);
+  const Eigen::Index m = d.cols();
+  out.gradient.resize(1 + m);
+  out.gradient[0] =
+      problem.epsilon + std::log(total / n) - out.p.dot((delta.array() - top).matrix()) / eta;
+  out.gradient.tail(m).noalias() = d.transpose() * out.p;
+  out.gradient.tail(m) += problem.ridge * alpha;
+  if (!with_hessian) return out;
+  // H = (1/eta) Cov_p(h), h_i = (-delta_i/eta, d_i): rows sqrt(p_i)(h_i - hbar), one product.
+  Eigen::MatrixXd centred(d.rows(), 1 + m);
+  const Eigen::VectorXd sqrt_p = out.p.array().sqrt().matrix();
+  const double delta_bar = out.p.dot(delta);
+  const Eigen::RowVectorXd d_bar = (d.transpose() * out.p).transpose();
+  centred.col(0) = (-(delta.array() - delta_bar) / eta * sqrt_p.array()).matrix();
+  centred.rightCols(m) = d;
+  centred.rightCols(m).rowwise() -= d_bar;
+  centred.rightCols(m).array().colwise() *= sqrt_p.array();
+  out.hessian = Eigen::MatrixXd::Zero(1 + m, 1 + m);
+  out.hessian.selfadjointView<Eigen::Lower>().rankUpdate(centred.transpose(), 1.0 / eta);
+  out.hessian.diagonal().tail(m).array() += problem.ridge;
+  out.hessian.triangularView<Eigen::StrictlyUpper>() = out.hessian.transpose();
+  return out;
+}
+
+double SolveEtaForKl(const Eigen::VectorXd& delta, double epsilon, double eta_min,
+                     double eta_max) {
+  auto kl_at = [&](double log_eta) { return KlFromUniform(SoftmaxWeights(delta, std::exp(log_eta))); };
+  double lo = std::log(eta_min), hi = std::log(eta_max);
+  if (kl_at(lo) <= epsilon) return eta_min;
+  if (kl_at(hi) >= epsilon) return eta_max;
+  for (int iteration = 0; iteration < 200 && hi - lo > 1e-12; ++iteration) {
+    const double mid = 0.5 * (lo + hi);
+    (kl_at(mid) > epsilon ? lo : hi) = mid;
+  }
+  return std::exp(0.5 * (lo + hi));
+}
+
+double MaxFeatureViolation(const Eigen::MatrixXd& bellman, const Eigen::VectorXd& p) {
+  const Eigen::VectorXd dbar = bellman.transpose() * p;
+  const Eigen::RowVectorXd mean = bellman.colwise().mean();
+  const double rows = static_cast<double>(std::max<Eigen::Index>(bellman.rows() - 1, 1));
+  const Eigen::VectorXd std =
+      ((bellman.rowwise() - mean).colwise().squaredNorm() / rows).array().sqrt().transpose();
+  const double floor = 1e-12 * std::max(std.maxCoeff(), 1e-300);
+  double worst = 0.0;
+  for (Eigen::Index j = 0; j < dbar.size(); ++j) {
+    if (std[j] > floor) worst = std::max(worst, std::abs(dbar[j]) / std[j]);
+  }
+  return worst;
+}
+
+DualSolution SolveDual(const DualProblem& problem, const DualSolverOptions& options) {
+  CheckFinite(problem);
+  // Work on (r - mean)/s: p is unchanged, g = s g_scaled + mean, eta = s eta_scaled,
+  // alpha = s alpha_scaled, and the ridge becomes rho s so that the minimiser is the same.
+  const double shift = problem.rewards.mean();
+  double scale = SampleStd(problem.rewards);
+  if (!(scale > 1e-300)) scale = 1.0;
+  DualProblem scaled = problem;
+  scaled.rewards = (problem.rewards.array() - shift).matrix() / scale;
+  scaled.ridge = problem.ridge * scale;
+  const double eta_min = options.eta_min / scale, eta_max = options.eta_max / scale;
+  const double start = SolveEtaForKl(scaled.rewards, problem.epsilon, eta_min, eta_max);
+  const internal::IpoptDualOutcome run =
+      internal::RunIpoptDual(scaled, start, eta_min, eta_max, options);
+
+  DualSolution out;
+  out.start_eta = start * scale;
+  out.solver_status = run.status;
+  out.solver_iterations = run.iterations;
+  const DualEvaluation at = EvaluateDual(scaled, run.eta, run.alpha, false);
+  out.eta = run.eta * scale;
+  out.alpha = run.alpha * scale;
+  out.p = at.p;
+  out.weights = at.p * static_cast<double>(at.p.size());
+  out.kl = at.kl;
+  out.ess = 1.0 / at.p.squaredNorm();
+  out.max_feature_violation = MaxFeatureViolation(problem.bellman, at.p);
+  out.dual_value = at.value * scale + shift;
+  const bool kl_ok = std::abs(out.kl - problem.epsilon) <= options.kl_tolerance * problem.epsilon ||
+                     (out.kl < problem.epsilon && run.eta <= eta_min * (1.0 + 1e-6));
+  out.accepted = kl_ok && out.max_feature_violation <= options.feature_tolerance &&
+                 std::isfinite(out.dual_value);
+  if (!out.accepted && !run.converged) {
+    std::ostringstream message;
+    message << "Ipopt returned " << run.status << " after " << run.iterations
+            << " iterations and the solution fails the acceptance test (KL = " << out.kl
+            << " for epsilon = " << problem.epsilon
+            << ", max feature violation = " << out.max_feature_violation << ")";
+    throw NumericalError("learn.dual", message.str());
+  }
+  return out;
+}
+
+}  // namespace srl::runtime::learn

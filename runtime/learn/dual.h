@@ -1,0 +1,102 @@
+// The NP-REPS dual g(eta, alpha) (ALGORITHMS 2.7-2.11): stable evaluation with its exact
+// gradient and Hessian, and its solution by Ipopt with an acceptance test on the result.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+
+namespace srl::runtime::learn {
+
+/// The dual's data: Bellman-error matrix D (n x m), rewards r (n), KL bound and alpha ridge.
+/// g(eta, alpha) = eta eps + eta log((1/n) sum_i exp(delta_i/eta)) + (rho/2)||alpha||^2,
+/// delta = r + D alpha.
+struct DualProblem {
+  Eigen::MatrixXd bellman;
+  Eigen::VectorXd rewards;
+  double epsilon = 0.5;
+  double ridge = 1e-6;
+};
+
+/// Value and derivatives at one point. Derivatives are ordered (eta, alpha_1..alpha_m).
+struct DualEvaluation {
+  double value = 0.0;
+  Eigen::VectorXd gradient;
+  /// Full symmetric (1+m) x (1+m) matrix; empty unless requested.
+  Eigen::MatrixXd hessian;
+  /// Softmax weights p_i of delta/eta (sum 1).
+  Eigen::VectorXd p;
+  /// KL(p || uniform) = sum_i p_i log(n p_i).
+  double kl = 0.0;
+};
+
+/// g, its gradient (ALGORITHMS 2.8) and optionally its Hessian (1/eta) Cov_p(h) + rho.
+/// The Hessian costs one n x (1+m) x (1+m) matrix product.
+DualEvaluation EvaluateDual(const DualProblem& problem, double eta, const Eigen::VectorXd& alpha,
+                            bool with_hessian);
+
+/// Softmax p_i = exp(delta_i/eta) / sum_j exp(delta_j/eta), evaluated stably.
+Eigen::VectorXd SoftmaxWeights(const Eigen::VectorXd& delta, double eta);
+/// sum_i p_i log(n p_i), with 0 log 0 = 0.
+double KlFromUniform(const Eigen::VectorXd& p);
+
+/// The eta with KL(p(eta)) = epsilon for fixed delta, by bisection on log eta within
+/// [eta_min, eta_max] (KL decreases monotonically in eta). Returns eta_min when even there
+/// KL < epsilon (e.g. equal deltas), eta_max when KL > epsilon at eta_max.
+double SolveEtaForKl(const Eigen::VectorXd& delta, double epsilon, double eta_min,
+                     double eta_max);
+
+enum class HessianMode {
+  kExact,          ///< value, gradient and the exact dense Hessian
+  kLimitedMemory,  ///< Ipopt's L-BFGS: value and gradient only
+};
+
+struct DualSolverOptions {
+  HessianMode hessian = HessianMode::kExact;
+  double eta_min = 1e-8;
+  double eta_max = 1e8;
+  /// Ipopt's max_iter and tol (on the reward-scaled problem).
+  int max_iterations = 1000;
+  double tolerance = 1e-9;
+  /// Acceptance test: |KL - eps| <= kl_tolerance * eps (or KL < eps with eta at its lower
+  /// bound) and max_j |(D^T p)_j| / std_j(D) <= feature_tolerance.
+  double kl_tolerance = 0.1;
+  double feature_tolerance = 1e-3;
+};
+
+/// The solved dual in the problem's own (unscaled) reward units.
+struct DualSolution {
+  double eta = 0.0;
+  Eigen::VectorXd alpha;
+  Eigen::VectorXd p;
+  /// w = n p (mean 1): the importance weights for the policy fit.
+  Eigen::VectorXd weights;
+  double kl = 0.0;
+  /// 1 / sum p^2.
+  double ess = 0.0;
+  /// max_j |(D^T p)_j| / std_j(D).
+  double max_feature_violation = 0.0;
+  double dual_value = 0.0;
+  /// Ipopt's return status by name (e.g. "Solve_Succeeded").
+  std::string solver_status;
+  int solver_iterations = 0;
+  /// Start point: eta from the KL bisection at alpha = 0.
+  double start_eta = 0.0;
+  /// Whether the acceptance test passed.
+  bool accepted = false;
+};
+
+/// max_j |(D^T p)_j| / std_j(D), std over the rows of D (columns of zero spread are skipped).
+double MaxFeatureViolation(const Eigen::MatrixXd& bellman, const Eigen::VectorXd& p);
+
+/// Solves min g over eta in [eta_min, eta_max], alpha free, by Ipopt on the problem with
+/// rewards divided by their standard deviation (eta and alpha multiplied back), starting from
+/// alpha = 0 and the KL bisection for eta. Ipopt solves run one at a time (it is not
+/// thread-safe); callers must not solve concurrently.
+/// The acceptance test is applied whatever Ipopt's status; a solution that fails it is
+/// returned with accepted = false when Ipopt reported Solve_Succeeded or
+/// Solved_To_Acceptable_Level, and is an error otherwise.
+/// @throws NumericalError("learn.dual") on non-finite rewards or D, or when Ipopt did not
+/// converge and the result fails the acceptance test (message names the status).
+DualSolution SolveDual(const DualProblem& problem, const DualSolverOptions& options = {});
+
+}  // namespace srl::runtime::learn

@@ -1,0 +1,158 @@
+#include "runtime/learn/embedding_cv.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "runtime/learn/kernels.h"
+#include "runtime/learn/nelder_mead.h"
+
+namespace srl::runtime::learn {
+namespace {
+
+// Squared distances restricted to the columns of one component, scaled by base lengths.
+Eigen::MatrixXd ComponentDistances(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
+                                   const Eigen::VectorXd& lengths, const std::vector<int>& columns) {
+  Eigen::MatrixXd sa(a.rows(), static_cast<Eigen::Index>(columns.size()));
+  Eigen::MatrixXd sb(b.rows(), static_cast<Eigen::Index>(columns.size()));
+  Eigen::VectorXd l(static_cast<Eigen::Index>(columns.size()));
+  for (size_t k = 0; k < columns.size(); ++k) {
+    sa.col(k) = a.col(columns[k]);
+    sb.col(k) = b.col(columns[k]);
+    l[k] = lengths[columns[k]];
+  }
+  return ScaledSquaredDistances(sa, sb, l);
+}
+
+}  // namespace
+
+EmbeddingCvObjective::EmbeddingCvObjective(
+    const Eigen::MatrixXd& x, const Eigen::MatrixXd& actions, const Eigen::MatrixXd& x_next,
+    const Rollouts& rollouts, const std::vector<int>& state_group,
+    const Eigen::VectorXd& base_state_lengths, const Eigen::VectorXd& base_action_lengths,
+    const Eigen::MatrixXd& evaluation_states, const Eigen::VectorXd& ks_lengths,
+    const EmbeddingCvOptions& options)
+    : state_groups_(state_group.empty()
+                        ? 0
+                        : *std::max_element(state_group.begin(), state_group.end()) + 1),
+      state_group_(state_group),
+      base_state_lengths_(base_state_lengths),
+      base_action_lengths_(base_action_lengths),
+      options_(options) {
+  if (rollouts.count() < 2) {
+    throw std::invalid_argument("learn.cv: two-fold cross-validation needs >= 2 roll-outs");
+  }
+  std::array<std::vector<int>, 2> members;
+  for (int r = 0; r < rollouts.count(); ++r) {
+    for (int i = rollouts.first(r); i <= rollouts.last(r); ++i) members[r % 2].push_back(i);
+  }
+  // Distance components: one per state group, then all action dimensions together.
+  std::vector<std::vector<int>> state_columns(state_groups_);
+  for (int d = 0; d < static_cast<int>(state_group.size()); ++d) {
+    state_columns[state_group[d]].push_back(d);
+  }
+  std::vector<int> action_columns(actions.cols());
+  for (int k = 0; k < static_cast<int>(actions.cols()); ++k) action_columns[k] = k;
+  for (int f = 0; f < 2; ++f) {
+    const std::vector<int>& train = members[f];
+    const std::vector<int>& test = members[1 - f];
+    const Eigen::MatrixXd xa = SelectRows(x, train), xt = SelectRows(x, test);
+    const Eigen::MatrixXd aa = SelectRows(actions, train), at = SelectRows(actions, test);
+    Fold& fold = folds_[f];
+    for (int c = 0; c < state_groups_; ++c) {
+      fold.train_train.push_back(ComponentDistances(xa, xa, base_state_lengths, state_columns[c]));
+      fold.train_test.push_back(ComponentDistances(xa, xt, base_state_lengths, state_columns[c]));
+    }
+    fold.train_train.push_back(ComponentDistances(aa, aa, base_action_lengths, action_columns));
+    fold.train_test.push_back(ComponentDistances(aa, at, base_action_lengths, action_columns));
+    fold.eval_train = GaussianKernel(evaluation_states, SelectRows(x_next, train), ks_lengths);
+    fold.eval_test = GaussianKernel(evaluation_states, SelectRows(x_next, test), ks_lengths);
+  }
+}
+
+Eigen::VectorXd EmbeddingCvObjective::Start() const {
+  Eigen::VectorXd theta = Eigen::VectorXd::Zero(parameter_count());
+  theta[parameter_count() - 1] = std::log(options_.lambda_start);
+  return Clamp(theta);
+}
+
+Eigen::VectorXd EmbeddingCvObjective::Clamp(const Eigen::VectorXd& theta) const {
+  Eigen::VectorXd out = theta;
+  const int last = parameter_count() - 1;
+  for (int k = 0; k < last; ++k) {
+    out[k] = std::clamp(out[k], -options_.log_multiplier_bound, options_.log_multiplier_bound);
+  }
+  out[last] = std::clamp(out[last], std::log(options_.lambda_min), std::log(options_.lambda_max));
+  return out;
+}
+
+EmbeddingParameters EmbeddingCvObjective::Decode(const Eigen::VectorXd& theta) const {
+  const Eigen::VectorXd t = Clamp(theta);
+  EmbeddingParameters p;
+  p.state_lengths = base_state_lengths_;
+  for (int d = 0; d < static_cast<int>(state_group_.size()); ++d) {
+    p.state_lengths[d] *= std::exp(t[state_group_[d]]);
+  }
+  p.action_lengths = base_action_lengths_ * std::exp(t[state_groups_]);
+  p.lambda = std::exp(t[state_groups_ + 1]);
+  return p;
+}
+
+double EmbeddingCvObjective::FoldError(const Fold& fold,
+                                       const Eigen::VectorXd& inverse_sq_multipliers,
+                                       double lambda) const {
+  Eigen::MatrixXd k_train = inverse_sq_multipliers[0] * fold.train_train[0];
+  Eigen::MatrixXd k_cross = inverse_sq_multipliers[0] * fold.train_test[0];
+  for (size_t c = 1; c < fold.train_train.size(); ++c) {
+    k_train += inverse_sq_multipliers[static_cast<Eigen::Index>(c)] * fold.train_train[c];
+    k_cross += inverse_sq_multipliers[static_cast<Eigen::Index>(c)] * fold.train_test[c];
+  }
+  k_train = (-0.5 * k_train).array().exp().matrix();
+  k_cross = (-0.5 * k_cross).array().exp().matrix();
+  k_train.diagonal().array() += lambda;
+  Eigen::LLT<Eigen::MatrixXd> llt(k_train);
+  if (llt.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
+  // E = || K_s(E, X'_T) - K_s(E, X'_A) (Ksa_AA + lambda I)^{-1} Ksa_AT ||_F^2.
+  const Eigen::MatrixXd weights = llt.solve(fold.eval_train.transpose());  // nA x |E|
+  Eigen::MatrixXd residual = fold.eval_test;
+  residual.noalias() -= weights.transpose() * k_cross;
+  return residual.squaredNorm();
+}
+
+double EmbeddingCvObjective::operator()(const Eigen::VectorXd& theta) const {
+  const Eigen::VectorXd t = Clamp(theta);
+  Eigen::VectorXd inverse_sq(state_groups_ + 1);
+  for (int c = 0; c <= state_groups_; ++c) inverse_sq[c] = std::exp(-2.0 * t[c]);
+  const double lambda = std::exp(t[state_groups_ + 1]);
+  return FoldError(folds_[0], inverse_sq, lambda) + FoldError(folds_[1], inverse_sq, lambda);
+}
+
+EmbeddingCvResult CrossValidateEmbedding(const Eigen::MatrixXd& x, const Eigen::MatrixXd& actions,
+                                         const Eigen::MatrixXd& x_next, const Rollouts& rollouts,
+                                         const std::vector<int>& state_group,
+                                         const Eigen::VectorXd& base_state_lengths,
+                                         const Eigen::VectorXd& base_action_lengths,
+                                         const Eigen::MatrixXd& representers,
+                                         const Eigen::VectorXd& ks_lengths,
+                                         const EmbeddingCvOptions& options, uint64_t seed) {
+  const std::vector<int> evaluation = SeededSubset(static_cast<int>(representers.rows()),
+                                                   options.evaluation_representers, seed);
+  const EmbeddingCvObjective objective(x, actions, x_next, rollouts, state_group,
+                                       base_state_lengths, base_action_lengths,
+                                       SelectRows(representers, evaluation), ks_lengths, options);
+  NelderMeadOptions nm;
+  nm.max_evaluations = options.max_evaluations;
+  nm.initial_step = 0.7;
+  const NelderMeadResult best = MinimiseNelderMead(
+      [&](const Eigen::VectorXd& theta) { return objective(theta); }, objective.Start(), nm);
+  EmbeddingCvResult result;
+  result.theta = objective.Clamp(best.point);
+  result.parameters = objective.Decode(result.theta);
+  result.error = best.value;
+  result.evaluations = best.evaluations;
+  return result;
+}
+
+}  // namespace srl::runtime::learn

@@ -1,0 +1,84 @@
+// Two-fold cross-validation by roll-out of the k_sa bandwidths and lambda of the transition
+// embedding (ALGORITHMS 3.2), minimising E_A->T + E_T->A with Nelder-Mead in log space.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "runtime/learn/embedding.h"
+
+namespace srl::runtime::learn {
+
+struct EmbeddingCvOptions {
+  int evaluation_representers = 300;
+  int max_evaluations = 150;
+  double lambda_min = 1e-6;
+  double lambda_max = 10.0;
+  double lambda_start = 1e-2;
+  /// Bandwidth multipliers stay within exp(+-bound) of the median rule.
+  double log_multiplier_bound = 6.0;
+};
+
+/// The CV error as a function of theta = (log state-group multipliers..., log action multiplier,
+/// log lambda). k_sa state bandwidth of dimension d = base_state_lengths[d] *
+/// exp(theta[group[d]]); action bandwidths = base_action_lengths * exp(theta[groups]).
+/// Folds: alternate roll-outs (even roll-outs fold 0, odd fold 1).
+class EmbeddingCvObjective {
+ public:
+  /// `evaluation_states` (E x d) are the representers xt_j at which k_s(xt_j, .) is evaluated;
+  /// `ks_lengths` are the fixed k_s bandwidths. @throws std::invalid_argument with < 2 roll-outs.
+  EmbeddingCvObjective(const Eigen::MatrixXd& x, const Eigen::MatrixXd& actions,
+                       const Eigen::MatrixXd& x_next, const Rollouts& rollouts,
+                       const std::vector<int>& state_group, const Eigen::VectorXd& base_state_lengths,
+                       const Eigen::VectorXd& base_action_lengths,
+                       const Eigen::MatrixXd& evaluation_states, const Eigen::VectorXd& ks_lengths,
+                       const EmbeddingCvOptions& options = {});
+
+  int parameter_count() const { return state_groups_ + 2; }
+  /// theta at the median rule and lambda_start.
+  Eigen::VectorXd Start() const;
+  /// theta projected into the box (lambda range, multiplier bound).
+  Eigen::VectorXd Clamp(const Eigen::VectorXd& theta) const;
+  EmbeddingParameters Decode(const Eigen::VectorXd& theta) const;
+  /// E_A->T + E_T->A at Clamp(theta); +infinity if a fold's Cholesky fails.
+  double operator()(const Eigen::VectorXd& theta) const;
+
+ private:
+  struct Fold {
+    std::vector<Eigen::MatrixXd> train_train;  // per distance component, nA x nA
+    std::vector<Eigen::MatrixXd> train_test;   // per distance component, nA x nT
+    Eigen::MatrixXd eval_train;                // k_s(E, X'_A), |E| x nA
+    Eigen::MatrixXd eval_test;                 // k_s(E, X'_T), |E| x nT
+  };
+  double FoldError(const Fold& fold, const Eigen::VectorXd& inverse_sq_multipliers,
+                   double lambda) const;
+
+  int state_groups_;
+  std::vector<int> state_group_;
+  Eigen::VectorXd base_state_lengths_;
+  Eigen::VectorXd base_action_lengths_;
+  EmbeddingCvOptions options_;
+  std::array<Fold, 2> folds_;
+};
+
+struct EmbeddingCvResult {
+  EmbeddingParameters parameters;
+  Eigen::VectorXd theta;
+  double error = 0.0;
+  int evaluations = 0;
+};
+
+/// Runs the CV. Unblocked layouts share one multiplier over all state dimensions; blocked
+/// layouts get one per block. The evaluation subset of the representers is drawn from `seed`.
+EmbeddingCvResult CrossValidateEmbedding(const Eigen::MatrixXd& x, const Eigen::MatrixXd& actions,
+                                         const Eigen::MatrixXd& x_next, const Rollouts& rollouts,
+                                         const std::vector<int>& state_group,
+                                         const Eigen::VectorXd& base_state_lengths,
+                                         const Eigen::VectorXd& base_action_lengths,
+                                         const Eigen::MatrixXd& representers,
+                                         const Eigen::VectorXd& ks_lengths,
+                                         const EmbeddingCvOptions& options, uint64_t seed);
+
+}  // namespace srl::runtime::learn
