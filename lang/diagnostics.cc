@@ -1,0 +1,105 @@
+#include "lang/diagnostics.h"
+
+#include <algorithm>
+#include <tuple>
+
+namespace srl::lang {
+namespace {
+
+bool IsContinuationByte(char c) { return (static_cast<unsigned char>(c) & 0xC0) == 0x80; }
+
+const char* SeverityName(Severity severity) {
+  switch (severity) {
+    case Severity::kError:
+      return "error";
+    case Severity::kWarning:
+      return "warning";
+    case Severity::kNote:
+      return "note";
+  }
+  return "error";
+}
+
+// `file:line:col: severity: message`, the quoted line and the caret line.
+void RenderLocated(const SourceRange& range, Severity severity, const std::string& message,
+                   std::string* out) {
+  const SourceFile& file = *range.file;
+  SourceFile::Position position = file.PositionOf(range.begin);
+  *out += file.name() + ":" + std::to_string(position.line) + ":" +
+          std::to_string(position.column) + ": " + SeverityName(severity) + ": " + message + "\n";
+  std::string_view line = file.Line(position.line);
+  *out += "  ";
+  *out += line;
+  *out += "\n  ";
+  // Indentation: one column per character before the range, tabs kept so carets line up.
+  size_t line_begin = static_cast<size_t>(line.data() - file.text().data());
+  size_t begin = std::min<size_t>(range.begin, line_begin + line.size());
+  for (size_t i = line_begin; i < begin; ++i) {
+    char c = file.text()[i];
+    if (c == '\t') {
+      *out += '\t';
+    } else if (!IsContinuationByte(c)) {
+      *out += ' ';
+    }
+  }
+  *out += '^';
+  size_t end = std::min<size_t>(std::max(range.end, range.begin), line_begin + line.size());
+  bool first = true;
+  for (size_t i = begin; i < end; ++i) {
+    if (IsContinuationByte(file.text()[i])) continue;
+    if (!first) *out += '~';
+    first = false;
+  }
+  *out += "\n";
+}
+
+}  // namespace
+
+Diagnostic& DiagnosticSink::Error(SourceRange range, std::string message) {
+  ++error_count_;
+  diagnostics_.push_back({Severity::kError, range, std::move(message), {}});
+  return diagnostics_.back();
+}
+
+Diagnostic& DiagnosticSink::Warning(SourceRange range, std::string message) {
+  diagnostics_.push_back({Severity::kWarning, range, std::move(message), {}});
+  return diagnostics_.back();
+}
+
+std::vector<Diagnostic> DiagnosticSink::Sorted() const {
+  std::vector<Diagnostic> sorted = diagnostics_;
+  auto key = [](const Diagnostic& d) {
+    static const std::string kNoFile;
+    const std::string& name = d.range.valid() ? d.range.file->name() : kNoFile;
+    return std::tie(name, d.range.begin, d.severity);
+  };
+  std::stable_sort(sorted.begin(), sorted.end(),
+                   [&](const Diagnostic& a, const Diagnostic& b) { return key(a) < key(b); });
+  return sorted;
+}
+
+std::string Render(const Diagnostic& diagnostic) {
+  std::string out;
+  if (diagnostic.range.valid()) {
+    RenderLocated(diagnostic.range, diagnostic.severity, diagnostic.message, &out);
+  } else {
+    out += std::string("srl: ") + SeverityName(diagnostic.severity) + ": " + diagnostic.message +
+           "\n";
+  }
+  for (const Note& note : diagnostic.notes) {
+    if (note.range.valid()) {
+      RenderLocated(note.range, Severity::kNote, note.message, &out);
+    } else {
+      out += "note: " + note.message + "\n";
+    }
+  }
+  return out;
+}
+
+std::string RenderAll(const DiagnosticSink& sink) {
+  std::string out;
+  for (const Diagnostic& diagnostic : sink.Sorted()) out += Render(diagnostic);
+  return out;
+}
+
+}  // namespace srl::lang
