@@ -1,0 +1,44 @@
+// The contract between a network (DAE, VAE, with or without latent dynamics) and the trainer:
+// a loss that is a deterministic function of the parameters once a batch's noise is drawn.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "runtime/encode/nn_dense.h"
+
+namespace srl::runtime::encode {
+
+/// One minibatch, one sample per row, with its randomness drawn in advance.
+template <typename S>
+struct Batch {
+  Mat<S> input;    // x_t
+  Mat<S> actions;  // a_t; only read by networks with latent dynamics
+  Mat<S> target;   // x_t, or x_{t+1} with latent dynamics
+  Vec<S> weights;  // per-sample loss weights
+  Mat<S> mask;     // corruption: input entries multiplied by this (0 or 1); empty = none
+  Mat<S> noise;    // reparameterisation noise eps ~ N(0, I), rows x latent; empty = z = mean
+};
+
+/// A network with its parameters held outside it, in one flat vector.
+template <typename S>
+class NetworkModel {
+ public:
+  virtual ~NetworkModel() = default;
+  virtual const ParameterLayout& layout() const = 0;
+  virtual int input_size() const = 0;
+  virtual int latent_size() const = 0;
+  virtual int action_size() const = 0;  // 0 without latent dynamics
+  virtual bool corrupts_input() const = 0;
+  virtual bool samples_latent() const = 0;
+  /// Random weights to start from (biases set to the network's neutral values).
+  virtual Vec<S> InitialParameters(Rng& rng) const = 0;
+  /// (1 / rows) sum_i w_i loss_i. Adds d loss / d params to *gradient when it is not null.
+  virtual double Loss(const Vec<S>& params, const Batch<S>& batch, Vec<S>* gradient) const = 0;
+  /// The encoder's mean code of each input row.
+  virtual Mat<S> Encode(const Vec<S>& params, const Mat<S>& input) const = 0;
+  /// The decoder's mean output for the mean code (through the dynamics layer if any).
+  virtual Mat<S> Decode(const Vec<S>& params, const Mat<S>& input,
+                        const Mat<S>& actions) const = 0;
+};
+
+}  // namespace srl::runtime::encode
