@@ -1,0 +1,163 @@
+// Check(): collect the blocks, apply top-level, variant and command-line overrides, validate
+// every variant, bound the expansion, expand, and warn about blocks no run uses.
+#include "lang/checker.h"
+
+#include <algorithm>
+
+#include "lang/checker_internal.h"
+#include "lang/str_cat.h"
+
+namespace srl::lang {
+namespace {
+
+using check::Context;
+using check::Instance;
+using check::RunPlan;
+
+// A variant's copy of the base: blocks replaced by name (same keyword) or added, then its
+// dotted overrides, then the command line.
+RunPlan MakePlan(const std::vector<Instance>& base, const check::Variant* variant,
+                 const CheckInput& input, Context& context) {
+  RunPlan plan;
+  plan.blocks = base;
+  if (variant) {
+    plan.variant = variant->name;
+    for (const Instance& block : variant->blocks) {
+      Instance* existing = nullptr;
+      for (Instance& b : plan.blocks) {
+        if (b.name == block.name) existing = &b;
+      }
+      if (!existing) {
+        plan.blocks.push_back(block);
+      } else if (existing->keyword != block.keyword) {
+        Diagnostic* d = context.Error(
+            block.name_range, StrCat("'", block.name, "' is a ", existing->keyword,
+                                     "; a variant can only replace it with another ",
+                                     existing->keyword));
+        if (d) d->notes.push_back({existing->name_range, "defined here"});
+      } else {
+        *existing = block;
+      }
+    }
+    for (const ast::Entry* entry : variant->overrides) {
+      check::ApplyOverride(*entry, plan.blocks, context);
+    }
+  }
+  for (const ast::File* file : input.overrides) {
+    for (const ast::Entry& entry : file->entries) {
+      check::ApplyOverride(entry, plan.blocks, context);
+    }
+  }
+  return plan;
+}
+
+void CheckOverrideFiles(const CheckInput& input, Context& context) {
+  for (const ast::File* file : input.overrides) {
+    for (const ast::Block& block : file->blocks) {
+      context.Error(block.range, "an override is written 'block.key=value'");
+    }
+    for (const ast::Include& include : file->includes) {
+      context.Error(include.range, "an override is written 'block.key=value'");
+    }
+  }
+}
+
+ComponentSpec MakeOutput(const Instance& instance, const std::vector<std::string>& variants,
+                         Context& context) {
+  for (const auto& [key, setting] : instance.settings) {
+    if (setting.sweep) {
+      context.Error(setting.range, StrCat("a ", instance.keyword, " cannot sweep '", key, "'"));
+    }
+  }
+  ComponentSpec spec = check::MakeComponent(instance);
+  if (instance.keyword != "figure") return spec;
+  const FieldValue& latent_of = spec.fields.at("latent_of");
+  const std::string& name = std::get<Reference>(latent_of.value).name;
+  if (!name.empty() && std::find(variants.begin(), variants.end(), name) == variants.end()) {
+    Diagnostic* d = context.Error(latent_of.range, StrCat("no variant named '", name, "'"));
+    check::SuggestNote(d, latent_of.range, name, variants);
+  }
+  if (spec.Symbol("kind") == "latent" && name.empty()) {
+    context.Error(instance.name_range, "a figure of kind 'latent' needs 'latent_of'");
+  }
+  return spec;
+}
+
+void WarnUnused(const check::Collected& collected, const std::set<int>& used, Context& context) {
+  auto warn = [&](const Instance& block) {
+    if (block.keyword != "sensor" && block.keyword != "encoder") return;
+    if (used.count(block.id)) return;
+    context.Warning(block.name_range,
+                    StrCat(block.keyword, " '", block.name, "' is not used by any run"));
+  };
+  for (const Instance& block : collected.base) warn(block);
+  for (const check::Variant& variant : collected.variants) {
+    for (const Instance& block : variant.blocks) warn(block);
+  }
+}
+
+const Instance* FindKeyword(const std::vector<Instance>& blocks, const std::string& keyword) {
+  for (const Instance& block : blocks) {
+    if (block.keyword == keyword) return &block;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+std::optional<CheckedExperiment> Check(const CheckInput& input, DiagnosticSink& sink,
+                                       const std::vector<BlockSchema>& schemas) {
+  Context context(sink, schemas);
+  check::Collected collected = check::Collect(input, context);
+  CheckOverrideFiles(input, context);
+  const SourceFile* main_file = input.files.empty() ? nullptr : input.files.back()->source;
+  if (!collected.has_experiment) {
+    context.Error(SourceRange{main_file, 0, 0}, "no experiment block");
+    return std::nullopt;
+  }
+  if (!FindKeyword(collected.base, "evaluate")) {
+    Instance evaluate;
+    evaluate.keyword = evaluate.name = "evaluate";
+    evaluate.schema = FindSchema("evaluate", "", schemas);
+    evaluate.id = context.NextId();
+    collected.base.push_back(std::move(evaluate));
+  }
+  for (const ast::Entry* entry : collected.top_level) {
+    check::ApplyOverride(*entry, collected.base, context);
+  }
+  std::vector<RunPlan> plans;
+  if (collected.variants.empty()) plans.push_back(MakePlan(collected.base, nullptr, input, context));
+  for (const check::Variant& variant : collected.variants) {
+    plans.push_back(MakePlan(collected.base, &variant, input, context));
+  }
+  int64_t total = 0;
+  for (RunPlan& plan : plans) {
+    check::ValidatePlan(plan, context);
+    total = std::min<int64_t>(total + plan.run_count, kMaxRuns * 1000);
+  }
+  const Instance& experiment = *FindKeyword(collected.base, "experiment");
+  if (total > kMaxRuns) {
+    context.Error(experiment.name_range,
+                  StrCat("experiment '", experiment.name, "' expands into ",
+                         total >= kMaxRuns * 1000 ? "more than 10000000" : std::to_string(total),
+                         " runs; the limit is ", std::to_string(kMaxRuns)));
+  }
+  CheckedExperiment result;
+  result.name = experiment.name;
+  result.file = main_file ? main_file->name() : "";
+  result.description = check::MakeComponent(experiment).Symbol("description");
+  for (const check::Variant& variant : collected.variants) result.variants.push_back(variant.name);
+  for (const Instance& table : collected.tables) {
+    result.tables.push_back(MakeOutput(table, result.variants, context));
+  }
+  for (const Instance& figure : collected.figures) {
+    result.figures.push_back(MakeOutput(figure, result.variants, context));
+  }
+  if (context.errors() > 0) return std::nullopt;
+  std::set<int> used;
+  for (const RunPlan& plan : plans) check::ExpandPlan(plan, result.name, result.runs, used);
+  WarnUnused(collected, used, context);
+  return result;
+}
+
+}  // namespace srl::lang
