@@ -1,0 +1,205 @@
+#include "runtime/learn/npreps.h"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "runtime/core/errors.h"
+#include "runtime/core/random.h"
+#include "runtime/learn/embedding_cv.h"
+
+namespace srl::runtime::learn {
+namespace {
+
+class StageTimer {
+ public:
+  StageTimer() : start_(std::chrono::steady_clock::now()) {}
+  /// Seconds since construction or the previous call.
+  double Lap() {
+    const auto now = std::chrono::steady_clock::now();
+    const double seconds = std::chrono::duration<double>(now - start_).count();
+    start_ = now;
+    return seconds;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_;
+};
+
+void CheckFiniteRows(const Eigen::MatrixXd& m, const char* what, const char* stage) {
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    if (!m.row(i).allFinite()) {
+      throw NumericalError(stage, std::string("non-finite ") + what + " at transition " +
+                                      std::to_string(i));
+    }
+  }
+}
+
+void CheckBatch(const NpRepsConfig& config, const SampleBatch& batch,
+                const Eigen::VectorXd& action_limit) {
+  const std::vector<std::string> problems = config.Validate();
+  if (!problems.empty()) throw std::invalid_argument("learn: invalid config: " + problems[0]);
+  const Eigen::Index n = batch.x.rows();
+  const auto size_ok = batch.x_next.rows() == n && batch.actions.rows() == n &&
+                       batch.rewards.size() == n &&
+                       static_cast<Eigen::Index>(batch.rollout_id.size()) == n &&
+                       batch.x_next.cols() == batch.x.cols() &&
+                       batch.actions.cols() == action_limit.size() && n > 0;
+  if (!size_ok) {
+    std::ostringstream message;
+    message << "learn: inconsistent batch: x " << n << "x" << batch.x.cols() << ", x_next "
+            << batch.x_next.rows() << "x" << batch.x_next.cols() << ", actions "
+            << batch.actions.rows() << "x" << batch.actions.cols() << ", rewards "
+            << batch.rewards.size() << ", rollout ids " << batch.rollout_id.size()
+            << ", action limit " << action_limit.size();
+    throw std::invalid_argument(message.str());
+  }
+  if (!(batch.gamma > 0.0 && batch.gamma <= 1.0)) {
+    throw std::invalid_argument("learn: gamma = " + std::to_string(batch.gamma) +
+                                ": must be in (0, 1]");
+  }
+  CheckFiniteRows(batch.x, "feature in x", "learn.kernels");
+  CheckFiniteRows(batch.x_next, "feature in x_next", "learn.kernels");
+  CheckFiniteRows(batch.actions, "action", "learn.kernels");
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (!std::isfinite(batch.rewards[i])) {
+      throw NumericalError("learn.dual", "non-finite reward at transition " + std::to_string(i));
+    }
+  }
+}
+
+// CV groups of the state dimensions: one shared multiplier, or one per image block.
+std::vector<int> CvStateGroups(const FeatureLayout& layout, int dimension) {
+  if (layout.is_blocked()) return layout.GroupOfDimension(dimension);
+  return std::vector<int>(dimension, 0);
+}
+
+}  // namespace
+
+std::string_view ToString(RepresenterSet set) {
+  return set == RepresenterSet::kAll ? "all" : "states";
+}
+std::string_view ToString(HessianMode mode) {
+  return mode == HessianMode::kExact ? "exact" : "limited_memory";
+}
+std::string_view ToString(PolicyFitMethod method) {
+  return method == PolicyFitMethod::kHeldOut ? "heldout" : "evidence";
+}
+std::optional<RepresenterSet> ParseRepresenterSet(std::string_view text) {
+  if (text == "all") return RepresenterSet::kAll;
+  if (text == "states") return RepresenterSet::kStates;
+  return std::nullopt;
+}
+std::optional<HessianMode> ParseHessianMode(std::string_view text) {
+  if (text == "exact") return HessianMode::kExact;
+  if (text == "limited_memory") return HessianMode::kLimitedMemory;
+  return std::nullopt;
+}
+std::optional<PolicyFitMethod> ParsePolicyFitMethod(std::string_view text) {
+  if (text == "heldout") return PolicyFitMethod::kHeldOut;
+  if (text == "evidence") return PolicyFitMethod::kEvidence;
+  return std::nullopt;
+}
+
+std::vector<std::string> NpRepsConfig::Validate() const {
+  std::vector<std::string> out;
+  auto positive = [&](const char* key, double value) {
+    if (!(value > 0.0)) out.push_back(std::string(key) + " = " + std::to_string(value) + ": must be > 0");
+  };
+  positive("epsilon", epsilon);
+  positive("state_bandwidth", state_bandwidth_scale);
+  positive("lambda_min", lambda_min);
+  positive("initial_std", initial_std_fraction);
+  positive("noise_floor", noise_floor_fraction);
+  if (!(lambda_max >= lambda_min)) {
+    out.push_back("lambda_max = " + std::to_string(lambda_max) + ": must be >= lambda_min");
+  }
+  if (!(ridge >= 0.0)) out.push_back("ridge = " + std::to_string(ridge) + ": must be >= 0");
+  if (cv_representers < 1) out.push_back("cv_representers = " + std::to_string(cv_representers) + ": must be >= 1");
+  if (cv_evaluations < 1) out.push_back("cv_evaluations = " + std::to_string(cv_evaluations) + ": must be >= 1");
+  if (rff_features < 1) out.push_back("rff_features = " + std::to_string(rff_features) + ": must be >= 1");
+  return out;
+}
+
+UpdateResult NpRepsUpdate(const NpRepsConfig& config, const SampleBatch& batch,
+                          const Eigen::VectorXd& action_limit, uint64_t seed) {
+  CheckBatch(config, batch, action_limit);
+  const int d = static_cast<int>(batch.x.cols());
+  UpdateResult result;
+  UpdateReport& report = result.report;
+  StageTimer timer;
+
+  // Kernels: k_s by the median rule, representers, Kcur / Knext / k0.
+  const Rollouts rollouts = SplitRollouts(batch.rollout_id);
+  const uint64_t median_seed = DeriveSeed(seed, "median");
+  const Eigen::VectorXd median_groups = MedianRuleGroupLengths(batch.x, batch.layout, 1.0, median_seed);
+  const Eigen::VectorXd median_state = ExpandGroupLengths(batch.layout, d, median_groups);
+  const Eigen::VectorXd median_action =
+      MedianRuleGroupLengths(batch.actions, FeatureLayout{}, 1.0, median_seed);
+  report.state_kernel_lengths = config.state_bandwidth_scale * median_groups;
+  const Eigen::VectorXd ks_lengths = config.state_bandwidth_scale * median_state;
+  const Eigen::MatrixXd representers =
+      RepresenterStates(batch.x, batch.x_next, rollouts, config.representers);
+  const BellmanBlocks blocks =
+      ComputeBellmanBlocks(batch.x, batch.x_next, rollouts, representers, ks_lengths);
+  report.n = static_cast<int>(batch.x.rows());
+  report.m = static_cast<int>(representers.rows());
+  report.seconds.kernels = timer.Lap();
+
+  // CV of the k_sa bandwidths and lambda.
+  EmbeddingCvOptions cv;
+  cv.evaluation_representers = config.cv_representers;
+  cv.max_evaluations = config.cv_evaluations;
+  cv.lambda_min = config.lambda_min;
+  cv.lambda_max = config.lambda_max;
+  const EmbeddingCvResult chosen = CrossValidateEmbedding(
+      batch.x, batch.actions, batch.x_next, rollouts, CvStateGroups(batch.layout, d), median_state,
+      median_action, representers, ks_lengths, cv, DeriveSeed(seed, "cv"));
+  report.embedding_state_lengths = chosen.parameters.state_lengths;
+  report.embedding_action_lengths = chosen.parameters.action_lengths;
+  report.lambda = chosen.parameters.lambda;
+  report.cv_error = chosen.error;
+  report.cv_evaluations = chosen.evaluations;
+  report.seconds.cv = timer.Lap();
+
+  // Embedding and Bellman-error matrix.
+  DualProblem dual;
+  {
+    const TransitionEmbedding embedding(batch.x, batch.actions, chosen.parameters);
+    dual.bellman = BellmanErrorMatrix(embedding, blocks, batch.gamma);
+  }
+  dual.rewards = batch.rewards;
+  dual.epsilon = config.epsilon;
+  dual.ridge = config.ridge;
+  report.seconds.embedding = timer.Lap();
+
+  // Dual.
+  DualSolverOptions solver;
+  solver.hessian = config.hessian;
+  const DualSolution solution = SolveDual(dual, solver);
+  report.eta = solution.eta;
+  report.kl = solution.kl;
+  report.ess = solution.ess;
+  report.max_feature_violation = solution.max_feature_violation;
+  report.dual_value = solution.dual_value;
+  report.solver_status = solution.solver_status;
+  report.solver_iterations = solution.solver_iterations;
+  report.dual_accepted = solution.accepted;
+  report.weights = solution.weights;
+  report.seconds.dual = timer.Lap();
+
+  // Policy.
+  RffPolicyOptions policy;
+  policy.feature_count = config.rff_features;
+  policy.method = config.policy_fit;
+  policy.noise_floor_fraction = config.noise_floor_fraction;
+  RffPolicyFit fit = FitRffPolicy(batch.x, batch.actions, solution.weights, rollouts, median_state,
+                                  action_limit, policy, DeriveSeed(seed, "rff"));
+  result.policy = std::move(fit.policy);
+  report.policy = fit.hyper;
+  report.seconds.policy = timer.Lap();
+  return result;
+}
+
+}  // namespace srl::runtime::learn

@@ -1,0 +1,149 @@
+// The generalising policy of NP-REPS (ALGORITHMS 4): a Gaussian policy linear in random
+// Fourier features, fitted by importance-weighted (tempered) Bayesian linear regression, and
+// the wide state-independent initial policy.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "runtime/core/component.h"
+#include "runtime/core/random.h"
+
+namespace srl::runtime::learn {
+
+struct Rollouts;
+
+/// phi(x) = sqrt(2/F) cos(omega_k^T x + b_k), omega_k = z_k / l (element-wise), with
+/// z_k ~ N(0, I) and b_k ~ U[0, 2 pi) drawn once from a seed, so changing l is deterministic.
+class RandomFourierFeatures {
+ public:
+  RandomFourierFeatures(int input_size, int feature_count, uint64_t seed);
+
+  int input_size() const { return static_cast<int>(z_.rows()); }
+  int feature_count() const { return static_cast<int>(z_.cols()); }
+  /// Phi (n x F) for rows of `x` and per-dimension bandwidths `lengths`.
+  Eigen::MatrixXd Map(const Eigen::MatrixXd& x, const Eigen::VectorXd& lengths) const;
+  /// (x ./ lengths) Z: with a shared multiplier s, Map(x, s lengths) = FromProjection(P, 1/s).
+  Eigen::MatrixXd Project(const Eigen::MatrixXd& x, const Eigen::VectorXd& lengths) const;
+  Eigen::MatrixXd FromProjection(const Eigen::MatrixXd& projection, double inverse_scale) const;
+
+ private:
+  Eigen::MatrixXd z_;       // d x F
+  Eigen::RowVectorXd b_;    // F
+};
+
+/// Posterior of the tempered regression, shared by all action dimensions:
+/// A = Phi^T W Phi / sn^2 + I / sp^2, mean = A^{-1} Phi^T W a / sn^2, covariance = A^{-1}.
+struct BayesianLinearFit {
+  Eigen::MatrixXd mean;        // F x k
+  Eigen::MatrixXd covariance;  // F x F
+  double prior_std = 1.0;
+  double noise_std = 1.0;
+};
+
+/// @throws NumericalError("learn.policy") if A is not positive definite.
+BayesianLinearFit FitTemperedRegression(const Eigen::MatrixXd& phi, const Eigen::MatrixXd& actions,
+                                        const Eigen::VectorXd& weights, double prior_std,
+                                        double noise_std);
+
+/// Predictive mean (n x k) and variance sn^2 + phi^T Sigma phi (n) of a fit.
+Eigen::MatrixXd PredictiveMean(const BayesianLinearFit& fit, const Eigen::MatrixXd& phi);
+Eigen::VectorXd PredictiveVariance(const BayesianLinearFit& fit, const Eigen::MatrixXd& phi);
+
+/// Exact log evidence of the tempered likelihood (ALGORITHMS 4.3), summed over action
+/// dimensions; samples with w_i = 0 contribute exactly 0.
+double TemperedLogEvidence(const Eigen::MatrixXd& phi, const Eigen::MatrixXd& actions,
+                           const Eigen::VectorXd& weights, double prior_std, double noise_std);
+
+/// Clips every row to [-limit, limit] per dimension.
+Eigen::MatrixXd ClipActions(const Eigen::MatrixXd& actions, const Eigen::VectorXd& limit);
+
+/// pi(a|x) = N(m(x), v(x)) per action dimension.
+class RffPolicy : public Policy {
+ public:
+  RffPolicy(RandomFourierFeatures features, Eigen::VectorXd lengths, BayesianLinearFit fit,
+            Eigen::VectorXd action_limit);
+
+  int action_size() const override { return static_cast<int>(fit_.mean.cols()); }
+  /// Unclipped actions: mean, or with explore a draw N(m, v) per dimension from rngs[i].
+  /// @throws std::invalid_argument on a wrong feature width or fewer rngs than rows.
+  Eigen::MatrixXd Act(const Eigen::MatrixXd& features, std::span<Rng> rngs,
+                      bool explore) const override;
+  /// Act, then clipped to the action limit.
+  Eigen::MatrixXd ActClipped(const Eigen::MatrixXd& features, std::span<Rng> rngs,
+                             bool explore) const;
+  Eigen::MatrixXd Mean(const Eigen::MatrixXd& features) const;
+  /// Predictive variance, the same for every action dimension.
+  Eigen::VectorXd Variance(const Eigen::MatrixXd& features) const;
+
+  const Eigen::VectorXd& lengths() const { return lengths_; }
+  const BayesianLinearFit& fit() const { return fit_; }
+  const Eigen::VectorXd& action_limit() const { return action_limit_; }
+
+ private:
+  Eigen::MatrixXd Features(const Eigen::MatrixXd& features) const;
+
+  RandomFourierFeatures features_;
+  Eigen::VectorXd lengths_;
+  BayesianLinearFit fit_;
+  Eigen::VectorXd action_limit_;
+};
+
+/// State-independent N(0, sigma0^2) per dimension, sigma0 = std_fraction * action_limit.
+class GaussianInitialPolicy : public Policy {
+ public:
+  GaussianInitialPolicy(Eigen::VectorXd action_limit, double std_fraction = 1.0);
+  int action_size() const override { return static_cast<int>(std_.size()); }
+  /// Zero with explore = false; otherwise one Normal per dimension from rngs[i].
+  Eigen::MatrixXd Act(const Eigen::MatrixXd& features, std::span<Rng> rngs,
+                      bool explore) const override;
+  Eigen::MatrixXd ActClipped(const Eigen::MatrixXd& features, std::span<Rng> rngs,
+                             bool explore) const;
+  const Eigen::VectorXd& std() const { return std_; }
+
+ private:
+  Eigen::VectorXd action_limit_;
+  Eigen::VectorXd std_;
+};
+
+enum class PolicyFitMethod {
+  kHeldOut,   ///< weighted two-fold held-out log predictive density (default)
+  kEvidence,  ///< type-II ML with the exact tempered evidence on all data
+};
+
+struct RffPolicyOptions {
+  int feature_count = 300;
+  PolicyFitMethod method = PolicyFitMethod::kHeldOut;
+  int max_evaluations = 150;
+  /// sigma_n >= noise_floor_fraction * min_k action_limit_k.
+  double noise_floor_fraction = 1e-3;
+};
+
+/// Chosen hyper-parameters: bandwidths l_pi = multiplier * base lengths, sigma_p, sigma_n.
+struct PolicyHyperParameters {
+  double length_multiplier = 1.0;
+  Eigen::VectorXd lengths;
+  double prior_std = 1.0;
+  double noise_std = 1.0;
+  /// Held-out log predictive density or log evidence at the optimum.
+  double objective = 0.0;
+  int evaluations = 0;
+};
+
+struct RffPolicyFit {
+  std::unique_ptr<RffPolicy> policy;
+  PolicyHyperParameters hyper;
+};
+
+/// Fits the policy to (x, actions) with importance weights (mean 1): Nelder-Mead in log space
+/// over (log multiplier, log sigma_p, log sigma_n) from (0, std(a), 0.5 std(a)), folds by
+/// alternate roll-outs, then a refit on all data. Features are drawn from `seed`.
+RffPolicyFit FitRffPolicy(const Eigen::MatrixXd& x, const Eigen::MatrixXd& actions,
+                          const Eigen::VectorXd& weights, const Rollouts& rollouts,
+                          const Eigen::VectorXd& base_lengths, const Eigen::VectorXd& action_limit,
+                          const RffPolicyOptions& options, uint64_t seed);
+
+}  // namespace srl::runtime::learn
