@@ -83,9 +83,12 @@ ComponentSpec MakeOutput(const Instance& instance, const std::vector<std::string
   return spec;
 }
 
-void WarnUnused(const check::Collected& collected, const std::set<int>& used, Context& context) {
+// Only blocks of the main file: an included file is a library, not every part of it is used.
+void WarnUnused(const check::Collected& collected, const std::set<int>& used,
+                const SourceFile* main_file, Context& context) {
   auto warn = [&](const Instance& block) {
     if (block.keyword != "sensor" && block.keyword != "encoder") return;
+    if (block.range.file != main_file) return;
     if (used.count(block.id)) return;
     context.Warning(block.name_range,
                     StrCat(block.keyword, " '", block.name, "' is not used by any run"));
@@ -156,7 +159,7 @@ std::optional<CheckedExperiment> Check(const CheckInput& input, DiagnosticSink& 
   if (context.errors() > 0) return std::nullopt;
   std::set<int> used;
   for (const RunPlan& plan : plans) check::ExpandPlan(plan, result.name, result.runs, used);
-  WarnUnused(collected, used, context);
+  WarnUnused(collected, used, main_file, context);
   return result;
 }
 

@@ -222,6 +222,8 @@ Collected Collect(const CheckInput& input, Context& context) {
         }
         experiment_range = instance->name_range;
         out.has_experiment = true;
+        out.base.push_back(std::move(*instance));  // its name is in a namespace of its own
+        continue;
       }
       if (keyword == "table" || keyword == "figure") {
         if (ClaimName(output_names, *instance, context)) {
@@ -248,7 +250,7 @@ void ApplyOverride(const ast::Entry& entry, std::vector<Instance>& blocks, Conte
   int keyword_matches = 0;
   std::vector<std::string> candidates;
   for (Instance& block : blocks) {
-    if (block.name == target.text) found = &block;
+    if (block.name == target.text && (!found || found->keyword == "experiment")) found = &block;
     candidates.push_back(block.name);
     candidates.push_back(block.keyword);
   }

@@ -173,7 +173,8 @@ std::string CanonicalConfig(const Instance& experiment, const std::map<std::stri
   std::string text = StrCat("experiment\n  iterations = ",
                             ValueAt(experiment, "iterations", x).CanonicalText(), "\n");
   for (const ComponentSpec& c : components) {
-    text += StrCat(c.keyword, " ", c.name, " : ", c.type.empty() ? c.keyword : c.type, "\n");
+    text += c.type.empty() ? StrCat(c.keyword, "\n")
+                           : StrCat(c.keyword, " ", c.name, " : ", c.type, "\n");
     for (const auto& [key, value] : c.fields) {
       text += StrCat("  ", key, " = ", value.CanonicalText(), "\n");
     }
