@@ -95,9 +95,17 @@ bool BlankLineBetween(const ast::Entry& previous, const ast::Entry& next) {
   uint32_t from = EndOf(previous);
   uint32_t to = StartOf(next);
   if (from >= to || to > file->text().size()) return false;
-  std::string_view gap = file->text().substr(from, to - from);
-  size_t first = gap.find('\n');
-  return first != std::string_view::npos && gap.find('\n', first + 1) != std::string_view::npos;
+  // A blank line: two newlines with only spaces between them.
+  bool after_newline = false;
+  for (char c : file->text().substr(from, to - from)) {
+    if (c == '\n') {
+      if (after_newline) return true;
+      after_newline = true;
+    } else if (c != ' ' && c != '\t' && c != '\r') {
+      after_newline = false;
+    }
+  }
+  return false;
 }
 
 void AppendEntry(const ast::Entry& entry, int level, std::string* out) {

@@ -493,8 +493,9 @@ bool Parser::ParseDims(ast::Number first, ast::Value* value) {
   return true;
 }
 
-// A word after a number is its unit, unless it begins the next entry (`mass =`, `world.dt =`)
-// or the next block (`encoder {`, `encoder vae {`, `sensor cam : camera`).
+// A word after a number is its unit, unless it begins the next statement: an entry
+// (`mass =`, `world.dt =`), a block (`encoder {`, `encoder vae {`, `sensor cam : camera`) or
+// an include (`include "base.srl"`).
 bool Parser::IsUnitWord(size_t index) const {
   size_t next = Significant(index + 1);
   TokenKind kind = tokens_[next].kind;
@@ -502,6 +503,7 @@ bool Parser::IsUnitWord(size_t index) const {
       kind == TokenKind::kColon) {
     return false;
   }
+  if (kind == TokenKind::kString && tokens_[index].text == "include") return false;
   if (kind == TokenKind::kIdentifier) {
     TokenKind after = tokens_[Significant(next + 1)].kind;
     if (after == TokenKind::kLeftBrace || after == TokenKind::kColon) return false;
