@@ -516,7 +516,8 @@ bool Parser::ParseUnit(ast::Unit* unit) {
   while (PeekIs(TokenKind::kStar) || PeekIs(TokenKind::kSlash)) {
     char op = Take().text[0];
     const Token& factor = Peek();
-    if (factor.kind != TokenKind::kIdentifier || factor.text == "x") {
+    if (factor.kind != TokenKind::kIdentifier || factor.text == "x" ||
+        !IsUnitWord(IndexOf(factor))) {
       Fail(factor, AfterOrAt(last_, factor), std::string("expected a unit after '") + op + "'");
       return false;
     }
