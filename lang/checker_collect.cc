@@ -135,8 +135,14 @@ void CollectEntries(const ast::Block& block, Instance& instance, Context& contex
   }
 }
 
-std::optional<Instance> MakeInstance(const ast::Block& block, Context& context) {
+std::optional<Instance> ClassifyOrDrop(const ast::Block& block, Context& context) {
   std::optional<Instance> instance = Classify(block, context);
+  if (!instance) context.NoteDropped(block.keyword.text, block.name ? block.name->text : "");
+  return instance;
+}
+
+std::optional<Instance> MakeInstance(const ast::Block& block, Context& context) {
+  std::optional<Instance> instance = ClassifyOrDrop(block, context);
   if (instance) CollectEntries(block, *instance, context);
   return instance;
 }
@@ -185,7 +191,7 @@ void CollectVariant(const ast::Block& block, Collected& out,
                     StrCat(Article(nested.keyword.text), " block cannot appear inside a variant"));
       continue;
     }
-    std::optional<Instance> instance = Classify(nested, context);
+    std::optional<Instance> instance = ClassifyOrDrop(nested, context);
     if (!instance) continue;
     CollectEntries(nested, *instance, context);
     if (ClaimName(block_names, *instance, context)) variant.blocks.push_back(std::move(*instance));

@@ -46,6 +46,7 @@ bool CheckReference(const std::vector<Instance>& blocks, const FieldSchema& fiel
                     const FieldValue& value, Context& context) {
   const std::string& name = std::get<Reference>(value.value).name;
   const Instance* target = FindComponent(blocks, name);
+  if (!target && context.WasDropped(name)) return false;
   if (!target) {
     std::vector<std::string> fitting, all;
     for (const Instance& block : blocks) {
@@ -81,6 +82,7 @@ bool CheckCount(const std::vector<const Instance*>& found, const std::string& ke
                 SourceRange experiment_range, Context& context) {
   if (found.size() == 1) return true;
   if (found.empty()) {
+    if (context.KeywordDropped(keyword)) return false;
     context.Error(experiment_range, StrCat("the experiment has no ", keyword, " block"));
     return false;
   }

@@ -63,6 +63,16 @@ class Context {
   Diagnostic* Warning(SourceRange range, const std::string& message);
   /// Moves diagnostics of a scratch sink into this one, de-duplicated.
   void Forward(const DiagnosticSink& scratch);
+  /// A block left out after an error (unknown kind, no name): references to its name and
+  /// counts of its keyword are not reported again.
+  void NoteDropped(const std::string& keyword, const std::string& name) {
+    dropped_keywords_.insert(keyword);
+    if (!name.empty()) dropped_names_.insert(name);
+  }
+  bool WasDropped(const std::string& name) const { return dropped_names_.count(name) > 0; }
+  bool KeywordDropped(const std::string& keyword) const {
+    return dropped_keywords_.count(keyword) > 0;
+  }
   int NextSequence() { return ++sequence_; }
   int NextId() { return ++id_; }
   int errors() const { return errors_; }
@@ -73,6 +83,7 @@ class Context {
   DiagnosticSink& sink_;
   const std::vector<BlockSchema>& schemas_;
   std::set<std::tuple<const SourceFile*, uint32_t, uint32_t, bool, std::string>> seen_;
+  std::set<std::string> dropped_names_, dropped_keywords_;
   int sequence_ = 0;
   int id_ = 0;
   int errors_ = 0;

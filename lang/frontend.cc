@@ -36,9 +36,7 @@ class Loader {
     std::string error;
     std::optional<SourceFile> file = SourceFile::Load(name, &error);
     if (!file) {
-      sink_.Error(include_range, include_range.valid()
-                                     ? StrCat("cannot read included file '", name, "': ", error)
-                                     : StrCat("cannot read '", name, "': ", error));
+      sink_.Error(include_range, error);  // names the resolved path
       return;
     }
     const SourceFile& source = sources_.Add(std::move(*file));
