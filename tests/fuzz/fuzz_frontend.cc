@@ -1,0 +1,75 @@
+// libFuzzer target over the language front end. Every phase must survive any input without
+// crashing, and on inputs that parse the formatter must reach a fixed point at once:
+// Format(Parse(Format(x))) == Format(x). Each phase is one function call below, so a new
+// phase (e.g. the checker) is one more call.
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "lang/diagnostics.h"
+#include "lang/formatter.h"
+#include "lang/lexer.h"
+#include "lang/parser.h"
+#include "lang/source.h"
+
+namespace srl::lang {
+namespace {
+
+[[noreturn]] void Die(const char* what, const std::string& detail) {
+  std::fprintf(stderr, "fuzz_frontend: %s\n%s\n", what, detail.c_str());
+  std::abort();
+}
+
+std::vector<Token> LexPhase(const SourceFile& file, DiagnosticSink& sink) {
+  std::vector<Token> tokens = Lex(file, sink);
+  if (tokens.empty() || tokens.back().kind != TokenKind::kEndOfFile) {
+    Die("token list does not end with end of file", "");
+  }
+  for (const Token& token : tokens) {
+    if (token.range.end < token.range.begin || token.range.end > file.text().size()) {
+      Die("token range outside the file", std::string(token.text));
+    }
+  }
+  return tokens;
+}
+
+std::optional<ast::File> ParsePhase(const SourceFile& file, const std::vector<Token>& tokens,
+                                    DiagnosticSink& sink) {
+  std::optional<ast::File> tree = Parse(file, tokens, sink);
+  if (!tree && !sink.has_errors()) Die("parse failed without a diagnostic", "");
+  if (tree && sink.has_errors()) Die("parse succeeded despite errors", RenderAll(sink));
+  return tree;
+}
+
+void RenderPhase(const DiagnosticSink& sink) {
+  std::string rendered = RenderAll(sink);
+  if (sink.has_errors() && rendered.empty()) Die("errors rendered as nothing", "");
+}
+
+void FormatPhase(const ast::File& tree) {
+  std::string once = Format(tree);
+  SourceFile formatted = SourceFile::FromString("formatted.srl", once);
+  DiagnosticSink sink;
+  std::optional<ast::File> reparsed = ParseFile(formatted, sink);
+  if (!reparsed) Die("formatted text does not parse", once + "\n" + RenderAll(sink));
+  std::string twice = Format(*reparsed);
+  if (twice != once) Die("format is not idempotent", once + "\n----\n" + twice);
+}
+
+}  // namespace
+}  // namespace srl::lang
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  using namespace srl::lang;
+  SourceFile file =
+      SourceFile::FromString("fuzz.srl", std::string(reinterpret_cast<const char*>(data), size));
+  DiagnosticSink sink;
+  std::vector<Token> tokens = LexPhase(file, sink);
+  std::optional<ast::File> tree = ParsePhase(file, tokens, sink);
+  RenderPhase(sink);
+  if (tree) FormatPhase(*tree);
+  return 0;
+}
