@@ -26,12 +26,8 @@ std::string TypeColumn(const FieldSchema& field) {
       return text;
     }
     case ValueType::kReference: {
-      std::string text = "reference to ";
-      for (size_t i = 0; i < field.reference_targets.size(); ++i) {
-        if (i > 0) text += " or ";
-        text += field.reference_targets[i];
-      }
-      return text;
+      // "the name of a sensor" -> "reference to a sensor"
+      return "reference to " + field.ExpectedText().substr(std::string("the name of ").size());
     }
     default: return ValueTypeName(field.type);
   }
