@@ -120,7 +120,8 @@ class Parser {
   bool ParseBlockHeader(ast::Block* block);
   bool ParseBlockStatement(ast::Block* block);
   // Values.
-  bool ParseValue(ast::Value* value, const std::string& context);
+  // `entry` names the key in messages; null for a list item.
+  bool ParseValue(ast::Value* value, const ast::Entry* entry);
   bool ParseList(ast::List* list);
   bool ParseListEnd(const Token& open, bool* done);
   bool ParseNumberValue(ast::Value* value);
@@ -262,7 +263,7 @@ bool Parser::ParseEntry(ast::Entry* entry) {
     return false;
   }
   Take();
-  if (!ParseValue(&entry->value, "for key '" + entry->DottedPath() + "'")) return false;
+  if (!ParseValue(&entry->value, entry)) return false;
   entry->range = SourceRange::Join(entry->path.front().range, entry->value.range());
   TakeTrailing(&entry->comments);
   return true;
@@ -358,7 +359,7 @@ bool Parser::ParseBlockStatement(ast::Block* block) {
   return false;
 }
 
-bool Parser::ParseValue(ast::Value* value, const std::string& context) {
+bool Parser::ParseValue(ast::Value* value, const ast::Entry* entry) {
   const Token& token = Peek();
   switch (token.kind) {
     case TokenKind::kString:
@@ -385,7 +386,9 @@ bool Parser::ParseValue(ast::Value* value, const std::string& context) {
     default:
       break;
   }
-  Fail(token, AfterOrAt(last_, token), "expected a value " + context);
+  Fail(token, AfterOrAt(last_, token),
+       entry ? "expected a value for key '" + entry->DottedPath() + "'"
+             : std::string("expected a value in list"));
   return false;
 }
 
@@ -405,7 +408,7 @@ bool Parser::ParseList(ast::List* list) {
       break;
     }
     ast::Value item;
-    ok = ParseValue(&item, "in list");
+    ok = ParseValue(&item, nullptr);
     if (ok) {
       list->items.push_back(std::move(item));
       ok = ParseListEnd(open, &done);

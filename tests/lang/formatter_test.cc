@@ -132,6 +132,27 @@ TEST(FormatterTest, OneBlankLineBetweenEntriesIsKept) {
             "world p {\n  a = 1\n\n  # about b\n  b = 2\n  c = 3\n\n  d = 4  # d\n\n  e = 5\n}\n");
 }
 
+// The example of docs/grammar.md.
+TEST(FormatterTest, DocumentedExample) {
+  EXPECT_EQ(Formatted("world pendulum{ length=0.5 m mass = 10 kg # heavy\n\n"
+                      "   friction = 0.25 N * m * s }\n"
+                      "sensor camera : camera {resolution = 20x20 blur=20%}\n"
+                      "include \"base.srl\"\n"),
+            "include \"base.srl\"\n"
+            "\n"
+            "world pendulum {\n"
+            "  length = 0.5 m\n"
+            "  mass = 10 kg  # heavy\n"
+            "\n"
+            "  friction = 0.25 N*m*s\n"
+            "}\n"
+            "\n"
+            "sensor camera {\n"
+            "  resolution = 20 x 20\n"
+            "  blur = 20 %\n"
+            "}\n");
+}
+
 TEST(FormatterTest, CommentOnlyFile) {
   EXPECT_EQ(Formatted("  # one\n\n# two\n"), "# one\n# two\n");
   EXPECT_EQ(Formatted(""), "");
