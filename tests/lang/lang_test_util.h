@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -35,6 +36,7 @@ inline void WriteFile(const std::string& path, const std::string& text) {
 
 /// The front end on `path` (relative to the repository root, where tests run).
 struct FrontendResult {
+  std::unique_ptr<SourceSet> sources;  // the experiment's ranges point into it
   std::optional<CheckedExperiment> experiment;
   std::string diagnostics;  // rendered, sorted
   bool has_errors = false;
@@ -43,10 +45,10 @@ struct FrontendResult {
 
 inline FrontendResult RunFrontend(const std::string& path,
                                   const std::vector<std::string>& overrides = {}) {
-  SourceSet sources;
   DiagnosticSink sink;
   FrontendResult result;
-  result.experiment = LoadExperiment(path, overrides, sources, sink);
+  result.sources = std::make_unique<SourceSet>();
+  result.experiment = LoadExperiment(path, overrides, *result.sources, sink);
   result.diagnostics = RenderAll(sink);
   result.has_errors = sink.has_errors();
   result.diagnostic_count = static_cast<int>(sink.diagnostics().size());
