@@ -3,6 +3,7 @@
 #include "lang/checker.h"
 
 #include <algorithm>
+#include <set>
 
 #include "lang/checker_internal.h"
 #include "lang/str_cat.h"
@@ -17,7 +18,8 @@ using check::RunPlan;
 // A variant's copy of the base: blocks replaced by name (same keyword) or added, then its
 // dotted overrides, then the command line.
 RunPlan MakePlan(const std::vector<Instance>& base, const check::Variant* variant,
-                 const CheckInput& input, Context& context) {
+                 const std::vector<const ast::Entry*>& command_line,
+                 std::set<const ast::Entry*>& applied, Context& context) {
   RunPlan plan;
   plan.blocks = base;
   if (variant) {
@@ -43,12 +45,36 @@ RunPlan MakePlan(const std::vector<Instance>& base, const check::Variant* varian
       check::ApplyOverride(*entry, plan.blocks, context);
     }
   }
-  for (const ast::File* file : input.overrides) {
-    for (const ast::Entry& entry : file->entries) {
-      check::ApplyOverride(entry, plan.blocks, context);
+  for (const ast::Entry* entry : command_line) {
+    if (check::ApplyOverride(*entry, plan.blocks, context, /*absent_ok=*/true)) {
+      applied.insert(entry);
     }
   }
   return plan;
+}
+
+// Variants of fig4 may each add another encoder: a command-line override is an error only
+// if no variant has its block.
+std::vector<RunPlan> MakePlans(check::Collected& collected, const CheckInput& input,
+                               Context& context) {
+  std::vector<const ast::Entry*> command_line;
+  for (const ast::File* file : input.overrides) {
+    for (const ast::Entry& entry : file->entries) command_line.push_back(&entry);
+  }
+  std::set<const ast::Entry*> applied;
+  std::vector<RunPlan> plans;
+  if (collected.variants.empty()) {
+    plans.push_back(MakePlan(collected.base, nullptr, command_line, applied, context));
+  }
+  for (const check::Variant& variant : collected.variants) {
+    plans.push_back(MakePlan(collected.base, &variant, command_line, applied, context));
+  }
+  for (const ast::Entry* entry : command_line) {
+    if (applied.count(entry)) continue;
+    std::vector<Instance> blocks = collected.base;
+    check::ApplyOverride(*entry, blocks, context);
+  }
+  return plans;
 }
 
 void CheckOverrideFiles(const CheckInput& input, Context& context) {
@@ -128,11 +154,7 @@ std::optional<CheckedExperiment> Check(const CheckInput& input, DiagnosticSink& 
   for (const ast::Entry* entry : collected.top_level) {
     check::ApplyOverride(*entry, collected.base, context);
   }
-  std::vector<RunPlan> plans;
-  if (collected.variants.empty()) plans.push_back(MakePlan(collected.base, nullptr, input, context));
-  for (const check::Variant& variant : collected.variants) {
-    plans.push_back(MakePlan(collected.base, &variant, input, context));
-  }
+  std::vector<RunPlan> plans = MakePlans(collected, input, context);
   int64_t total = 0;
   for (RunPlan& plan : plans) {
     check::ValidatePlan(plan, context);

@@ -244,11 +244,12 @@ Collected Collect(const CheckInput& input, Context& context) {
   return out;
 }
 
-void ApplyOverride(const ast::Entry& entry, std::vector<Instance>& blocks, Context& context) {
+bool ApplyOverride(const ast::Entry& entry, std::vector<Instance>& blocks, Context& context,
+                   bool absent_ok) {
   if (entry.path.size() != 2) {
     context.Error(entry.range, StrCat("an override names a block and a key, e.g. "
                                       "'encoder.latent', not '", entry.DottedPath(), "'"));
-    return;
+    return true;
   }
   const ast::Identifier& target = entry.path[0];
   const ast::Identifier& key = entry.path[1];
@@ -268,27 +269,30 @@ void ApplyOverride(const ast::Entry& entry, std::vector<Instance>& blocks, Conte
     }
   }
   if (!found) {
-    Diagnostic* d = context.Error(target.range, StrCat("no block named '", target.text, "' to override"));
+    if (absent_ok) return false;
+    Diagnostic* d =
+        context.Error(target.range, StrCat("no block named '", target.text, "' to override"));
     SuggestNote(d, target.range, target.text, candidates);
-    return;
+    return false;
   }
   if (keyword_matches > 1) {
     context.Error(target.range, StrCat("'", target.text, "' is ambiguous: there are ",
                                        std::to_string(keyword_matches), " ", target.text,
                                        " blocks; name one of them"));
-    return;
+    return true;
   }
   const FieldSchema* field = found->schema->Find(key.text);
   if (!field) {
     Diagnostic* d = context.Error(
         key.range, StrCat("unknown key '", key.text, "' in ", found->schema->Title()));
     SuggestNote(d, key.range, key.text, found->schema->FieldNames());
-    return;
+    return true;
   }
   Setting setting = ConvertSetting(entry.value, *field, context);
   setting.key_range = key.range;
   setting.sequence = context.NextSequence();
   found->settings[key.text] = std::move(setting);
+  return true;
 }
 
 }  // namespace srl::lang::check

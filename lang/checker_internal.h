@@ -101,7 +101,10 @@ Setting ConvertSetting(const ast::Value& value, const FieldSchema& field, Contex
 // checker_collect.cc: blocks, kinds, names, keys of every file; variants.
 Collected Collect(const CheckInput& input, Context& context);
 /// Applies `block.key = value` to the block set (by name, or by keyword when unique).
-void ApplyOverride(const ast::Entry& entry, std::vector<Instance>& blocks, Context& context);
+/// Returns false if no block of the set matches; that is reported unless `absent_ok`
+/// (command-line overrides may concern blocks that only some variants have).
+bool ApplyOverride(const ast::Entry& entry, std::vector<Instance>& blocks, Context& context,
+                   bool absent_ok = false);
 
 // checker_expand.cc: one variant's block set -> validation, then runs.
 struct RunPlan {

@@ -220,5 +220,35 @@ TEST_F(CheckerTest, IncludedBlocksAreNotReportedUnused) {
   EXPECT_TRUE(sink_.diagnostics().empty()) << RenderAll(sink_);
 }
 
+TEST_F(CheckerTest, CommandLineOverrideOfABlockSomeVariantsHave) {
+  const std::string text = std::string(kBase) + R"(
+encoder vae { input = camera }
+learner npreps { features = vae }
+variant vae { }
+variant dae { encoder dae : dae { input = camera }   npreps.features = dae }
+)";
+  auto checked = CheckText(text, {"dae.latent=7"});
+  ASSERT_TRUE(checked) << RenderAll(sink_);
+  EXPECT_EQ(checked->runs.at(2).Find("dae")->Integer("latent"), 7);
+  EXPECT_FALSE(CheckText(text, {"pca.latent=7"}));
+  EXPECT_EQ(Messages(), (std::vector<std::string>{"no block named 'pca' to override"}));
+}
+
+TEST_F(CheckerTest, SweepOverAReference) {
+  auto checked = CheckText(std::string(kBase) + R"(
+encoder vae { input = camera }
+encoder pca { input = camera }
+learner npreps { features = [vae, pca] }
+)");
+  ASSERT_TRUE(checked) << RenderAll(sink_);
+  ASSERT_EQ(checked->runs.size(), 4u);
+  EXPECT_EQ(checked->runs[0].name, "t/features=vae/seed-0");
+  EXPECT_NE(checked->runs[0].Find("vae"), nullptr);
+  EXPECT_EQ(checked->runs[0].Find("pca"), nullptr);
+  EXPECT_EQ(checked->runs[2].name, "t/features=pca/seed-0");
+  EXPECT_NE(checked->runs[2].Find("pca"), nullptr);
+  EXPECT_TRUE(sink_.diagnostics().empty()) << RenderAll(sink_);
+}
+
 }  // namespace
 }  // namespace srl::lang
