@@ -129,7 +129,7 @@ class Parser {
   bool ParseUnit(ast::Unit* unit);
   bool ParseUnitFactor(char op, ast::Unit* unit);
   bool ParseNumber(const Token& token, ast::Number* number);
-  bool IsUnitWord(size_t index) const;
+  bool StartsStatement(size_t index) const;
 
   const SourceFile& file_;
   std::vector<Token> tokens_;
@@ -448,8 +448,7 @@ bool Parser::ParseNumberValue(ast::Value* value) {
   ast::Number number;
   if (!ParseNumber(Take(), &number)) return false;
   const Token& next = Peek();
-  if (next.kind == TokenKind::kIdentifier && next.text == "x" && !PeekIs(TokenKind::kEquals, 1) &&
-      !PeekIs(TokenKind::kDot, 1)) {
+  if (next.kind == TokenKind::kIdentifier && next.text == "x" && !StartsStatement(IndexOf(next))) {
     return ParseDims(std::move(number), value);
   }
   ast::Quantity quantity;
@@ -460,7 +459,7 @@ bool Parser::ParseNumberValue(ast::Value* value) {
     unit.factors.push_back({'*', {"%", next.range}, 1});
     unit.range = next.range;
     quantity.unit = std::move(unit);
-  } else if (next.kind == TokenKind::kIdentifier && IsUnitWord(IndexOf(next))) {
+  } else if (next.kind == TokenKind::kIdentifier && !StartsStatement(IndexOf(next))) {
     ast::Unit unit;
     if (!ParseUnit(&unit)) return false;
     quantity.unit = std::move(unit);
@@ -479,8 +478,7 @@ bool Parser::ParseDims(ast::Number first, ast::Value* value) {
   ast::Dims dims;
   dims.range = first.range;
   dims.extents.push_back(std::move(first));
-  while (PeekIs(TokenKind::kIdentifier) && Peek().text == "x" && !PeekIs(TokenKind::kEquals, 1) &&
-         !PeekIs(TokenKind::kDot, 1)) {
+  while (PeekIs(TokenKind::kIdentifier) && Peek().text == "x" && !StartsStatement(PeekIndex())) {
     Take();
     const Token& extent = Peek();
     if (extent.kind != TokenKind::kNumber) {
@@ -497,21 +495,21 @@ bool Parser::ParseDims(ast::Number first, ast::Value* value) {
 }
 
 // A word after a number is its unit, unless it begins the next statement: an entry
-// (`mass =`, `world.dt =`), a block (`encoder {`, `encoder vae {`, `sensor cam : camera`) or
-// an include (`include "base.srl"`).
-bool Parser::IsUnitWord(size_t index) const {
+// (`mass =`, `world.dt =`), a block (`encoder {`, `sensor cam : camera`, and `encoder vae {`
+// when `encoder vae` is on one line) or an include (`include "base.srl"`).
+bool Parser::StartsStatement(size_t index) const {
   size_t next = Significant(index + 1);
   TokenKind kind = tokens_[next].kind;
   if (kind == TokenKind::kEquals || kind == TokenKind::kDot || kind == TokenKind::kLeftBrace ||
       kind == TokenKind::kColon) {
-    return false;
+    return true;
   }
-  if (kind == TokenKind::kString && tokens_[index].text == "include") return false;
-  if (kind == TokenKind::kIdentifier) {
+  if (kind == TokenKind::kString) return tokens_[index].text == "include";
+  if (kind == TokenKind::kIdentifier && !NewlineBetween(index, next)) {
     TokenKind after = tokens_[Significant(next + 1)].kind;
-    if (after == TokenKind::kLeftBrace || after == TokenKind::kColon) return false;
+    return after == TokenKind::kLeftBrace || after == TokenKind::kColon;
   }
-  return true;
+  return false;
 }
 
 bool Parser::ParseUnit(ast::Unit* unit) {
@@ -520,7 +518,7 @@ bool Parser::ParseUnit(ast::Unit* unit) {
     char op = Take().text[0];
     const Token& factor = Peek();
     if (factor.kind != TokenKind::kIdentifier || factor.text == "x" ||
-        !IsUnitWord(IndexOf(factor))) {
+        StartsStatement(IndexOf(factor))) {
       Fail(factor, AfterOrAt(last_, factor), std::string("expected a unit after '") + op + "'");
       return false;
     }

@@ -194,6 +194,13 @@ const std::vector<std::string>& Samples() {
       "b { t = \"\\t\\n\\\\\" u = \"\" }",
       "top.level.path = -1e-3 rad/s",
       "a = 1\n\nb = 2\n# c\nd = 3",
+      // Reordering puts entries before blocks; units must not swallow the next block.
+      "t { }\nworld.a = 4 N*m",
+      "t { }\nworld.a = 4 m",
+      "x { }\nworld.a = 20",
+      "x y { }\nworld.a = 20 x 3",
+      "b { c {} a = 4 m  d e {} f = 3 s }",
+      "b { x {} a = 20 x 3 }",
   };
   return samples;
 }

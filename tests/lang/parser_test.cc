@@ -171,6 +171,13 @@ TEST_F(ParserTest, UnitWordStartingABlockIsTheNextBlock) {
             "v{a=5 b=5 c=5 encoder vae{} evaluate{} sensor s:cam{}}");
 }
 
+TEST_F(ParserTest, WordAndNameOnTheNextLineAreABlockAfterTheUnit) {
+  EXPECT_EQ(ParsedDump("a = 4 m\nt {}\nb = 4 N*m\nt {}"), "a=4[m] b=4[N*m] t{} t{}");
+  EXPECT_EQ(ParsedDump("a = 4 m t {}"), "a=4 m t{}");
+  EXPECT_EQ(ParsedDump("a = 20\nx {}\nb = 20\nx y {}"), "a=20 b=20 x{} x y{}");
+  EXPECT_EQ(ParsedDump("include = 5 include \"a.srl\""), "include(a.srl) include=5");
+}
+
 TEST_F(ParserTest, DimsWithThreeExtentsAndWithoutSpaces) {
   EXPECT_EQ(ParsedDump("s { r = 4 x 5 x 6  t = 20x20 }"), "s{r=dims(4x5x6) t=dims(20x20)}");
 }
