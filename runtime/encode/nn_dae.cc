@@ -104,7 +104,14 @@ double DaeNetwork<S>::Loss(const Vec<S>& params, const Batch<S>& batch,
 
 template <typename S>
 Vec<S> DaeNetwork<S>::InitialParameters(Rng& rng) const {
-  return encode::InitialParameters<S>(layout_, rng);
+  Vec<S> params = encode::InitialParameters<S>(layout_, rng);
+  // Glorot and Bengio (2010) widen the range 4x for sigmoid units (slope 1/4 at 0).
+  if (hidden_activation_ == Activation::kSigmoid) {
+    for (const DenseBlock& block : encoder_) {
+      params.segment(block.weight_offset, static_cast<Eigen::Index>(block.in) * block.out) *= S(4);
+    }
+  }
+  return params;
 }
 
 template <typename S>

@@ -1,1 +1,1 @@
-srl_add_module_tests(NAME srl_encode_tests LIBS srl_encode)
+srl_add_module_tests(NAME srl_encode_tests LIBS srl_encode srl_sense)

@@ -1,0 +1,277 @@
+// The encoders on pendulum camera images: reconstruction against the mean image, PCA against an
+// SVD, dynamics against copying x_t, the ELBO over training, determinism, weight files and
+// NaN detection. Networks are kept small or trained for few epochs to stay fast (sizes below).
+#include "runtime/encode/encoder.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/SVD>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "runtime/core/atomic_file.h"
+#include "runtime/core/errors.h"
+#include "runtime/encode/nn_serialize.h"
+#include "tests/runtime/encode/pendulum_data.h"
+
+namespace srl::runtime::encode {
+namespace {
+
+using testing::MeanImageError;
+using testing::MeanSquaredError;
+using testing::PendulumTransitions;
+
+// 600 training and 300 held-out transitions, shared by the tests of this file.
+class EncoderTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    train_ = new TransitionData(PendulumTransitions(30, 20, 1));
+    test_ = new TransitionData(PendulumTransitions(15, 20, 2));
+  }
+  static void TearDownTestSuite() {
+    delete train_;
+    delete test_;
+  }
+  static EncoderConfig Config(EncoderKind kind, int epochs) {
+    EncoderConfig config;
+    config.kind = kind;
+    config.training.epochs = epochs;
+    config.training.batch_size = 50;
+    return config;
+  }
+  static std::unique_ptr<Encoder> Trained(const EncoderConfig& config, uint64_t seed,
+                                          TrainSummary* summary = nullptr) {
+    Rng init = MakeStream(seed, "init");
+    Rng rng = MakeStream(seed, "train");
+    auto encoder = MakeEncoder(config, init);
+    const TrainSummary result = encoder->Train(*train_, config.training, rng);
+    if (summary != nullptr) *summary = result;
+    return encoder;
+  }
+  static double HeldOutError(const Encoder& encoder) {
+    return MeanSquaredError(encoder.Reconstruct(test_->obs), test_->obs);
+  }
+  static double MeanError() { return MeanImageError(train_->obs, test_->obs); }
+
+  static TransitionData* train_;
+  static TransitionData* test_;
+};
+
+TransitionData* EncoderTest::train_ = nullptr;
+TransitionData* EncoderTest::test_ = nullptr;
+
+TEST_F(EncoderTest, RawFeaturesAreTheObservations) {
+  auto raw = Trained(Config(EncoderKind::kRaw, 0), 1);
+  EXPECT_EQ(raw->feature_size(), 800);
+  EXPECT_EQ(raw->Encode(test_->obs), test_->obs);
+}
+
+TEST_F(EncoderTest, PcaMatchesSvdReference) {
+  EncoderConfig config = Config(EncoderKind::kPca, 0);
+  config.components = 5;
+  auto pca = Trained(config, 1);
+  const Eigen::RowVectorXd mean = train_->obs.colwise().mean();
+  const Eigen::MatrixXd centred = train_->obs.rowwise() - mean;
+  Eigen::BDCSVD<Eigen::MatrixXd> svd(centred, Eigen::ComputeThinV);
+  const Eigen::MatrixXd reference = centred * svd.matrixV().leftCols(5);
+  const Eigen::MatrixXd features = pca->Encode(train_->obs);
+  for (int k = 0; k < 5; ++k) {
+    // Same component up to sign; the sign convention makes the largest basis entry positive.
+    const double sign = features.col(k).dot(reference.col(k)) < 0.0 ? -1.0 : 1.0;
+    EXPECT_LT((features.col(k) - sign * reference.col(k)).norm(),
+              1e-8 * reference.col(k).norm()) << "component " << k;
+  }
+  // In-sample error = the discarded singular values' energy.
+  const Eigen::VectorXd s = svd.singularValues();
+  const double discarded = s.tail(s.size() - 5).squaredNorm() / centred.size();
+  EXPECT_NEAR(MeanSquaredError(pca->Reconstruct(train_->obs), train_->obs), discarded,
+              1e-9 * discarded);
+  EXPECT_LT(HeldOutError(*pca), 0.5 * MeanError());
+}
+
+TEST_F(EncoderTest, DaeReconstructionBeatsTheMeanImage) {
+  // The paper's 800-120-50-10-50-120-800, 30 epochs at learning rate 0.01.
+  EncoderConfig config = Config(EncoderKind::kDae, 30);
+  config.latent = 10;
+  config.training.learning_rate = 0.01;
+  TrainSummary summary;
+  auto dae = Trained(config, 3, &summary);
+  EXPECT_EQ(dae->feature_size(), 10);
+  std::cerr << "dae " << HeldOutError(*dae) << " mean " << MeanError() << " ep " << summary.epochs_run << " s " << summary.seconds << "\n";
+  EXPECT_LT(HeldOutError(*dae), 0.3 * MeanError());
+  EXPECT_LT(summary.reconstruction_error, 0.3 * MeanError());
+}
+
+TEST_F(EncoderTest, VaeReconstructionBeatsTheMeanImage) {
+  // 800-64-5-64-800 (the paper's 512 hidden units cost ~8x more per epoch), 30 epochs.
+  EncoderConfig config = Config(EncoderKind::kVae, 30);
+  config.hidden = {64};
+  TrainSummary summary;
+  auto vae = Trained(config, 4, &summary);
+  std::cerr << "vae " << HeldOutError(*vae) << " mean " << MeanError() << " ep " << summary.epochs_run << " s " << summary.seconds << " loss " << summary.validation_loss << "\n";
+  EXPECT_LT(HeldOutError(*vae), 0.3 * MeanError());
+}
+
+TEST_F(EncoderTest, VaeElboIncreasesOverTraining) {
+  EncoderConfig config = Config(EncoderKind::kVae, 0);
+  config.hidden = {64};
+  config.training.validation_fraction = 0.0;
+  Rng init = MakeStream(5, "init");
+  auto vae = MakeEncoder(config, init);
+  // -ELBO of the current weights on the held-out images, with the same noise every time.
+  auto held_out_negative_elbo = [&] {
+    TrainOptions probe = config.training;
+    probe.epochs = 0;
+    Rng rng = MakeStream(5, "probe");
+    TransitionData held_out;
+    held_out.obs = test_->obs;
+    return vae->Clone()->Train(held_out, probe, rng).validation_loss;
+  };
+  std::vector<double> elbo = {-held_out_negative_elbo()};
+  TrainOptions stage = config.training;
+  stage.epochs = 4;
+  Rng rng = MakeStream(5, "train");
+  for (int k = 0; k < 3; ++k) {
+    vae->Train(*train_, stage, rng);
+    elbo.push_back(-held_out_negative_elbo());
+  }
+  std::cerr << "elbo " << elbo[0] << " " << elbo[1] << " " << elbo[2] << " " << elbo[3] << "\n";
+  for (size_t k = 1; k < elbo.size(); ++k) EXPECT_GT(elbo[k], elbo[k - 1]) << "stage " << k;
+}
+
+TEST_F(EncoderTest, DynamicsPredictNextImageBetterThanCopying) {
+  const double copy_error = MeanSquaredError(test_->obs, test_->next_obs);
+  // 800-120-50-10 with the transition layer, 80 epochs; VAE 800-64-5-64-800, 80 epochs.
+  EncoderConfig dae = Config(EncoderKind::kDae, 80);
+  dae.latent = 10;
+  dae.training.learning_rate = 0.01;
+  dae.dynamics = LatentDynamics::kLinear;
+  EncoderConfig vae = Config(EncoderKind::kVae, 80);
+  vae.hidden = {64};
+  vae.dynamics = LatentDynamics::kLinear;
+  for (const EncoderConfig& config : {dae, vae}) {
+    auto encoder = Trained(config, 6);
+    EXPECT_TRUE(encoder->uses_transitions());
+    const double error = MeanSquaredError(encoder->Predict(test_->obs, test_->actions),
+                                          test_->next_obs);
+    std::cerr << "dyn " << error << " copy " << copy_error << "\n";
+    EXPECT_LT(error, 0.9 * copy_error) << ToString(config.kind);
+  }
+}
+
+TEST_F(EncoderTest, SameSeedGivesBitIdenticalWeights) {
+  EncoderConfig config = Config(EncoderKind::kVae, 2);
+  config.hidden = {32};
+  const auto dir = std::filesystem::path(SRL_BINARY_DIR) / "encode_test_tmp";
+  auto a = Trained(config, 7);
+  auto b = Trained(config, 7);
+  auto c = Trained(config, 8);
+  a->Save(dir / "a.weights");
+  b->Save(dir / "b.weights");
+  c->Save(dir / "c.weights");
+  EXPECT_EQ(ReadFile((dir / "a.weights").string()), ReadFile((dir / "b.weights").string()));
+  EXPECT_NE(ReadFile((dir / "a.weights").string()), ReadFile((dir / "c.weights").string()));
+  EXPECT_EQ(a->Encode(test_->obs), b->Encode(test_->obs));
+}
+
+TEST_F(EncoderTest, SavedAndReloadedEncoderGivesIdenticalFeatures) {
+  const auto dir = std::filesystem::path(SRL_BINARY_DIR) / "encode_test_tmp";
+  EncoderConfig dae = Config(EncoderKind::kDae, 1);
+  dae.dynamics = LatentDynamics::kLinear;
+  EncoderConfig vae = Config(EncoderKind::kVae, 1);
+  vae.hidden = {32};
+  vae.decoder_sigma = DecoderSigma::kConstant;
+  for (const EncoderConfig& config : {Config(EncoderKind::kPca, 0), dae, vae}) {
+    auto trained = Trained(config, 9);
+    const auto path = dir / (std::string(ToString(config.kind)) + ".weights");
+    trained->Save(path);
+    Rng other = MakeStream(10, "init");
+    auto reloaded = MakeEncoder(config, other);
+    reloaded->Load(path);
+    EXPECT_EQ(reloaded->Encode(test_->obs), trained->Encode(test_->obs)) << ToString(config.kind);
+    EXPECT_EQ(trained->Clone()->Encode(test_->obs), trained->Encode(test_->obs));
+  }
+}
+
+TEST_F(EncoderTest, CorruptOrMismatchedWeightFileIsAClearError) {
+  const auto dir = std::filesystem::path(SRL_BINARY_DIR) / "encode_test_tmp";
+  EncoderConfig config = Config(EncoderKind::kVae, 0);
+  config.hidden = {16};
+  auto vae = Trained(config, 11);
+  const auto path = dir / "corrupt.weights";
+  vae->Save(path);
+  const std::string good = ReadFile(path.string());
+  auto expect_error = [&](const std::string& bytes, const std::string& fragment) {
+    WriteFileAtomically(path.string(), bytes);
+    try {
+      vae->Load(path);
+      ADD_FAILURE() << "no error for " << fragment;
+    } catch (const WeightFileError& error) {
+      EXPECT_NE(std::string(error.what()).find(fragment), std::string::npos) << error.what();
+    }
+  };
+  std::string flipped = good;
+  flipped[good.size() / 2] ^= 0x10;
+  expect_error(flipped, "checksum mismatch");
+  expect_error(good.substr(0, good.size() - 7), "truncated");
+  expect_error(good.substr(0, 10), "not an srl weight file");
+  expect_error("hello", "not an srl weight file");
+  EncoderConfig wider = config;
+  wider.hidden = {17};
+  Rng init = MakeStream(12, "init");
+  MakeEncoder(wider, init)->Save(path);
+  expect_error(ReadFile(path.string()), "other sizes");
+  MakeEncoder(Config(EncoderKind::kPca, 0), init)->Save(path);
+  expect_error(ReadFile(path.string()), "holds a 'pca' encoder");
+  std::filesystem::remove(path);
+  EXPECT_THROW(vae->Load(path), WeightFileError);
+  // The encoder is unchanged by the failed loads.
+  EXPECT_EQ(vae->Encode(test_->obs), Trained(config, 11)->Encode(test_->obs));
+}
+
+TEST_F(EncoderTest, NanDuringTrainingIsReportedWithTheEpoch) {
+  TransitionData bad = *train_;
+  bad.obs(17, 3) = std::nan("");
+  for (EncoderKind kind : {EncoderKind::kDae, EncoderKind::kVae}) {
+    EncoderConfig config = Config(kind, 3);
+    config.hidden = {16};
+    Rng init = MakeStream(13, "init");
+    Rng rng = MakeStream(13, "train");
+    auto encoder = MakeEncoder(config, init);
+    try {
+      encoder->Train(bad, config.training, rng);
+      ADD_FAILURE() << "no error for " << ToString(kind);
+    } catch (const NumericalError& error) {
+      EXPECT_EQ(error.stage(), "encode." + std::string(ToString(kind)));
+      EXPECT_NE(std::string(error.what()).find("at epoch 1"), std::string::npos) << error.what();
+    }
+  }
+}
+
+TEST_F(EncoderTest, DivergenceIsReportedAsNumericalError) {
+  // A learning rate of 1e4 sends the VAE's decoder variance through float overflow.
+  EncoderConfig config = Config(EncoderKind::kVae, 20);
+  config.hidden = {16};
+  config.training.learning_rate = 1e4;
+  config.training.patience = 0;
+  EXPECT_THROW(Trained(config, 14), NumericalError);
+}
+
+TEST_F(EncoderTest, WrongSizesAreRejected) {
+  Rng init = MakeStream(15, "init");
+  EncoderConfig config = Config(EncoderKind::kVae, 1);
+  config.hidden = {8};
+  auto vae = MakeEncoder(config, init);
+  EXPECT_THROW(vae->Encode(Eigen::MatrixXd::Zero(3, 799)), std::invalid_argument);
+  config.dynamics = LatentDynamics::kLinear;
+  auto dynamic = MakeEncoder(config, init);
+  TransitionData no_actions;
+  no_actions.obs = test_->obs;
+  EXPECT_THROW(dynamic->Train(no_actions, config.training, init), std::invalid_argument);
+  config.latent = 0;
+  EXPECT_THROW(MakeEncoder(config, init), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace srl::runtime::encode

@@ -1,0 +1,153 @@
+// Whole-network losses and gradients in double precision: the DAE with tied weights and
+// masking, the VAE with its reparameterised sample, square sigma transfer and analytic KL,
+// each with and without the linear latent transition.
+#include <gtest/gtest.h>
+
+#include "runtime/encode/nn_dae.h"
+#include "runtime/encode/nn_vae.h"
+#include "tests/runtime/encode/gradient_check.h"
+
+namespace srl::runtime::encode {
+namespace {
+
+using testing::NormalMatrix;
+using testing::NumericalGradient;
+using testing::RelativeError;
+using MatD = Eigen::MatrixXd;
+using VecD = Eigen::VectorXd;
+
+constexpr double kTolerance = 1e-6;
+constexpr int kInput = 12;
+constexpr int kRows = 6;
+
+Batch<double> MakeBatch(Rng& rng, int latent, int actions, bool mask, bool noise) {
+  Batch<double> batch;
+  batch.input = (NormalMatrix(rng, kRows, kInput).array() * 0.3 + 0.5).matrix();
+  batch.target = (NormalMatrix(rng, kRows, kInput).array() * 0.3 + 0.5).matrix();
+  if (actions > 0) batch.actions = NormalMatrix(rng, kRows, actions);
+  batch.weights = (NormalMatrix(rng, kRows, 1).col(0).array().abs() + 0.5).matrix();
+  if (mask) {
+    batch.mask.resize(kRows, kInput);
+    for (Eigen::Index i = 0; i < batch.mask.size(); ++i) {
+      batch.mask.data()[i] = Bernoulli(rng, 0.2) ? 0.0 : 1.0;
+    }
+  }
+  if (noise) batch.noise = NormalMatrix(rng, kRows, latent);
+  return batch;
+}
+
+double GradientError(const NetworkModel<double>& model, const Batch<double>& batch, Rng& rng) {
+  VecD params = model.InitialParameters(rng);
+  // Non-zero biases so that every term of the gradient is exercised.
+  params += 0.1 * NormalMatrix(rng, params.size(), 1).col(0);
+  VecD analytic = VecD::Zero(params.size());
+  model.Loss(params, batch, &analytic);
+  const VecD numerical = NumericalGradient(
+      [&](const VecD& p) { return model.Loss(p, batch, nullptr); }, params);
+  return RelativeError(analytic, numerical);
+}
+
+TEST(DaeNetworkTest, TiedGradientMatchesFiniteDifferences) {
+  Rng rng = MakeStream(10, "dae");
+  const DaeNetwork<double> dae(kInput, {7, 5}, 3, 0);
+  EXPECT_LT(GradientError(dae, MakeBatch(rng, 3, 0, true, false), rng), kTolerance);
+}
+
+TEST(DaeNetworkTest, DynamicsGradientMatchesFiniteDifferences) {
+  Rng rng = MakeStream(11, "dae");
+  const DaeNetwork<double> dae(kInput, {7, 5}, 3, 2);
+  EXPECT_LT(GradientError(dae, MakeBatch(rng, 3, 2, true, false), rng), kTolerance);
+}
+
+TEST(DaeNetworkTest, LossIsWeightedMeanSquaredError) {
+  Rng rng = MakeStream(12, "dae");
+  const DaeNetwork<double> dae(kInput, {7}, 3, 0);
+  const VecD params = dae.InitialParameters(rng);
+  Batch<double> batch = MakeBatch(rng, 3, 0, false, false);
+  const MatD decoded = dae.Decode(params, batch.input, MatD());
+  const VecD per_sample = (decoded - batch.target).rowwise().squaredNorm() / kInput;
+  EXPECT_NEAR(dae.Loss(params, batch, nullptr), per_sample.dot(batch.weights) / kRows, 1e-12);
+}
+
+TEST(DaeNetworkTest, DecoderSharesTheEncoderWeights) {
+  const DaeNetwork<double> dae(800, {120, 50}, 10, 0);
+  // Encoder weights and biases plus one bias per decoder layer; no decoder weight matrices.
+  const Eigen::Index encoder = 800 * 120 + 120 + 120 * 50 + 50 + 50 * 10 + 10;
+  EXPECT_EQ(dae.layout().size(), encoder + 50 + 120 + 800);
+}
+
+struct VaeCase {
+  const char* name;
+  DecoderVariance variance;
+  int actions;
+  std::vector<int> hidden;
+};
+
+class VaeGradientTest : public ::testing::TestWithParam<VaeCase> {};
+
+TEST_P(VaeGradientTest, ElboGradientMatchesFiniteDifferences) {
+  const VaeCase& c = GetParam();
+  Rng rng = MakeStream(20, c.name);
+  const VaeNetwork<double> vae(kInput, c.hidden, 3, c.actions, c.variance, 0.7);
+  EXPECT_LT(GradientError(vae, MakeBatch(rng, 3, c.actions, false, true), rng), kTolerance);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Variants, VaeGradientTest,
+    ::testing::Values(VaeCase{"head", DecoderVariance::kHead, 0, {8}},
+                      VaeCase{"constant", DecoderVariance::kConstant, 0, {8}},
+                      VaeCase{"fixed", DecoderVariance::kFixed, 0, {8}},
+                      VaeCase{"dynamics", DecoderVariance::kHead, 2, {8}},
+                      VaeCase{"constant_dynamics", DecoderVariance::kConstant, 2, {8}},
+                      VaeCase{"two_hidden", DecoderVariance::kHead, 0, {9, 6}},
+                      VaeCase{"no_hidden", DecoderVariance::kHead, 0, {}}),
+    [](const auto& test_info) { return std::string(test_info.param.name); });
+
+TEST(VaeNetworkTest, KlTermIsTheClosedFormOfTheEncoderGaussian) {
+  Rng rng = MakeStream(21, "vae");
+  const VaeNetwork<double> vae(kInput, {8}, 3, 0);
+  const VecD params = vae.InitialParameters(rng);
+  const Batch<double> batch = MakeBatch(rng, 3, 0, false, true);
+  const MatD mu = vae.Encode(params, batch.input);
+  const MatD sigma = vae.EncodeSigma(params, batch.input);
+  // 0.5 sum (mu^2 + sigma^2 - log sigma^2 - 1), weighted mean over rows.
+  const VecD kl = (0.5 * (mu.array().square() + sigma.array().square() -
+                          sigma.array().square().log() - 1.0))
+                      .matrix()
+                      .rowwise()
+                      .sum();
+  const auto terms = vae.Elbo(params, batch);
+  EXPECT_NEAR(terms.kl, kl.dot(batch.weights) / kRows, 1e-12);
+  EXPECT_NEAR(-terms.elbo(), vae.Loss(params, batch, nullptr), 1e-10);
+}
+
+TEST(VaeNetworkTest, ReparameterisedSampleIsMeanPlusSigmaTimesNoise) {
+  // With an identity-like decoder check z = mu + sigma eps through the reconstruction term:
+  // at eps = 0 the loss equals the loss with no noise given.
+  Rng rng = MakeStream(22, "vae");
+  const VaeNetwork<double> vae(kInput, {8}, 3, 0);
+  const VecD params = vae.InitialParameters(rng);
+  Batch<double> batch = MakeBatch(rng, 3, 0, false, false);
+  const double no_noise = vae.Loss(params, batch, nullptr);
+  batch.noise = MatD::Zero(kRows, 3);
+  EXPECT_DOUBLE_EQ(vae.Loss(params, batch, nullptr), no_noise);
+  batch.noise = MatD::Ones(kRows, 3);
+  EXPECT_NE(vae.Loss(params, batch, nullptr), no_noise);
+}
+
+TEST(VaeNetworkTest, SigmaHeadUsesTheSquareTransfer) {
+  Rng rng = MakeStream(23, "vae");
+  const VaeNetwork<double> vae(kInput, {}, 2, 0);
+  VecD params = vae.InitialParameters(rng);
+  // Layout without hidden layers: mu head (W, b), then sigma head (W, b).
+  const Eigen::Index sigma_w = kInput * 2 + 2, sigma_b = sigma_w + kInput * 2;
+  params.segment(sigma_w, kInput * 2).setZero();
+  params[sigma_b] = -0.6;
+  params[sigma_b + 1] = 1.5;
+  const MatD sigma = vae.EncodeSigma(params, MatD::Ones(1, kInput));
+  EXPECT_NEAR(sigma(0, 0), 0.36, 1e-15);
+  EXPECT_NEAR(sigma(0, 1), 2.25, 1e-15);
+}
+
+}  // namespace
+}  // namespace srl::runtime::encode
