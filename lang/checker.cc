@@ -32,10 +32,10 @@ RunPlan MakePlan(const std::vector<Instance>& base, const check::Variant* varian
       if (!existing) {
         plan.blocks.push_back(block);
       } else if (existing->keyword != block.keyword) {
-        Diagnostic* d = context.Error(
-            block.name_range, StrCat("'", block.name, "' is a ", existing->keyword,
-                                     "; a variant can only replace it with another ",
-                                     existing->keyword));
+        Diagnostic* d =
+            context.Error(block.name_range, StrCat("'", block.name, "' is a ", existing->keyword,
+                                                   "; a variant can only replace it with another ",
+                                                   existing->keyword));
         if (d) d->notes.push_back({existing->name_range, "defined here"});
       } else {
         *existing = block;

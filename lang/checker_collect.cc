@@ -80,7 +80,8 @@ std::optional<Instance> Classify(const ast::Block& block, Context& context) {
     instance.type = type.text;
     instance.schema = FindSchema(keyword, instance.type, context.schemas());
     if (!instance.schema) {
-      Diagnostic* d = context.Error(type.range, StrCat("unknown ", keyword, " kind '", type.text, "'"));
+      Diagnostic* d =
+          context.Error(type.range, StrCat("unknown ", keyword, " kind '", type.text, "'"));
       SuggestNote(d, type.range, type.text, types);
       return std::nullopt;
     }
@@ -152,8 +153,8 @@ bool ClaimName(std::map<std::string, SourceRange>& names, const Instance& instan
                Context& context) {
   auto [it, inserted] = names.emplace(instance.name, instance.name_range);
   if (inserted) return true;
-  Diagnostic* d = context.Error(instance.name_range,
-                                StrCat("duplicate block name '", instance.name, "'"));
+  Diagnostic* d =
+      context.Error(instance.name_range, StrCat("duplicate block name '", instance.name, "'"));
   if (d) d->notes.push_back({it->second, "first defined here"});
   return false;
 }
@@ -210,7 +211,8 @@ Collected Collect(const CheckInput& input, Context& context) {
     for (const ast::Block& block : file->blocks) {
       const std::string& keyword = block.keyword.text;
       if (std::find(keywords.begin(), keywords.end(), keyword) == keywords.end()) {
-        Diagnostic* d = context.Error(block.keyword.range, StrCat("unknown block keyword '", keyword, "'"));
+        Diagnostic* d =
+            context.Error(block.keyword.range, StrCat("unknown block keyword '", keyword, "'"));
         SuggestNote(d, block.keyword.range, keyword, keywords);
         continue;
       }
@@ -222,7 +224,8 @@ Collected Collect(const CheckInput& input, Context& context) {
       if (!instance) continue;
       if (keyword == "experiment") {
         if (experiment_range) {
-          Diagnostic* d = context.Error(instance->name_range, "a file has exactly one experiment block");
+          Diagnostic* d =
+              context.Error(instance->name_range, "a file has exactly one experiment block");
           if (d) d->notes.push_back({*experiment_range, "first experiment block here"});
           continue;
         }
@@ -248,7 +251,8 @@ bool ApplyOverride(const ast::Entry& entry, std::vector<Instance>& blocks, Conte
                    bool absent_ok) {
   if (entry.path.size() != 2) {
     context.Error(entry.range, StrCat("an override names a block and a key, e.g. "
-                                      "'encoder.latent', not '", entry.DottedPath(), "'"));
+                                      "'encoder.latent', not '",
+                                      entry.DottedPath(), "'"));
     return true;
   }
   const ast::Identifier& target = entry.path[0];

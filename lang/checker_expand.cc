@@ -68,12 +68,11 @@ bool CheckReference(const std::vector<Instance>& blocks, const FieldSchema& fiel
   for (const std::string& t : field.reference_targets) {
     wanted += StrCat(wanted.empty() ? "" : " or ", TargetText(t));
   }
-  const std::string is =
-      field.reference_targets.front().find(':') != std::string::npos
-          ? Article(StrCat(target->type, " ", target->keyword))
-          : Article(target->keyword);
-  Diagnostic* d = context.Error(value.range, StrCat("'", field.name, "' must name ", wanted,
-                                                    ", but '", name, "' is ", is));
+  const std::string is = field.reference_targets.front().find(':') != std::string::npos
+                             ? Article(StrCat(target->type, " ", target->keyword))
+                             : Article(target->keyword);
+  Diagnostic* d = context.Error(
+      value.range, StrCat("'", field.name, "' must name ", wanted, ", but '", name, "' is ", is));
   if (d) d->notes.push_back({target->name_range, StrCat("'", name, "' is defined here")});
   return false;
 }
@@ -86,9 +85,9 @@ bool CheckCount(const std::vector<const Instance*>& found, const std::string& ke
     context.Error(experiment_range, StrCat("the experiment has no ", keyword, " block"));
     return false;
   }
-  Diagnostic* d = context.Error(found[1]->name_range,
-                                StrCat("a run has exactly one ", keyword, "; '", found[1]->name,
-                                       "' is a second one"));
+  Diagnostic* d = context.Error(
+      found[1]->name_range,
+      StrCat("a run has exactly one ", keyword, "; '", found[1]->name, "' is a second one"));
   if (d) d->notes.push_back({found[0]->name_range, StrCat("first ", keyword, " here")});
   return false;
 }
@@ -172,8 +171,8 @@ std::vector<SweepAxis> SweepAxes(const std::vector<Instance>& blocks) {
 
 std::string CanonicalConfig(const Instance& experiment, const std::map<std::string, size_t>& x,
                             const std::vector<ComponentSpec>& components) {
-  std::string text = StrCat("experiment\n  iterations = ",
-                            ValueAt(experiment, "iterations", x).CanonicalText(), "\n");
+  std::string text = StrCat(
+      "experiment\n  iterations = ", ValueAt(experiment, "iterations", x).CanonicalText(), "\n");
   for (const ComponentSpec& c : components) {
     text += c.type.empty() ? StrCat(c.keyword, "\n")
                            : StrCat(c.keyword, " ", c.name, " : ", c.type, "\n");
@@ -186,8 +185,7 @@ std::string CanonicalConfig(const Instance& experiment, const std::map<std::stri
 
 }  // namespace
 
-ComponentSpec MakeComponent(const Instance& instance,
-                            const std::map<std::string, size_t>& chosen) {
+ComponentSpec MakeComponent(const Instance& instance, const std::map<std::string, size_t>& chosen) {
   ComponentSpec spec;
   spec.keyword = instance.keyword;
   spec.type = instance.type;
@@ -211,8 +209,8 @@ void ValidatePlan(RunPlan& plan, Context& context) {
       if (it == instance.settings.end()) {
         if (!field.required()) continue;
         context.Error(instance.name_range,
-                      StrCat(instance.keyword, " '", instance.name, "' needs '", field.name,
-                             "' (", field.ExpectedText(), ")"));
+                      StrCat(instance.keyword, " '", instance.name, "' needs '", field.name, "' (",
+                             field.ExpectedText(), ")"));
         ok = false;
         continue;
       }
@@ -238,8 +236,8 @@ void ValidatePlan(RunPlan& plan, Context& context) {
   plan.run_count = count;
 }
 
-void ExpandPlan(const RunPlan& plan, const std::string& experiment_name,
-                std::vector<RunSpec>& runs, std::set<int>& used_ids) {
+void ExpandPlan(const RunPlan& plan, const std::string& experiment_name, std::vector<RunSpec>& runs,
+                std::set<int>& used_ids) {
   const std::vector<Instance>& blocks = plan.blocks;
   int experiment_index = 0;
   while (blocks[experiment_index].keyword != "experiment") ++experiment_index;
@@ -283,7 +281,8 @@ void ExpandPlan(const RunPlan& plan, const std::string& experiment_name,
       run.sweep = sweep;
       run.seed_index = k;
       run.seed = DeriveRunSeed(static_cast<uint64_t>(base_seed), k);
-      run.iterations = static_cast<int>(std::get<int64_t>(ValueAt(experiment, "iterations", x).value));
+      run.iterations =
+          static_cast<int>(std::get<int64_t>(ValueAt(experiment, "iterations", x).value));
       run.components = components;
       run.canonical_config = canonical;
       runs.push_back(std::move(run));

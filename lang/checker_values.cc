@@ -56,8 +56,10 @@ class Converter {
       case ValueType::kInteger:
         if (const auto* q = std::get_if<ast::Quantity>(&value.node)) return Scalar(*q);
         break;
-      case ValueType::kBool: return Bool(value);
-      case ValueType::kEnum: return Enum(value);
+      case ValueType::kBool:
+        return Bool(value);
+      case ValueType::kEnum:
+        return Enum(value);
       case ValueType::kString:
         if (const auto* s = std::get_if<ast::String>(&value.node)) return s->value;
         break;
@@ -77,8 +79,8 @@ class Converter {
   }
 
   void WrongType(const ast::Value& value) {
-    std::string message =
-        StrCat(Quoted(field_.name), " expects ", field_.ExpectedText(), ", not ", WhatIsWritten(value));
+    std::string message = StrCat(Quoted(field_.name), " expects ", field_.ExpectedText(), ", not ",
+                                 WhatIsWritten(value));
     if (std::holds_alternative<ast::List>(value.node)) {
       message = StrCat("a sweep cannot be nested: ", Quoted(field_.name), " expects ",
                        field_.ExpectedText());
@@ -95,8 +97,8 @@ class Converter {
 
   std::optional<FieldValue::Storage> Integer(double value, SourceRange range) {
     if (std::floor(value) != value || std::abs(value) > 9.0e15) {
-      context_.Error(range, StrCat(Quoted(field_.name), " expects an integer, got ",
-                                   SourceText(range)));
+      context_.Error(range,
+                     StrCat(Quoted(field_.name), " expects an integer, got ", SourceText(range)));
       return std::nullopt;
     }
     return static_cast<int64_t>(value);
@@ -129,7 +131,8 @@ class Converter {
         return std::nullopt;
       }
     } else if (wanted.dimensionless()) {
-      context_.Error(unit_range, StrCat(Quoted(field_.name), " is a plain number and takes no unit"));
+      context_.Error(unit_range,
+                     StrCat(Quoted(field_.name), " is a plain number and takes no unit"));
       return std::nullopt;
     } else if (unit->dimension != wanted) {
       context_.Error(unit_range, StrCat(Quoted(field_.name), " expects ", wanted.Describe(),
@@ -140,10 +143,10 @@ class Converter {
   }
 
   bool InRange(double value, SourceRange range) {
-    const bool below = field_.min && (value < *field_.min ||
-                                      (!field_.min_inclusive && value == *field_.min));
-    const bool above = field_.max && (value > *field_.max ||
-                                      (!field_.max_inclusive && value == *field_.max));
+    const bool below =
+        field_.min && (value < *field_.min || (!field_.min_inclusive && value == *field_.min));
+    const bool above =
+        field_.max && (value > *field_.max || (!field_.max_inclusive && value == *field_.max));
     if (!below && !above && std::isfinite(value)) return true;
     context_.Error(range, StrCat(Quoted(field_.name), " must be ", field_.RangeText(), ", got ",
                                  SourceText(range)));

@@ -29,8 +29,8 @@ class Loader {
     }
     if (done_.count(id)) return;
     if (depth > kMaxIncludeDepth) {
-      sink_.Error(include_range, StrCat("includes nest deeper than ",
-                                        std::to_string(kMaxIncludeDepth), " files"));
+      sink_.Error(include_range,
+                  StrCat("includes nest deeper than ", std::to_string(kMaxIncludeDepth), " files"));
       return;
     }
     std::string error;

@@ -48,41 +48,56 @@ uint64_t SplitMix64(uint64_t x) {
 
 [[noreturn]] void ThrowWrongType(const ComponentSpec& spec, std::string_view key,
                                  const FieldValue& value, const char* wanted) {
-  throw std::logic_error("field '" + std::string(key) + "' of " + spec.keyword + " '" +
-                         spec.name + "' is a " + ValueTypeName(value.type) + ", not a " +
-                         wanted);
+  throw std::logic_error("field '" + std::string(key) + "' of " + spec.keyword + " '" + spec.name +
+                         "' is a " + ValueTypeName(value.type) + ", not a " + wanted);
 }
 
 }  // namespace
 
 const char* ValueTypeName(ValueType type) {
   switch (type) {
-    case ValueType::kNumber: return "number";
-    case ValueType::kInteger: return "integer";
-    case ValueType::kBool: return "bool";
-    case ValueType::kEnum: return "enum";
-    case ValueType::kString: return "string";
-    case ValueType::kReference: return "reference";
-    case ValueType::kNumberList: return "number list";
-    case ValueType::kIntegerList: return "integer list";
-    case ValueType::kDims: return "dims";
+    case ValueType::kNumber:
+      return "number";
+    case ValueType::kInteger:
+      return "integer";
+    case ValueType::kBool:
+      return "bool";
+    case ValueType::kEnum:
+      return "enum";
+    case ValueType::kString:
+      return "string";
+    case ValueType::kReference:
+      return "reference";
+    case ValueType::kNumberList:
+      return "number list";
+    case ValueType::kIntegerList:
+      return "integer list";
+    case ValueType::kDims:
+      return "dims";
   }
   return "value";
 }
 
 std::string FieldValue::CanonicalText() const {
   switch (type) {
-    case ValueType::kNumber: return FormatNumber(std::get<double>(value));
-    case ValueType::kInteger: return std::to_string(std::get<int64_t>(value));
-    case ValueType::kBool: return std::get<bool>(value) ? "true" : "false";
-    case ValueType::kEnum: return std::get<std::string>(value);
-    case ValueType::kString: return QuoteString(std::get<std::string>(value));
+    case ValueType::kNumber:
+      return FormatNumber(std::get<double>(value));
+    case ValueType::kInteger:
+      return std::to_string(std::get<int64_t>(value));
+    case ValueType::kBool:
+      return std::get<bool>(value) ? "true" : "false";
+    case ValueType::kEnum:
+      return std::get<std::string>(value);
+    case ValueType::kString:
+      return QuoteString(std::get<std::string>(value));
     case ValueType::kReference: {
       const std::string& name = std::get<lang::Reference>(value).name;
       return name.empty() ? "none" : name;
     }
-    case ValueType::kNumberList: return JoinList(std::get<std::vector<double>>(value));
-    case ValueType::kIntegerList: return JoinList(std::get<std::vector<int64_t>>(value));
+    case ValueType::kNumberList:
+      return JoinList(std::get<std::vector<double>>(value));
+    case ValueType::kIntegerList:
+      return JoinList(std::get<std::vector<int64_t>>(value));
     case ValueType::kDims: {
       std::string text;
       for (int64_t extent : std::get<std::vector<int64_t>>(value)) {

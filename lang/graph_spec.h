@@ -35,8 +35,8 @@ struct Reference {
 };
 
 struct FieldValue {
-  using Storage = std::variant<double, int64_t, bool, std::string, Reference,
-                               std::vector<double>, std::vector<int64_t>>;
+  using Storage = std::variant<double, int64_t, bool, std::string, Reference, std::vector<double>,
+                               std::vector<int64_t>>;
   ValueType type = ValueType::kNumber;
   Storage value;
   SourceRange range;       // where the value was written; invalid when defaulted
@@ -79,11 +79,11 @@ struct RunSpec {
   /// `<experiment>[/<variant>][/<key>=<value>...]/seed-<k>`, stable across invocations.
   std::string name;
   std::string experiment;
-  std::string variant;                 // empty when the experiment has no variants
-  std::vector<std::string> sweep;      // "latent=3", in sweep order
-  int seed_index = 0;                  // k, from 0
-  uint64_t seed = 0;                   // DeriveRunSeed(experiment seed, k)
-  int iterations = 0;                  // policy updates
+  std::string variant;             // empty when the experiment has no variants
+  std::vector<std::string> sweep;  // "latent=3", in sweep order
+  int seed_index = 0;              // k, from 0
+  uint64_t seed = 0;               // DeriveRunSeed(experiment seed, k)
+  int iterations = 0;              // policy updates
   /// The world, sensors, encoders, learner and evaluate used by the run, in that order
   /// (blocks of one keyword in order of definition); unused blocks are left out.
   std::vector<ComponentSpec> components;

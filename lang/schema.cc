@@ -1,9 +1,9 @@
 #include "lang/schema.h"
 
-#include "lang/str_cat.h"
-
 #include <charconv>
 #include <cmath>
+
+#include "lang/str_cat.h"
 
 namespace srl::lang {
 namespace {
@@ -39,7 +39,8 @@ std::string FieldSchema::ExpectedText() const {
       return dimension.dimensionless() ? "a number" : dimension.Describe();
     case ValueType::kInteger:
       return dimension.is_count() ? dimension.Describe() : "an integer";
-    case ValueType::kBool: return "true or false";
+    case ValueType::kBool:
+      return "true or false";
     case ValueType::kEnum: {
       std::string text = "one of ";
       for (size_t i = 0; i < enum_values.size(); ++i) {
@@ -48,7 +49,8 @@ std::string FieldSchema::ExpectedText() const {
       }
       return text;
     }
-    case ValueType::kString: return "a string";
+    case ValueType::kString:
+      return "a string";
     case ValueType::kReference: {
       std::string text = "the name of ";
       for (size_t i = 0; i < reference_targets.size(); ++i) {
@@ -62,9 +64,12 @@ std::string FieldSchema::ExpectedText() const {
       }
       return text;
     }
-    case ValueType::kNumberList: return "a list of numbers";
-    case ValueType::kIntegerList: return "a list of integers";
-    case ValueType::kDims: return "dimensions like '20 x 20'";
+    case ValueType::kNumberList:
+      return "a list of numbers";
+    case ValueType::kIntegerList:
+      return "a list of integers";
+    case ValueType::kDims:
+      return "dimensions like '20 x 20'";
   }
   return "a value";
 }
@@ -124,7 +129,9 @@ std::vector<std::string> BlockSchema::FieldNames() const {
   return names;
 }
 
-std::string BlockSchema::Title() const { return type.empty() ? keyword : StrCat(keyword, " ", type); }
+std::string BlockSchema::Title() const {
+  return type.empty() ? keyword : StrCat(keyword, " ", type);
+}
 
 const BlockSchema* FindSchema(std::string_view keyword, std::string_view type,
                               const std::vector<BlockSchema>& schemas) {

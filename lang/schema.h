@@ -22,7 +22,7 @@ struct FieldSchema {
   bool fraction = false;
   /// nullopt: the key is required (references have no default).
   std::optional<FieldValue> default_value;
-  std::string default_text;  // the default as written in docs ("50 ms"); generated if empty
+  std::string default_text;        // the default as written in docs ("50 ms"); generated if empty
   std::optional<double> min, max;  // in SI; for lists and dims, per element
   bool min_inclusive = true;
   bool max_inclusive = true;
@@ -61,8 +61,7 @@ const BlockSchema* FindSchema(std::string_view keyword, std::string_view type,
 /// Block keywords in documentation order: experiment, world, sensor, ..., variant.
 std::vector<std::string> BlockKeywords(const std::vector<BlockSchema>& schemas = Schemas());
 /// True if blocks of `keyword` have a type (world, sensor, encoder, learner).
-bool KeywordHasType(std::string_view keyword,
-                    const std::vector<BlockSchema>& schemas = Schemas());
+bool KeywordHasType(std::string_view keyword, const std::vector<BlockSchema>& schemas = Schemas());
 /// The types of `keyword` ("pendulum", "tactile" for world).
 std::vector<std::string> TypesOf(std::string_view keyword,
                                  const std::vector<BlockSchema>& schemas = Schemas());

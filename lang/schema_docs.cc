@@ -29,7 +29,8 @@ std::string TypeColumn(const FieldSchema& field) {
       // "the name of a sensor" -> "reference to a sensor"
       return "reference to " + field.ExpectedText().substr(std::string("the name of ").size());
     }
-    default: return ValueTypeName(field.type);
+    default:
+      return ValueTypeName(field.type);
   }
 }
 
@@ -44,7 +45,8 @@ std::string SchemaReferenceMarkdown(const std::vector<BlockSchema>& schemas) {
     out += "| --- | --- | --- | --- | --- | --- |\n";
     for (const FieldSchema& field : schema.fields) {
       std::string default_text = field.required() ? "required" : "`" + field.DefaultText() + "`";
-      if (field.type == ValueType::kString && field.DefaultText() == "\"\"") default_text = "`\"\"`";
+      if (field.type == ValueType::kString && field.DefaultText() == "\"\"")
+        default_text = "`\"\"`";
       const std::string range = field.RangeText();
       out += "| `" + field.name + "` | " + TypeColumn(field) + " | " + UnitColumn(field) + " | " +
              default_text + " | " + (range.empty() ? "" : range) + " | " + field.doc + " |\n";

@@ -165,10 +165,12 @@ variant c { }
 }
 
 TEST_F(CheckerTest, CanonicalConfigIgnoresKeyOrderAndExcludesTheSeed) {
-  auto a = CheckText("experiment t { seed = 1 }\nworld pendulum { dt = 20 ms  mass = 2 kg }\n"
-                     "sensor s : state { sees = pendulum }\nlearner npreps { features = s }\n");
-  auto b = CheckText("learner npreps { features = s }\nsensor s : state { sees = pendulum }\n"
-                     "world pendulum { mass = 2000 g  dt = 0.02 s }\nexperiment u { seed = 9 }\n");
+  auto a = CheckText(
+      "experiment t { seed = 1 }\nworld pendulum { dt = 20 ms  mass = 2 kg }\n"
+      "sensor s : state { sees = pendulum }\nlearner npreps { features = s }\n");
+  auto b = CheckText(
+      "learner npreps { features = s }\nsensor s : state { sees = pendulum }\n"
+      "world pendulum { mass = 2000 g  dt = 0.02 s }\nexperiment u { seed = 9 }\n");
   ASSERT_TRUE(a && b) << RenderAll(sink_);
   EXPECT_EQ(a->runs[0].canonical_config, b->runs[0].canonical_config);
   EXPECT_NE(a->runs[0].seed, b->runs[0].seed);
@@ -212,8 +214,9 @@ learner npreps { features = camera   epsilon = 0 }
 TEST_F(CheckerTest, IncludedBlocksAreNotReportedUnused) {
   std::vector<const ast::File*> files = {
       Parse("lib.srl", "world pendulum { }\nsensor camera { sees = pendulum }\n"),
-      Parse("main.srl", "experiment t { }\nsensor s : state { sees = pendulum }\n"
-                        "learner npreps { features = s }\n")};
+      Parse("main.srl",
+            "experiment t { }\nsensor s : state { sees = pendulum }\n"
+            "learner npreps { features = s }\n")};
   CheckInput input;
   input.files = files;
   EXPECT_TRUE(Check(input, sink_));

@@ -46,7 +46,8 @@ TEST(ExpandTest, Fig4ExpandsIntoEightVariantsTimesFiveSeeds) {
   ASSERT_EQ(fig4.runs.size(), 40u);
   std::vector<std::string> expected_names;
   for (const std::string& v : variants) {
-    for (int k = 0; k < 5; ++k) expected_names.push_back("fig4_encoders/" + v + "/seed-" + std::to_string(k));
+    for (int k = 0; k < 5; ++k)
+      expected_names.push_back("fig4_encoders/" + v + "/seed-" + std::to_string(k));
   }
   std::vector<std::string> names;
   for (const RunSpec& run : fig4.runs) names.push_back(run.name);
@@ -92,15 +93,16 @@ TEST(ExpandTest, SweepsMultiplyInWrittenOrder) {
   EXPECT_EQ(runs[6].name, "t/learned/latent=3/hidden=[256,64]/epsilon=0.25/seed-0");
   EXPECT_EQ(runs[12].name, "t/learned/latent=5/hidden=[512]/epsilon=0.25/seed-0");
   EXPECT_EQ(runs[24].name, "t/raw/seed-0");
-  EXPECT_EQ(runs[6].sweep, (std::vector<std::string>{"latent=3", "hidden=[256,64]", "epsilon=0.25"}));
+  EXPECT_EQ(runs[6].sweep,
+            (std::vector<std::string>{"latent=3", "hidden=[256,64]", "epsilon=0.25"}));
   EXPECT_EQ(runs[6].Find("vae")->IntegerList("hidden"), (std::vector<int64_t>{256, 64}));
   EXPECT_DOUBLE_EQ(runs[2].Only("learner").Number("epsilon"), 0.5);
   EXPECT_EQ(runs[24].Find("vae"), nullptr);
 }
 
 TEST(ExpandTest, SweepOfACommandLineOverride) {
-  testing::FrontendResult result = RunFrontend("tests/lang/testdata/ok_minimal.srl",
-                                               {"pendulum.dt=[20 ms, 50 ms]"});
+  testing::FrontendResult result =
+      RunFrontend("tests/lang/testdata/ok_minimal.srl", {"pendulum.dt=[20 ms, 50 ms]"});
   ASSERT_TRUE(result.experiment.has_value()) << result.diagnostics;
   ASSERT_EQ(result.experiment->runs.size(), 2u);
   EXPECT_EQ(result.experiment->runs[0].name, "t/dt=20ms/seed-0");
@@ -113,14 +115,15 @@ TEST(ExpandTest, HugeExpansionsAreRejectedWithoutExpanding) {
   const char* keys[] = {"pendulum.angle_weight", "pendulum.velocity_weight",
                         "pendulum.action_weight", "pendulum.rtol"};
   for (const char* key : keys) {
-    overrides.push_back(std::string(key) + "=[1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, "
-                                           "16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, "
-                                           "29, 30, 31, 32, 33, 34, 35, 36, 37, 38, 39, 40, 41, "
-                                           "42, 43, 44, 45, 46, 47, 48, 49, 50, 51, 52, 53, 54, "
-                                           "55, 56, 57, 58, 59, 60, 61, 62, 63, 64, 65, 66, 67, "
-                                           "68, 69, 70, 71, 72, 73, 74, 75, 76, 77, 78, 79, 80, "
-                                           "81, 82, 83, 84, 85, 86, 87, 88, 89, 90, 91, 92, 93, "
-                                           "94, 95, 96, 97, 98, 99, 100]");
+    overrides.push_back(std::string(key) +
+                        "=[1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, "
+                        "16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, "
+                        "29, 30, 31, 32, 33, 34, 35, 36, 37, 38, 39, 40, 41, "
+                        "42, 43, 44, 45, 46, 47, 48, 49, 50, 51, 52, 53, 54, "
+                        "55, 56, 57, 58, 59, 60, 61, 62, 63, 64, 65, 66, 67, "
+                        "68, 69, 70, 71, 72, 73, 74, 75, 76, 77, 78, 79, 80, "
+                        "81, 82, 83, 84, 85, 86, 87, 88, 89, 90, 91, 92, 93, "
+                        "94, 95, 96, 97, 98, 99, 100]");
   }
   testing::FrontendResult result = RunFrontend("tests/lang/testdata/ok_minimal.srl", overrides);
   EXPECT_FALSE(result.experiment.has_value());

@@ -30,10 +30,11 @@ TEST(FrontendTest, IncludesResolveRelativeToTheIncludingFile) {
 TEST(FrontendTest, IncludeCycleIsNamed) {
   testing::FrontendResult result = RunFrontend("tests/lang/testdata/fail_include_cycle.srl");
   EXPECT_FALSE(result.experiment.has_value());
-  EXPECT_NE(result.diagnostics.find(
-                "error: include cycle: tests/lang/testdata/fail_include_cycle.srl -> "
-                "tests/lang/testdata/inc_cycle_b.srl -> tests/lang/testdata/fail_include_cycle.srl"),
-            std::string::npos)
+  EXPECT_NE(
+      result.diagnostics.find(
+          "error: include cycle: tests/lang/testdata/fail_include_cycle.srl -> "
+          "tests/lang/testdata/inc_cycle_b.srl -> tests/lang/testdata/fail_include_cycle.srl"),
+      std::string::npos)
       << result.diagnostics;
 }
 
@@ -55,7 +56,8 @@ TEST(FrontendTest, OverrideErrorsPointIntoTheCommandLine) {
 }
 
 TEST(FrontendTest, OverrideSyntaxErrorsAreReported) {
-  testing::FrontendResult result = RunFrontend("tests/lang/testdata/ok_minimal.srl", {"npreps.epsilon="});
+  testing::FrontendResult result =
+      RunFrontend("tests/lang/testdata/ok_minimal.srl", {"npreps.epsilon="});
   EXPECT_FALSE(result.experiment.has_value());
   EXPECT_EQ(result.diagnostics.rfind("<command line>:1:", 0), 0u) << result.diagnostics;
 }
@@ -73,9 +75,9 @@ TEST(FrontendTest, RunListHasOneLinePerRun) {
   testing::FrontendResult result =
       RunFrontend("tests/lang/testdata/ok_minimal.srl", {"experiment.seeds=2"});
   ASSERT_TRUE(result.experiment.has_value()) << result.diagnostics;
-  EXPECT_EQ(RenderRunList(*result.experiment),
-            "t/seed-0 " + std::to_string(DeriveRunSeed(1, 0)) + "\n" + "t/seed-1 " +
-                std::to_string(DeriveRunSeed(1, 1)) + "\n");
+  EXPECT_EQ(RenderRunList(*result.experiment), "t/seed-0 " + std::to_string(DeriveRunSeed(1, 0)) +
+                                                   "\n" + "t/seed-1 " +
+                                                   std::to_string(DeriveRunSeed(1, 1)) + "\n");
 }
 
 TEST(FrontendTest, RunConfigShowsNameSeedAndHash) {

@@ -35,14 +35,13 @@ TEST(SchemaDocsTest, ReferenceShowsUnitsDefaultsAndRanges) {
   const std::string md = SchemaReferenceMarkdown();
   EXPECT_NE(md.find("| `dt` | number | s | `50 ms` | > 0 s |"), std::string::npos);
   EXPECT_NE(md.find("| `input` | reference to a sensor |  | required |"), std::string::npos);
-  EXPECT_NE(md.find("| `blur` | number | fraction or % | `20 %` | in [0, 1] |"),
-            std::string::npos);
+  EXPECT_NE(md.find("| `blur` | number | fraction or % | `20 %` | in [0, 1] |"), std::string::npos);
 }
 
 TEST(SchemaDocsTest, KeysAreTheAgreedList) {
-  const std::vector<std::string> training = {"learning_rate", "epochs", "batch_size",
-                                             "validation", "patience", "retrain", "window",
-                                             "recency_weights", "shared"};
+  const std::vector<std::string> training = {"learning_rate", "epochs",          "batch_size",
+                                             "validation",    "patience",        "retrain",
+                                             "window",        "recency_weights", "shared"};
   auto with_training = [&](std::vector<std::string> keys) {
     keys.insert(keys.end(), training.begin(), training.end());
     return keys;
@@ -67,8 +66,8 @@ TEST(SchemaDocsTest, KeysAreTheAgreedList) {
       {"encoder vae", with_training({"input", "hidden", "latent", "dynamics", "decoder_sigma"})},
       {"learner npreps",
        {"features", "epsilon", "initial_rollouts", "rollouts", "keep", "representers",
-        "state_bandwidth", "cv_representers", "cv_evaluations", "lambda_min", "lambda_max",
-        "ridge", "hessian", "rff_features", "policy_fit", "initial_std", "noise_floor"}},
+        "state_bandwidth", "cv_representers", "cv_evaluations", "lambda_min", "lambda_max", "ridge",
+        "hessian", "rff_features", "policy_fit", "initial_std", "noise_floor"}},
       {"evaluate", {"rollouts", "seed", "policy"}},
       {"table", {"metric", "title"}},
       {"figure", {"kind", "title", "latent_of"}},
