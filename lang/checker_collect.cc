@@ -242,7 +242,17 @@ Collected Collect(const CheckInput& input, Context& context) {
       }
       if (ClaimName(names, *instance, context)) out.base.push_back(std::move(*instance));
     }
-    for (const ast::Entry& entry : file->entries) out.top_level.push_back(&entry);
+    std::map<std::string, SourceRange> paths;
+    for (const ast::Entry& entry : file->entries) {
+      auto [it, inserted] = paths.emplace(entry.DottedPath(), entry.path.front().range);
+      if (!inserted) {
+        Diagnostic* d = context.Error(entry.path.front().range,
+                                      StrCat("duplicate key '", entry.DottedPath(), "'"));
+        if (d) d->notes.push_back({it->second, "first set here"});
+        continue;
+      }
+      out.top_level.push_back(&entry);
+    }
   }
   return out;
 }

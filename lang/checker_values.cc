@@ -148,8 +148,12 @@ class Converter {
     const bool above =
         field_.max && (value > *field_.max || (!field_.max_inclusive && value == *field_.max));
     if (!below && !above && std::isfinite(value)) return true;
-    context_.Error(range, StrCat(Quoted(field_.name), " must be ", field_.RangeText(), ", got ",
-                                 SourceText(range)));
+    Diagnostic* d = context_.Error(range, StrCat(Quoted(field_.name), " must be ",
+                                                 field_.RangeText(), ", got ", SourceText(range)));
+    const std::string text = SourceText(range);
+    if (d && field_.fraction && value > 1 && text.find('%') == std::string::npos) {
+      d->notes.push_back({SourceRange{}, StrCat("for a percentage write '", text, " %'")});
+    }
     return false;
   }
 
