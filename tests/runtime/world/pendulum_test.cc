@@ -158,7 +158,7 @@ TEST(PendulumTest, BangBangEnergyPumpingSwingsUp) {
   EXPECT_GT(largest, kPi);  // went over the top
 }
 
-// 2 methods x 50 sequences of 40 random steps (2 s) each, torques beyond the limit included.
+// 100 sequences of 40 random steps (2 s) each, torques beyond the limit included.
 double WorstDifferenceFromRk4(PendulumConfig config, IntegrationMethod method) {
   config.method = method;
   {
@@ -166,7 +166,7 @@ double WorstDifferenceFromRk4(PendulumConfig config, IntegrationMethod method) {
     Rng controls(2016);
     Rng noise(7);
     double worst = 0.0;
-    for (int sequence = 0; sequence < 50; ++sequence) {
+    for (int sequence = 0; sequence < 100; ++sequence) {
       Eigen::VectorXd state = pendulum.SampleInitialState(controls);
       state[1] = UniformReal(controls, -8.0, 8.0);
       Eigen::Vector2d reference = state;
