@@ -20,22 +20,42 @@ const char* SeverityName(Severity severity) {
   return "error";
 }
 
+// Longer lines are quoted as a window around the range, so a huge one-line file cannot blow
+// up the output.
+constexpr size_t kMaxQuotedBytes = 240;
+constexpr size_t kContextBeforeBytes = 80;
+
 // `file:line:col: severity: message`, the quoted line and the caret line.
 void RenderLocated(const SourceRange& range, Severity severity, const std::string& message,
                    std::string* out) {
   const SourceFile& file = *range.file;
+  std::string_view text = file.text();
   SourceFile::Position position = file.PositionOf(range.begin);
   *out += file.name() + ":" + std::to_string(position.line) + ":" +
           std::to_string(position.column) + ": " + SeverityName(severity) + ": " + message + "\n";
   std::string_view line = file.Line(position.line);
+  size_t line_begin = static_cast<size_t>(line.data() - text.data());
+  size_t line_end = line_begin + line.size();
+  size_t begin = std::clamp<size_t>(range.begin, line_begin, line_end);
+  size_t end = std::clamp<size_t>(range.end, begin, line_end);
+  size_t shown_begin = line_begin;
+  size_t shown_end = line_end;
+  if (line.size() > kMaxQuotedBytes) {
+    shown_begin = begin > line_begin + kContextBeforeBytes ? begin - kContextBeforeBytes : line_begin;
+    while (shown_begin > line_begin && IsContinuationByte(text[shown_begin])) --shown_begin;
+    shown_end = std::min(line_end, shown_begin + kMaxQuotedBytes);
+    while (shown_end < line_end && IsContinuationByte(text[shown_end])) ++shown_end;
+  }
+  std::string_view prefix = shown_begin > line_begin ? "..." : "";
   *out += "  ";
-  *out += line;
+  *out += prefix;
+  *out += text.substr(shown_begin, shown_end - shown_begin);
+  if (shown_end < line_end) *out += "...";
   *out += "\n  ";
+  *out += std::string(prefix.size(), ' ');
   // Indentation: one column per character before the range, tabs kept so carets line up.
-  size_t line_begin = static_cast<size_t>(line.data() - file.text().data());
-  size_t begin = std::min<size_t>(range.begin, line_begin + line.size());
-  for (size_t i = line_begin; i < begin; ++i) {
-    char c = file.text()[i];
+  for (size_t i = shown_begin; i < begin; ++i) {
+    char c = text[i];
     if (c == '\t') {
       *out += '\t';
     } else if (!IsContinuationByte(c)) {
@@ -43,10 +63,9 @@ void RenderLocated(const SourceRange& range, Severity severity, const std::strin
     }
   }
   *out += '^';
-  size_t end = std::min<size_t>(std::max(range.end, range.begin), line_begin + line.size());
   bool first = true;
-  for (size_t i = begin; i < end; ++i) {
-    if (IsContinuationByte(file.text()[i])) continue;
+  for (size_t i = begin; i < std::min(end, shown_end); ++i) {
+    if (IsContinuationByte(text[i])) continue;
     if (!first) *out += '~';
     first = false;
   }

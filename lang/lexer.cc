@@ -44,6 +44,9 @@ TokenKind PunctuationKind(char c) {
   }
 }
 
+// Past this many bad tokens the rest are still lexed (as kError) but no longer reported.
+constexpr int kMaxReportedErrors = 50;
+
 class Lexer {
  public:
   Lexer(const SourceFile& file, DiagnosticSink& sink)
@@ -65,6 +68,14 @@ class Lexer {
   void Emit(TokenKind kind, size_t begin, size_t end) {
     tokens_.push_back({kind, Range(begin, end), text_.substr(begin, end - begin)});
     pos_ = end;
+  }
+  void Report(SourceRange range, std::string message) {
+    ++errors_;
+    if (errors_ <= kMaxReportedErrors) {
+      sink_.Error(range, std::move(message));
+    } else if (errors_ == kMaxReportedErrors + 1) {
+      sink_.Error(range, "too many invalid characters; later ones are not reported");
+    }
   }
   bool LastIsNumber() const {
     return !tokens_.empty() && tokens_.back().kind == TokenKind::kNumber;
@@ -107,7 +118,7 @@ class Lexer {
     bool ok = true;
     while (true) {
       if (i >= text_.size() || text_[i] == '\n') {
-        sink_.Error(Range(begin, begin + 1), "unterminated string");
+        Report(Range(begin, begin + 1), "unterminated string");
         Emit(TokenKind::kError, begin, i);
         return;
       }
@@ -125,7 +136,7 @@ class Lexer {
         }
         size_t escape_end = i + 2;
         while (escape_end < text_.size() && (text_[escape_end] & 0xC0) == 0x80) ++escape_end;
-        sink_.Error(Range(i, escape_end),
+        Report(Range(i, escape_end),
                     Concat({"unknown escape '", text_.substr(i, escape_end - i),
                             "' in string (use \\\" \\\\ \\n or \\t)"}));
         ok = false;
@@ -157,7 +168,7 @@ class Lexer {
     if ((At(i) == '.' && IsDigit(At(i + 1))) || IsDigit(At(i))) {
       // `1.2.3`: take the whole malformed literal as one bad token.
       while (i < text_.size() && (IsIdentifierChar(text_[i]) || text_[i] == '.')) ++i;
-      sink_.Error(Range(begin, i),
+      Report(Range(begin, i),
                   Concat({"invalid number '", text_.substr(begin, i - begin), "'"}));
       Emit(TokenKind::kError, begin, i);
       return;
@@ -196,7 +207,7 @@ class Lexer {
     } else {
       message = Concat({"unexpected '", std::string_view(&text_[pos_], 1), "'"});
     }
-    sink_.Error(Range(begin, end), message);
+    Report(Range(begin, end), message);
     Emit(TokenKind::kError, begin, end);
   }
 
@@ -204,6 +215,7 @@ class Lexer {
   std::string_view text_;
   DiagnosticSink& sink_;
   size_t pos_ = 0;
+  int errors_ = 0;
   std::vector<Token> tokens_;
 };
 

@@ -103,8 +103,13 @@ class Parser {
   Diagnostic* Fail(const Token& at, SourceRange range, std::string message) {
     had_error_ = true;
     if (at.kind == TokenKind::kError) return nullptr;
-    if (++error_count_ >= kMaxErrors) fatal_ = true;
-    return &sink_.Error(range, std::move(message));
+    Diagnostic* diagnostic = &sink_.Error(range, std::move(message));
+    if (++error_count_ == kMaxErrors) {
+      fatal_ = true;
+      sink_.Error(range, "too many syntax errors; the rest of the file is not parsed");
+      diagnostic = nullptr;  // the reference above is no longer stable
+    }
+    return diagnostic;
   }
   Diagnostic* Fail(const Token& at, std::string message) {
     return Fail(at, at.range, std::move(message));

@@ -110,6 +110,20 @@ TEST(DiagnosticsTest, EmptyRangeGetsOneCaret) {
             "        ^\n");
 }
 
+TEST(DiagnosticsTest, LongLinesAreQuotedAsAWindowAroundTheRange) {
+  std::string text(1000, 'a');
+  text.replace(500, 3, "BAD");
+  SourceFile file = SourceFile::FromString("f.srl", text);
+  DiagnosticSink sink;
+  sink.Error(Find(file, "BAD"), "bad");
+  std::string expected = "f.srl:1:501: error: bad\n  ...";
+  expected += std::string(80, 'a') + "BAD" + std::string(157, 'a');
+  expected += "...\n  ";
+  expected += std::string(83, ' ');
+  expected += "^~~\n";
+  EXPECT_EQ(RenderAll(sink), expected);
+}
+
 TEST(DiagnosticsTest, SortedByFileThenOffsetThenSeverity) {
   SourceFile a = SourceFile::FromString("a.srl", "x y z\n");
   SourceFile b = SourceFile::FromString("b.srl", "x y z\n");

@@ -204,6 +204,18 @@ TEST(LexerTest, BinaryInputDoesNotStopTheLexer) {
   }
 }
 
+TEST(LexerTest, ReportsAtMostFiftyBadCharacters) {
+  std::string text;
+  for (int i = 0; i < 1000; ++i) text += "$ ";
+  SourceFile file = SourceFile::FromString("f.srl", text);
+  DiagnosticSink sink;
+  std::vector<Token> tokens = Lex(file, sink);
+  EXPECT_EQ(tokens.size(), 1001u);  // every bad character is still a token
+  ASSERT_EQ(sink.error_count(), 51);
+  EXPECT_EQ(sink.diagnostics()[50].message,
+            "too many invalid characters; later ones are not reported");
+}
+
 TEST(LexerTest, DescribeNamesTokensForMessages) {
   SourceFile file = SourceFile::FromString("f.srl", "mass 10 { \"s\"");
   DiagnosticSink sink;

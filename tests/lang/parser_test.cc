@@ -455,7 +455,10 @@ TEST_F(ParserTest, ManyErrorsStopAtALimit) {
   DiagnosticSink sink;
   SourceFile file = SourceFile::FromString("f.srl", text);
   EXPECT_FALSE(ParseFile(file, sink).has_value());
-  EXPECT_LE(sink.error_count(), 60);
+  ASSERT_EQ(sink.error_count(), 51);
+  EXPECT_EQ(sink.diagnostics()[49].message, "unexpected '}' (no block is open here)");
+  EXPECT_EQ(sink.diagnostics()[50].message,
+            "too many syntax errors; the rest of the file is not parsed");
 }
 
 TEST_F(ParserTest, ParseTakesTokensFromLex) {
