@@ -69,7 +69,8 @@ NelderMeadResult MinimiseNelderMead(const std::function<double(const Eigen::Vect
   }
   while (evaluations < options.max_evaluations) {
     s.Sort();
-    if (s.values.back() - s.values.front() <= options.value_tolerance &&
+    const double value_scale = std::max(1.0, std::abs(s.values.front()));
+    if (s.values.back() - s.values.front() <= options.value_tolerance * value_scale &&
         s.Diameter() <= options.point_tolerance) {
       break;
     }

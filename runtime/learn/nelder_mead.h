@@ -11,9 +11,10 @@ struct NelderMeadOptions {
   int max_evaluations = 150;
   /// Edge of the initial simplex along each coordinate.
   double initial_step = 0.5;
-  /// Stop when the spread of simplex values and the simplex diameter are both below these.
-  double value_tolerance = 1e-8;
-  double point_tolerance = 1e-6;
+  /// Stop when the spread of simplex values is below value_tolerance * max(1, |best value|)
+  /// and the simplex diameter (max-norm) is below point_tolerance.
+  double value_tolerance = 1e-6;
+  double point_tolerance = 1e-3;
 };
 
 struct NelderMeadResult {

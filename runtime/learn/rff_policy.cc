@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <limits>
 #include <string>
 
 #include "runtime/core/errors.h"
@@ -17,6 +18,30 @@ namespace srl::runtime::learn {
 namespace {
 
 constexpr double kLogTwoPi = 1.8378770664093453;  // log(2 pi)
+
+// Cholesky of A = Phi^T W Phi / sn^2 + I / sp^2 and the posterior mean A^{-1} Phi^T W a / sn^2.
+struct Posterior {
+  Eigen::LLT<Eigen::MatrixXd> factor;
+  Eigen::MatrixXd mean;
+  bool ok = false;
+};
+
+Posterior FactorPosterior(const Eigen::MatrixXd& phi, const Eigen::MatrixXd& actions,
+                          const Eigen::VectorXd& weights, double prior_std, double noise_std) {
+  const double noise_var = noise_std * noise_std;
+  const Eigen::Index f = phi.cols();
+  const Eigen::MatrixXd root_weighted = phi.array().colwise() * weights.array().sqrt();
+  Eigen::MatrixXd a = Eigen::MatrixXd::Identity(f, f) / (prior_std * prior_std);
+  a.selfadjointView<Eigen::Lower>().rankUpdate(root_weighted.transpose(), 1.0 / noise_var);
+  Posterior out;
+  out.factor.compute(a);  // reads the lower triangle only
+  out.ok = out.factor.info() == Eigen::Success && a.allFinite();
+  if (!out.ok) return out;
+  const Eigen::MatrixXd weighted = phi.array().colwise() * weights.array();
+  out.mean = out.factor.solve(weighted.transpose() * actions) / noise_var;
+  out.ok = out.mean.allFinite();
+  return out;
+}
 
 void CheckRows(const Eigen::MatrixXd& features, int input_size, std::span<Rng> rngs,
                bool explore) {
@@ -68,15 +93,15 @@ double HeldOutLogDensity(const RandomFourierFeatures& rff, const Eigen::MatrixXd
     const Eigen::MatrixXd phi_test = SelectRows(phi, test);
     Eigen::VectorXd w_train(static_cast<Eigen::Index>(train.size()));
     for (size_t i = 0; i < train.size(); ++i) w_train[static_cast<Eigen::Index>(i)] = weights[train[i]];
-    BayesianLinearFit fit;
-    try {
-      fit = FitTemperedRegression(phi_train, SelectRows(actions, train), w_train, hyper[1],
-                                  hyper[2]);
-    } catch (const NumericalError&) {
-      return -std::numeric_limits<double>::infinity();
-    }
-    const Eigen::MatrixXd mean = PredictiveMean(fit, phi_test);
-    const Eigen::VectorXd var = PredictiveVariance(fit, phi_test);
+    const Posterior posterior = FactorPosterior(phi_train, SelectRows(actions, train), w_train,
+                                                hyper[1], hyper[2]);
+    if (!posterior.ok) return -std::numeric_limits<double>::infinity();
+    // v = sn^2 + phi^T A^{-1} phi = sn^2 + ||L^{-1} phi||^2.
+    const Eigen::MatrixXd mean = phi_test * posterior.mean;
+    const Eigen::MatrixXd half =
+        posterior.factor.matrixL().solve(Eigen::MatrixXd(phi_test.transpose()));
+    const Eigen::VectorXd var =
+        (half.colwise().squaredNorm().array() + hyper[2] * hyper[2]).matrix().transpose();
     for (size_t i = 0; i < test.size(); ++i) {
       const auto row = static_cast<Eigen::Index>(i);
       const double w = weights[test[i]];
@@ -127,23 +152,19 @@ Eigen::MatrixXd RandomFourierFeatures::Map(const Eigen::MatrixXd& x,
 BayesianLinearFit FitTemperedRegression(const Eigen::MatrixXd& phi, const Eigen::MatrixXd& actions,
                                         const Eigen::VectorXd& weights, double prior_std,
                                         double noise_std) {
-  const double noise_var = noise_std * noise_std;
-  const Eigen::Index f = phi.cols();
-  const Eigen::MatrixXd weighted = phi.array().colwise() * weights.array();  // W Phi
-  Eigen::MatrixXd a = Eigen::MatrixXd::Identity(f, f) / (prior_std * prior_std);
-  a.noalias() += phi.transpose() * weighted / noise_var;
-  const Eigen::LLT<Eigen::MatrixXd> llt(a);
-  if (llt.info() != Eigen::Success || !a.allFinite()) {
+  const Posterior posterior = FactorPosterior(phi, actions, weights, prior_std, noise_std);
+  if (!posterior.ok) {
     throw NumericalError("learn.policy", "posterior precision of the policy regression is not "
                                          "positive definite (sigma_p = " +
                                              std::to_string(prior_std) +
                                              ", sigma_n = " + std::to_string(noise_std) + ")");
   }
+  const Eigen::Index f = phi.cols();
   BayesianLinearFit fit;
   fit.prior_std = prior_std;
   fit.noise_std = noise_std;
-  fit.mean = llt.solve(weighted.transpose() * actions) / noise_var;
-  fit.covariance = llt.solve(Eigen::MatrixXd::Identity(f, f));
+  fit.mean = posterior.mean;
+  fit.covariance = posterior.factor.solve(Eigen::MatrixXd::Identity(f, f));
   return fit;
 }
 

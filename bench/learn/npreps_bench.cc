@@ -1,0 +1,252 @@
+// Timing of one NP-REPS update on a pendulum-sized window (30 roll-outs x 50 steps = 1500
+// samples), per stage, for 5-dim features and 800-dim images; the dual with the exact Hessian
+// against Ipopt's limited-memory mode; and a plain dgemm for reference GFLOP/s.
+//
+// Cost model at n = 1500, m = n + R = 1530, d = feature width, E = 300 CV representers,
+// F = 300 random features, nA = nT = n/2 per fold (flops, multiply-add = 2):
+//   kernels:   Kcur, Knext: 2 x 2 n m d           (d = 5: 4.6e7; d = 800: 7.3e9)
+//   cv:        precomputed distances 2 x 2 (nA^2 + nA nT) d once, then per evaluation and fold
+//              Cholesky nA^3/3 + solve 2 nA^2 E + product 2 E nA nT = 1.4e8 + 3.4e8 + 3.4e8
+//              -> about 1.6e9 per evaluation, 2.5e11 for 150 evaluations
+//   embedding: Ksa 2 n^2 (d + k), Cholesky n^3/3 = 1.1e9, solve with m right-hand sides
+//              2 n^2 m = 6.9e9
+//   dual:      per Ipopt iteration: exact Hessian n (1+m)^2 = 3.5e9 (rank update) plus MUMPS on
+//              a dense (1+m)^2 matrix (about m^3/3 = 1.2e9 in Ipopt's reference BLAS);
+//              limited memory: 2 n m = 4.6e6 per evaluation plus the L-BFGS update
+//   policy:    projection 2 n d F once; per evaluation and fold 2 nA F^2 + F^3/3 = 1.4e8
+//              -> about 4e10 for 150 evaluations
+#include <benchmark/benchmark.h>
+
+#include <Eigen/Core>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "runtime/core/random.h"
+#include "runtime/learn/dual.h"
+#include "runtime/learn/embedding.h"
+#include "runtime/learn/kernels.h"
+#include "runtime/learn/npreps.h"
+
+namespace srl::runtime::learn {
+namespace {
+
+constexpr int kRollouts = 30;
+constexpr int kSteps = 50;
+constexpr double kDt = 0.05;
+constexpr double kMaxTorque = 30.0;
+
+// thetaddot = (g l m sin(theta) + a - k thetadot) / (m l^2 / 3), ALGORITHMS 8.
+Eigen::Vector2d Derivative(const Eigen::Vector2d& s, double torque) {
+  const double g = 9.81, l = 0.5, m = 10.0, k = 0.25;
+  return {s[1], (g * l * m * std::sin(s[0]) + torque - k * s[1]) / (m * l * l / 3.0)};
+}
+
+Eigen::Vector2d StepRk4(Eigen::Vector2d s, double torque) {
+  const double h = kDt / 5.0;
+  for (int i = 0; i < 5; ++i) {
+    const Eigen::Vector2d k1 = Derivative(s, torque);
+    const Eigen::Vector2d k2 = Derivative(s + 0.5 * h * k1, torque);
+    const Eigen::Vector2d k3 = Derivative(s + 0.5 * h * k2, torque);
+    const Eigen::Vector2d k4 = Derivative(s + h * k3, torque);
+    s += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+  }
+  return s;
+}
+
+double Reward(const Eigen::Vector2d& s, double torque) {
+  const double two_pi = 2.0 * std::numbers::pi;
+  double theta = std::fmod(s[0] + 0.5 * std::numbers::pi, two_pi);
+  if (theta < 0) theta += two_pi;
+  theta -= 0.5 * std::numbers::pi;  // wrapped to [-pi/2, 3pi/2)
+  return -10.0 * theta * theta - 0.1 * s[1] * s[1] - 1e-3 * torque * torque;
+}
+
+Eigen::VectorXd LatentFeatures(const Eigen::Vector2d& s, const Eigen::Vector2d&) {
+  Eigen::VectorXd f(5);
+  f << std::sin(s[0]), std::cos(s[0]), s[1] / 5.0, std::sin(2 * s[0]), std::cos(2 * s[0]);
+  return f;
+}
+
+// Closed-form blurred rod: exp(-v^2 / 2 sigma^2) [Phi((L - u)/sigma) - Phi(-u/sigma)].
+Eigen::VectorXd RodImage(double theta) {
+  const int w = 20;
+  const double length = 0.4 * w, sigma = 0.2 * w, centre = 0.5 * w;
+  auto cdf = [](double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); };
+  const double ux = std::sin(theta), uy = std::cos(theta);
+  Eigen::VectorXd image(w * w);
+  for (int row = 0; row < w; ++row) {
+    for (int col = 0; col < w; ++col) {
+      const double px = col + 0.5 - centre, py = centre - (row + 0.5);  // y axis up
+      const double u = px * ux + py * uy, v = -px * uy + py * ux;
+      image[row * w + col] = std::exp(-v * v / (2 * sigma * sigma)) *
+                             (cdf((length - u) / sigma) - cdf(-u / sigma));
+    }
+  }
+  return image / 0.6827;  // about the peak value, so intensities are near [0, 1]
+}
+
+Eigen::VectorXd ImageFeatures(const Eigen::Vector2d& s, const Eigen::Vector2d& before) {
+  const Eigen::VectorXd now = RodImage(s[0]);
+  Eigen::VectorXd f(800);
+  f << now, now - RodImage(before[0]);
+  return f;
+}
+
+template <typename FeatureFn>
+SampleBatch MakeBatch(FeatureFn features, uint64_t seed) {
+  Rng rng(seed);
+  const int n = kRollouts * kSteps;
+  const int d = static_cast<int>(features(Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()).size());
+  SampleBatch batch;
+  batch.x.resize(n, d);
+  batch.x_next.resize(n, d);
+  batch.actions.resize(n, 1);
+  batch.rewards.resize(n);
+  batch.gamma = 0.98;
+  if (d == 800) batch.layout.block_sizes = {400, 400};
+  int i = 0;
+  for (int r = 0; r < kRollouts; ++r) {
+    Eigen::Vector2d s(std::numbers::pi + Normal(rng, 0.0, 0.1), 0.0), before = s;
+    for (int t = 0; t < kSteps; ++t, ++i) {
+      const double torque = std::clamp(Normal(rng, 0.0, kMaxTorque), -kMaxTorque, kMaxTorque);
+      const double executed = torque + Normal(rng, 0.0, std::sqrt(1.0 / kDt));
+      const Eigen::Vector2d next = StepRk4(s, executed);
+      batch.x.row(i) = features(s, before).transpose();
+      batch.x_next.row(i) = features(next, s).transpose();
+      batch.actions(i, 0) = torque;
+      batch.rewards[i] = Reward(s, torque);
+      batch.rollout_id.push_back(r);
+      before = s;
+      s = next;
+    }
+  }
+  return batch;
+}
+
+const SampleBatch& LatentBatch() {
+  static const SampleBatch batch = MakeBatch(LatentFeatures, 7);
+  return batch;
+}
+const SampleBatch& ImageBatch() {
+  static const SampleBatch batch = MakeBatch(ImageFeatures, 7);
+  return batch;
+}
+
+void RunUpdate(benchmark::State& state, const SampleBatch& batch, HessianMode mode) {
+  NpRepsConfig config;
+  config.hessian = mode;
+  StageSeconds total;
+  UpdateReport last;
+  for (auto _ : state) {
+    UpdateResult result = NpRepsUpdate(config, batch, Eigen::VectorXd::Constant(1, kMaxTorque), 11);
+    benchmark::DoNotOptimize(result.policy);
+    const StageSeconds& s = result.report.seconds;
+    total.kernels += s.kernels;
+    total.cv += s.cv;
+    total.embedding += s.embedding;
+    total.dual += s.dual;
+    total.policy += s.policy;
+    last = result.report;
+  }
+  const double runs = static_cast<double>(state.iterations());
+  state.counters["kernels_s"] = total.kernels / runs;
+  state.counters["cv_s"] = total.cv / runs;
+  state.counters["embedding_s"] = total.embedding / runs;
+  state.counters["dual_s"] = total.dual / runs;
+  state.counters["policy_s"] = total.policy / runs;
+  state.counters["dual_iterations"] = last.solver_iterations;
+  state.counters["kl"] = last.kl;
+  state.counters["ess"] = last.ess;
+  state.counters["violation"] = last.max_feature_violation;
+  state.counters["lambda"] = last.lambda;
+  state.counters["accepted"] = last.dual_accepted ? 1 : 0;
+}
+
+void BM_NpRepsUpdateLatent(benchmark::State& state) {
+  RunUpdate(state, LatentBatch(), static_cast<HessianMode>(state.range(0)));
+}
+void BM_NpRepsUpdateImage(benchmark::State& state) {
+  RunUpdate(state, ImageBatch(), static_cast<HessianMode>(state.range(0)));
+}
+
+// The dual alone on the latent window's D (CV'd embedding), exact vs limited-memory Hessian.
+const DualProblem& LatentDual() {
+  static const DualProblem problem = [] {
+    const SampleBatch& batch = LatentBatch();
+    NpRepsConfig config;
+    const UpdateReport report =
+        NpRepsUpdate(config, batch, Eigen::VectorXd::Constant(1, kMaxTorque), 11).report;
+    const Rollouts rollouts = SplitRollouts(batch.rollout_id);
+    const Eigen::MatrixXd representers =
+        RepresenterStates(batch.x, batch.x_next, rollouts, RepresenterSet::kAll);
+    const Eigen::VectorXd ks =
+        ExpandGroupLengths(batch.layout, 5, report.state_kernel_lengths);
+    const BellmanBlocks blocks =
+        ComputeBellmanBlocks(batch.x, batch.x_next, rollouts, representers, ks);
+    const TransitionEmbedding embedding(
+        batch.x, batch.actions,
+        {report.embedding_state_lengths, report.embedding_action_lengths, report.lambda});
+    DualProblem p;
+    p.bellman = BellmanErrorMatrix(embedding, blocks, batch.gamma);
+    p.rewards = batch.rewards;
+    return p;
+  }();
+  return problem;
+}
+
+void BM_Dual(benchmark::State& state) {
+  const DualProblem& problem = LatentDual();
+  DualSolverOptions options;
+  options.hessian = static_cast<HessianMode>(state.range(0));
+  DualSolution s;
+  for (auto _ : state) {
+    s = SolveDual(problem, options);
+    benchmark::DoNotOptimize(s.eta);
+  }
+  state.counters["iterations"] = s.solver_iterations;
+  state.counters["dual_value"] = s.dual_value;
+  state.counters["kl"] = s.kl;
+  state.counters["violation"] = s.max_feature_violation;
+  state.counters["accepted"] = s.accepted ? 1 : 0;
+}
+
+// Reference: one n x n x n product, 2 n^3 flops.
+void BM_Dgemm(benchmark::State& state) {
+  const Eigen::Index n = state.range(0);
+  Rng rng(3);
+  Eigen::MatrixXd a(n, n), b(n, n), c(n, n);
+  for (Eigen::Index i = 0; i < a.size(); ++i) a.data()[i] = Normal(rng, 0.0, 1.0);
+  for (Eigen::Index i = 0; i < b.size(); ++i) b.data()[i] = Normal(rng, 0.0, 1.0);
+  for (auto _ : state) {
+    c.noalias() = a * b;
+    benchmark::DoNotOptimize(c.data());
+  }
+  state.counters["GFLOPs"] = benchmark::Counter(
+      2.0 * static_cast<double>(n * n * n) * static_cast<double>(state.iterations()) * 1e-9,
+      benchmark::Counter::kIsRate);
+}
+
+BENCHMARK(BM_Dgemm)->Arg(1500)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Dual)
+    ->Arg(static_cast<int>(HessianMode::kExact))
+    ->Arg(static_cast<int>(HessianMode::kLimitedMemory))
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->Repetitions(3);
+BENCHMARK(BM_NpRepsUpdateLatent)
+    ->Arg(static_cast<int>(HessianMode::kExact))
+    ->Arg(static_cast<int>(HessianMode::kLimitedMemory))
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->Repetitions(3);
+BENCHMARK(BM_NpRepsUpdateImage)
+    ->Arg(static_cast<int>(HessianMode::kExact))
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->Repetitions(3);
+
+}  // namespace
+}  // namespace srl::runtime::learn
+
+BENCHMARK_MAIN();
