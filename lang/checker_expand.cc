@@ -77,6 +77,30 @@ bool CheckReference(const std::vector<Instance>& blocks, const FieldSchema& fiel
   return false;
 }
 
+// Every combination of swept values must keep `a < b` (the values a run could see).
+bool CheckOrdered(const Instance& instance, Context& context) {
+  bool ok = true;
+  for (const auto& [a, b] : instance.schema->ordered) {
+    auto sa = instance.settings.find(a);
+    auto sb = instance.settings.find(b);
+    const bool set_a = sa != instance.settings.end();
+    const bool set_b = sb != instance.settings.end();
+    if ((set_a && sa->second.bad) || (set_b && sb->second.bad) || (!set_a && !set_b)) continue;
+    const std::vector<FieldValue> defaults_a = {*instance.schema->Find(a)->default_value};
+    const std::vector<FieldValue> defaults_b = {*instance.schema->Find(b)->default_value};
+    for (const FieldValue& va : set_a ? sa->second.options : defaults_a) {
+      for (const FieldValue& vb : set_b ? sb->second.options : defaults_b) {
+        if (std::get<double>(va.value) < std::get<double>(vb.value)) continue;
+        const SourceRange where = set_b ? vb.range : va.range;
+        context.Error(where, StrCat("'", a, "' must be below '", b, "' (", va.CanonicalText(),
+                                    " is not below ", vb.CanonicalText(), ")"));
+        ok = false;
+      }
+    }
+  }
+  return ok;
+}
+
 bool CheckCount(const std::vector<const Instance*>& found, const std::string& keyword,
                 SourceRange experiment_range, Context& context) {
   if (found.size() == 1) return true;
@@ -224,6 +248,7 @@ void ValidatePlan(RunPlan& plan, Context& context) {
       }
     }
   }
+  for (const Instance& instance : plan.blocks) ok = CheckOrdered(instance, context) && ok;
   ok = CheckCount(worlds, "world", experiment.name_range, context) && ok;
   ok = CheckCount(learners, "learner", experiment.name_range, context) && ok;
   plan.valid = ok;

@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "lang/graph_spec.h"
@@ -46,6 +47,8 @@ struct BlockSchema {
   std::string type;     // pendulum, camera, vae, ...; empty for keyword-only blocks
   std::vector<FieldSchema> fields;
   std::string doc;
+  /// Pairs (a, b) of number keys that must satisfy a < b, e.g. lambda_min < lambda_max.
+  std::vector<std::pair<std::string, std::string>> ordered = {};
 
   const FieldSchema* Find(std::string_view key) const;
   std::vector<std::string> FieldNames() const;

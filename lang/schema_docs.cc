@@ -51,6 +51,9 @@ std::string SchemaReferenceMarkdown(const std::vector<BlockSchema>& schemas) {
       out += "| `" + field.name + "` | " + TypeColumn(field) + " | " + UnitColumn(field) + " | " +
              default_text + " | " + (range.empty() ? "" : range) + " | " + field.doc + " |\n";
     }
+    for (const auto& [a, b] : schema.ordered) {
+      out += "\nConstraint: `" + a + "` < `" + b + "`.\n";
+    }
     out += "\n";
   }
   return out;
