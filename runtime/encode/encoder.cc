@@ -125,10 +125,13 @@ void CheckObservations(const Eigen::MatrixXd& obs, int input_size, std::string_v
 std::unique_ptr<Encoder> MakeEncoder(const EncoderConfig& config, Rng& init) {
   config.Validate();
   switch (config.kind) {
-    case EncoderKind::kRaw: return MakeRawEncoder(config);
-    case EncoderKind::kPca: return MakePcaEncoder(config);
+    case EncoderKind::kRaw:
+      return MakeRawEncoder(config);
+    case EncoderKind::kPca:
+      return MakePcaEncoder(config);
     case EncoderKind::kDae:
-    case EncoderKind::kVae: return MakeNetworkEncoder(config, init);
+    case EncoderKind::kVae:
+      return MakeNetworkEncoder(config, init);
   }
   throw std::logic_error("encode: unknown encoder kind");
 }

@@ -41,13 +41,13 @@ struct TrainOptions {
   int epochs = 100;
   int batch_size = 100;
   double validation_fraction = 0.1;  // held out for early stopping and the summary's errors
-  int patience = 10;  // epochs without a better validation loss before stopping
+  int patience = 10;                 // epochs without a better validation loss before stopping
 };
 
 struct TrainSummary {
   int epochs_run = 0;
-  double training_loss = 0.0;    // last epoch, mean over its minibatches (weighted)
-  double validation_loss = 0.0;  // of the kept weights (the best epoch); training set if none
+  double training_loss = 0.0;         // last epoch, mean over its minibatches (weighted)
+  double validation_loss = 0.0;       // of the kept weights (the best epoch); training set if none
   double reconstruction_error = 0.0;  // MSE per entry of the decoder mean on held-out rows
   double seconds = 0.0;
   bool stopped_early = false;
@@ -63,8 +63,8 @@ struct EncoderConfig {
   /// Hidden widths of the encoder (the decoder mirrors them). Empty = the paper's:
   /// DAE {120, 50}, VAE {512}.
   std::vector<int> hidden;
-  int latent = 5;      // d' of the autoencoders
-  int components = 5;  // PCA
+  int latent = 5;           // d' of the autoencoders
+  int components = 5;       // PCA
   double corruption = 0.2;  // DAE: probability that an input entry is set to 0
   LatentDynamics dynamics = LatentDynamics::kNone;
   DecoderSigma decoder_sigma = DecoderSigma::kLearned;
@@ -99,8 +99,7 @@ class Encoder {
   /// order, corruption masks and reparameterisation noise from `rng`, in that order.
   /// @throws NumericalError("encode.<kind>", ...) naming the epoch when the loss or weights
   ///         stop being finite; std::invalid_argument on wrong sizes.
-  virtual TrainSummary Train(const TransitionData& data, const TrainOptions& options,
-                             Rng& rng) = 0;
+  virtual TrainSummary Train(const TransitionData& data, const TrainOptions& options, Rng& rng) = 0;
   virtual std::unique_ptr<Encoder> Clone() const = 0;
   /// Writes the weights atomically (temporary file, then rename).
   virtual void Save(const std::filesystem::path& path) const = 0;

@@ -22,8 +22,7 @@ std::unique_ptr<NetworkModel<Scalar>> MakeModel(const EncoderConfig& config) {
   if (config.decoder_sigma == DecoderSigma::kConstant) variance = DecoderVariance::kConstant;
   if (config.decoder_sigma == DecoderSigma::kFixed) variance = DecoderVariance::kFixed;
   return std::make_unique<VaeNetwork<Scalar>>(config.input_size, config.HiddenSizes(),
-                                              config.latent, actions, variance,
-                                              config.fixed_sigma);
+                                              config.latent, actions, variance, config.fixed_sigma);
 }
 
 class NetworkEncoder final : public Encoder {
@@ -54,8 +53,7 @@ class NetworkEncoder final : public Encoder {
     CheckObservations(obs, config_.input_size, stage());
     return model_->Decode(params_, obs.cast<Scalar>(), actions.cast<Scalar>()).cast<double>();
   }
-  TrainSummary Train(const TransitionData& data, const TrainOptions& options,
-                     Rng& rng) override {
+  TrainSummary Train(const TransitionData& data, const TrainOptions& options, Rng& rng) override {
     return TrainNetwork(*model_, data, options, config_.corruption, stage(), rng, params_);
   }
   std::unique_ptr<Encoder> Clone() const override {

@@ -13,10 +13,14 @@ enum class Activation { kIdentity, kRelu, kSigmoid, kSquare };
 
 inline std::string_view ToString(Activation activation) {
   switch (activation) {
-    case Activation::kIdentity: return "identity";
-    case Activation::kRelu: return "relu";
-    case Activation::kSigmoid: return "sigmoid";
-    case Activation::kSquare: return "square";
+    case Activation::kIdentity:
+      return "identity";
+    case Activation::kRelu:
+      return "relu";
+    case Activation::kSigmoid:
+      return "sigmoid";
+    case Activation::kSquare:
+      return "square";
   }
   return "?";
 }
@@ -25,21 +29,27 @@ inline std::string_view ToString(Activation activation) {
 template <typename S>
 void ApplyActivation(Activation activation, const Mat<S>& pre, Mat<S>& out) {
   switch (activation) {
-    case Activation::kIdentity: out = pre; return;
-    case Activation::kRelu: out = pre.cwiseMax(S(0)); return;
+    case Activation::kIdentity:
+      out = pre;
+      return;
+    case Activation::kRelu:
+      out = pre.cwiseMax(S(0));
+      return;
     case Activation::kSigmoid:
       out = (S(1) + (-pre.array()).exp()).inverse().matrix();
       return;
-    case Activation::kSquare: out = pre.array().square().matrix(); return;
+    case Activation::kSquare:
+      out = pre.array().square().matrix();
+      return;
   }
 }
 
 /// Turns grad = dL/d out into dL/d pre in place, given pre and out = f(pre).
 template <typename S>
-void ActivationBackward(Activation activation, const Mat<S>& pre, const Mat<S>& out,
-                        Mat<S>& grad) {
+void ActivationBackward(Activation activation, const Mat<S>& pre, const Mat<S>& out, Mat<S>& grad) {
   switch (activation) {
-    case Activation::kIdentity: return;
+    case Activation::kIdentity:
+      return;
     case Activation::kRelu:
       grad.array() *= (pre.array() > S(0)).template cast<S>();
       return;

@@ -68,8 +68,7 @@ void DaeNetwork<S>::Forward(const Vec<S>& params, const Mat<S>& input, const Mat
 }
 
 template <typename S>
-double DaeNetwork<S>::Loss(const Vec<S>& params, const Batch<S>& batch,
-                           Vec<S>* gradient) const {
+double DaeNetwork<S>::Loss(const Vec<S>& params, const Batch<S>& batch, Vec<S>* gradient) const {
   Trace trace;
   const Mat<S> corrupted =
       batch.mask.size() == 0 ? batch.input : Mat<S>(batch.input.cwiseProduct(batch.mask));

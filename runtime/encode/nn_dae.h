@@ -30,8 +30,7 @@ class DaeNetwork final : public NetworkModel<S> {
   Vec<S> InitialParameters(Rng& rng) const override;
   double Loss(const Vec<S>& params, const Batch<S>& batch, Vec<S>* gradient) const override;
   Mat<S> Encode(const Vec<S>& params, const Mat<S>& input) const override;
-  Mat<S> Decode(const Vec<S>& params, const Mat<S>& input,
-                const Mat<S>& actions) const override;
+  Mat<S> Decode(const Vec<S>& params, const Mat<S>& input, const Mat<S>& actions) const override;
 
  private:
   // Inputs, pre-activations and outputs of every layer of one forward pass.

@@ -59,8 +59,8 @@ void DenseForward(const DenseBlock& block, const Vec<S>& params, const Mat<S>& x
 }
 
 template <typename S>
-void DenseBackward(const DenseBlock& block, const Vec<S>& params, const Mat<S>& x,
-                   const Mat<S>& dy, Vec<S>& grad, Mat<S>* dx) {
+void DenseBackward(const DenseBlock& block, const Vec<S>& params, const Mat<S>& x, const Mat<S>& dy,
+                   Vec<S>& grad, Mat<S>* dx) {
   Weights(block, grad).noalias() += x.transpose() * dy;
   Bias(block.bias_offset, block.out, grad) += dy.colwise().sum();
   if (dx != nullptr) {
@@ -77,8 +77,8 @@ void TiedForward(const TiedBlock& block, const Vec<S>& params, const Mat<S>& x, 
 }
 
 template <typename S>
-void TiedBackward(const TiedBlock& block, const Vec<S>& params, const Mat<S>& x,
-                  const Mat<S>& dy, Vec<S>& grad, Mat<S>* dx) {
+void TiedBackward(const TiedBlock& block, const Vec<S>& params, const Mat<S>& x, const Mat<S>& dy,
+                  Vec<S>& grad, Mat<S>* dx) {
   // y = x W^T + c, so dW = dy^T x (in x out, the shape of W).
   Weights(block.tied, grad).noalias() += dy.transpose() * x;
   Bias(block.bias_offset, block.tied.in, grad) += dy.colwise().sum();
@@ -101,13 +101,13 @@ Vec<S> InitialParameters(const ParameterLayout& layout, Rng& rng) {
   return params;
 }
 
-#define SRL_INSTANTIATE_DENSE(S)                                                             \
-  template void DenseForward<S>(const DenseBlock&, const Vec<S>&, const Mat<S>&, Mat<S>&);  \
-  template void DenseBackward<S>(const DenseBlock&, const Vec<S>&, const Mat<S>&,           \
-                                 const Mat<S>&, Vec<S>&, Mat<S>*);                          \
-  template void TiedForward<S>(const TiedBlock&, const Vec<S>&, const Mat<S>&, Mat<S>&);    \
-  template void TiedBackward<S>(const TiedBlock&, const Vec<S>&, const Mat<S>&,             \
-                                const Mat<S>&, Vec<S>&, Mat<S>*);                           \
+#define SRL_INSTANTIATE_DENSE(S)                                                                 \
+  template void DenseForward<S>(const DenseBlock&, const Vec<S>&, const Mat<S>&, Mat<S>&);       \
+  template void DenseBackward<S>(const DenseBlock&, const Vec<S>&, const Mat<S>&, const Mat<S>&, \
+                                 Vec<S>&, Mat<S>*);                                              \
+  template void TiedForward<S>(const TiedBlock&, const Vec<S>&, const Mat<S>&, Mat<S>&);         \
+  template void TiedBackward<S>(const TiedBlock&, const Vec<S>&, const Mat<S>&, const Mat<S>&,   \
+                                Vec<S>&, Mat<S>*);                                               \
   template Vec<S> InitialParameters<S>(const ParameterLayout&, Rng&);
 
 SRL_INSTANTIATE_DENSE(float)

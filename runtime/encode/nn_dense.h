@@ -26,8 +26,8 @@ struct DenseBlock {
 
 /// A decoder layer y = x W^T + c sharing W with `tied` and owning its bias c.
 struct TiedBlock {
-  DenseBlock tied;                 // the encoder layer whose weights are reused
-  Eigen::Index bias_offset = 0;    // c, tied.in entries
+  DenseBlock tied;               // the encoder layer whose weights are reused
+  Eigen::Index bias_offset = 0;  // c, tied.in entries
 };
 
 /// Hands out consecutive blocks of the flat parameter vector.
@@ -52,8 +52,8 @@ void DenseForward(const DenseBlock& block, const Vec<S>& params, const Mat<S>& x
 
 /// Accumulates dW += x^T dy, db += colsum(dy) into `grad`; if `dx` is given, sets dx = dy W^T.
 template <typename S>
-void DenseBackward(const DenseBlock& block, const Vec<S>& params, const Mat<S>& x,
-                   const Mat<S>& dy, Vec<S>& grad, Mat<S>* dx);
+void DenseBackward(const DenseBlock& block, const Vec<S>& params, const Mat<S>& x, const Mat<S>& dy,
+                   Vec<S>& grad, Mat<S>* dx);
 
 /// y = x W^T + c for the tied decoder layer.
 template <typename S>
@@ -61,8 +61,8 @@ void TiedForward(const TiedBlock& block, const Vec<S>& params, const Mat<S>& x, 
 
 /// Accumulates dW += dy^T x (the transpose of the tied use), dc += colsum(dy); dx = dy W.
 template <typename S>
-void TiedBackward(const TiedBlock& block, const Vec<S>& params, const Mat<S>& x,
-                  const Mat<S>& dy, Vec<S>& grad, Mat<S>* dx);
+void TiedBackward(const TiedBlock& block, const Vec<S>& params, const Mat<S>& x, const Mat<S>& dy,
+                  Vec<S>& grad, Mat<S>* dx);
 
 /// Glorot-uniform weights (U(-r, r), r = sqrt(6 / (in + out))) for every dense block, drawn
 /// block by block in column-major order; every other parameter is zero.

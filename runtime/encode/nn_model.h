@@ -37,8 +37,7 @@ class NetworkModel {
   /// The encoder's mean code of each input row.
   virtual Mat<S> Encode(const Vec<S>& params, const Mat<S>& input) const = 0;
   /// The decoder's mean output for the mean code (through the dynamics layer if any).
-  virtual Mat<S> Decode(const Vec<S>& params, const Mat<S>& input,
-                        const Mat<S>& actions) const = 0;
+  virtual Mat<S> Decode(const Vec<S>& params, const Mat<S>& input, const Mat<S>& actions) const = 0;
 };
 
 }  // namespace srl::runtime::encode

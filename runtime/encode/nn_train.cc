@@ -103,8 +103,8 @@ double ReconstructionError(const NetworkModel<S>& model, const Vec<S>& params,
 template <typename S>
 double RunEpoch(const NetworkModel<S>& model, const Samples<S>& samples,
                 const std::vector<Eigen::Index>& train_rows, const TrainOptions& options,
-                double corruption, const std::string& stage, int epoch, Rng& rng,
-                Adam<S>& adam, Vec<S>& params) {
+                double corruption, const std::string& stage, int epoch, Rng& rng, Adam<S>& adam,
+                Vec<S>& params) {
   const std::vector<Eigen::Index> order = RandomPermutation(train_rows.size(), rng);
   const Eigen::Index n = static_cast<Eigen::Index>(order.size());
   Vec<S> gradient(params.size());
@@ -121,8 +121,8 @@ double RunEpoch(const NetworkModel<S>& model, const Samples<S>& samples,
     if (!std::isfinite(loss) || !gradient.allFinite()) {
       throw NumericalError(stage, "training loss or gradient is not finite at epoch " +
                                       std::to_string(epoch) + " (minibatch starting at " +
-                                      std::to_string(start) + ", loss " +
-                                      std::to_string(loss) + ")");
+                                      std::to_string(start) + ", loss " + std::to_string(loss) +
+                                      ")");
     }
     adam.Step(gradient, params);
     loss_sum += loss * static_cast<double>(end - start);
@@ -137,19 +137,21 @@ double RunEpoch(const NetworkModel<S>& model, const Samples<S>& samples,
 
 template <typename S>
 TrainSummary TrainNetwork(const NetworkModel<S>& model, const TransitionData& data,
-                          const TrainOptions& options, double corruption,
-                          const std::string& stage, Rng& rng, Vec<S>& params) {
+                          const TrainOptions& options, double corruption, const std::string& stage,
+                          Rng& rng, Vec<S>& params) {
   const auto start_time = std::chrono::steady_clock::now();
   if (options.epochs < 0 || options.batch_size <= 0 || !(options.learning_rate > 0.0) ||
       !(options.validation_fraction >= 0.0 && options.validation_fraction < 1.0)) {
-    throw std::invalid_argument(stage + ": need epochs >= 0, batch_size > 0, learning_rate > 0 "
-                                        "and 0 <= validation < 1");
+    throw std::invalid_argument(stage +
+                                ": need epochs >= 0, batch_size > 0, learning_rate > 0 "
+                                "and 0 <= validation < 1");
   }
   const Samples<S> samples = PrepareSamples(model, data);
   const Eigen::Index n = samples.input.rows();
   const std::vector<Eigen::Index> order = RandomPermutation(n, rng);
   Eigen::Index held_out = static_cast<Eigen::Index>(std::floor(options.validation_fraction * n));
-  if (options.validation_fraction > 0.0 && n >= 2) held_out = std::clamp<Eigen::Index>(held_out, 1, n - 1);
+  if (options.validation_fraction > 0.0 && n >= 2)
+    held_out = std::clamp<Eigen::Index>(held_out, 1, n - 1);
   const std::vector<Eigen::Index> validation_rows(order.begin(), order.begin() + held_out);
   const std::vector<Eigen::Index> train_rows(order.begin() + held_out, order.end());
   // Scored every epoch with the same noise, so that epochs compare fairly.
@@ -193,7 +195,7 @@ template TrainSummary TrainNetwork<float>(const NetworkModel<float>&, const Tran
                                           const TrainOptions&, double, const std::string&, Rng&,
                                           Vec<float>&);
 template TrainSummary TrainNetwork<double>(const NetworkModel<double>&, const TransitionData&,
-                                           const TrainOptions&, double, const std::string&,
-                                           Rng&, Vec<double>&);
+                                           const TrainOptions&, double, const std::string&, Rng&,
+                                           Vec<double>&);
 
 }  // namespace srl::runtime::encode

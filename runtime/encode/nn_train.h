@@ -17,8 +17,8 @@ namespace srl::runtime::encode {
 /// @throws NumericalError(stage, ...) naming the epoch when the loss or weights are not finite.
 template <typename S>
 TrainSummary TrainNetwork(const NetworkModel<S>& model, const TransitionData& data,
-                          const TrainOptions& options, double corruption,
-                          const std::string& stage, Rng& rng, Vec<S>& params);
+                          const TrainOptions& options, double corruption, const std::string& stage,
+                          Rng& rng, Vec<S>& params);
 
 /// A permutation of 0..n-1 by Fisher-Yates on `rng`.
 std::vector<Eigen::Index> RandomPermutation(Eigen::Index n, Rng& rng);

@@ -131,8 +131,7 @@ double VaeNetwork<S>::Loss(const Vec<S>& params, const Batch<S>& batch, Vec<S>* 
   if (log_variance_head_) {
     const Mat<S> precision = (-trace.log_variance.array()).exp().matrix();
     grad_mean = residual.cwiseProduct(precision);
-    grad_log_variance =
-        (S(0.5) * (S(1) - residual.array().square() * precision.array())).matrix();
+    grad_log_variance = (S(0.5) * (S(1) - residual.array().square() * precision.array())).matrix();
     grad_log_variance.array().colwise() *= scale.array();
   } else {
     const S precision = std::exp(-trace.log_variance(0, 0));
@@ -158,7 +157,7 @@ double VaeNetwork<S>::Loss(const Vec<S>& params, const Batch<S>& batch, Vec<S>* 
   // z = mu + sigma eps, plus the KL: d/dmu = mu, d/dsigma = sigma - 1 / sigma.
   Mat<S> grad_mu = grad_z;
   Mat<S> grad_sigma = batch.noise.size() == 0 ? Mat<S>(Mat<S>::Zero(rows, latent_))
-                                               : Mat<S>(grad_z.cwiseProduct(batch.noise));
+                                              : Mat<S>(grad_z.cwiseProduct(batch.noise));
   Mat<S> kl_mu = trace.mu;
   Mat<S> kl_sigma = (trace.sigma.array() - trace.sigma.array().inverse()).matrix();
   kl_mu.array().colwise() *= scale.array();
@@ -192,24 +191,23 @@ void VaeNetwork<S>::DecoderBackward(const Vec<S>& params, const Trace& trace,
 }
 
 template <typename S>
-void VaeNetwork<S>::EncoderBackward(const Vec<S>& params, const Mat<S>& input,
-                                    const Trace& trace, const Mat<S>& grad_mu,
-                                    const Mat<S>& grad_sigma, Vec<S>& gradient) const {
+void VaeNetwork<S>::EncoderBackward(const Vec<S>& params, const Mat<S>& input, const Trace& trace,
+                                    const Mat<S>& grad_mu, const Mat<S>& grad_sigma,
+                                    Vec<S>& gradient) const {
   const Mat<S>& features = encoder_.empty() ? input : trace.encoder_out.back();
   Mat<S> grad_pre = grad_sigma;
   ActivationBackward(Activation::kSquare, trace.sigma_pre, trace.sigma, grad_pre);
   const bool need_input_grad = !encoder_.empty();
   Mat<S> grad_h, grad_extra;
-  DenseBackward(mu_head_, params, features, grad_mu, gradient,
-                need_input_grad ? &grad_h : nullptr);
+  DenseBackward(mu_head_, params, features, grad_mu, gradient, need_input_grad ? &grad_h : nullptr);
   DenseBackward(sigma_head_, params, features, grad_pre, gradient,
                 need_input_grad ? &grad_extra : nullptr);
   if (!need_input_grad) return;
   grad_h += grad_extra;
   for (size_t i = encoder_.size(); i-- > 0;) {
     ActivationBackward(Activation::kRelu, trace.encoder_pre[i], trace.encoder_out[i], grad_h);
-    DenseBackward(encoder_[i], params, i == 0 ? input : trace.encoder_out[i - 1], grad_h,
-                  gradient, i == 0 ? nullptr : &grad_extra);
+    DenseBackward(encoder_[i], params, i == 0 ? input : trace.encoder_out[i - 1], grad_h, gradient,
+                  i == 0 ? nullptr : &grad_extra);
     if (i > 0) grad_h.swap(grad_extra);
   }
 }

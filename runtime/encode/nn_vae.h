@@ -46,8 +46,7 @@ class VaeNetwork final : public NetworkModel<S> {
   Vec<S> InitialParameters(Rng& rng) const override;
   double Loss(const Vec<S>& params, const Batch<S>& batch, Vec<S>* gradient) const override;
   Mat<S> Encode(const Vec<S>& params, const Mat<S>& input) const override;
-  Mat<S> Decode(const Vec<S>& params, const Mat<S>& input,
-                const Mat<S>& actions) const override;
+  Mat<S> Decode(const Vec<S>& params, const Mat<S>& input, const Mat<S>& actions) const override;
   ElboTerms Elbo(const Vec<S>& params, const Batch<S>& batch) const;
   /// The encoder's standard deviations sigma_enc(x), one row per input.
   Mat<S> EncodeSigma(const Vec<S>& params, const Mat<S>& input) const;
@@ -62,11 +61,9 @@ class VaeNetwork final : public NetworkModel<S> {
   void Forward(const Vec<S>& params, const Mat<S>& input, const Mat<S>& actions,
                const Mat<S>& noise, Trace& trace) const;
   void DecoderBackward(const Vec<S>& params, const Trace& trace, const Mat<S>& grad_mean,
-                       const Mat<S>& grad_log_variance, Vec<S>& gradient,
-                       Mat<S>& grad_code) const;
+                       const Mat<S>& grad_log_variance, Vec<S>& gradient, Mat<S>& grad_code) const;
   void EncoderBackward(const Vec<S>& params, const Mat<S>& input, const Trace& trace,
-                       const Mat<S>& grad_mu, const Mat<S>& grad_sigma,
-                       Vec<S>& gradient) const;
+                       const Mat<S>& grad_mu, const Mat<S>& grad_sigma, Vec<S>& gradient) const;
   // Per-sample -log p(target | z) and its derivatives by mean and log-variance.
   Vec<S> NegativeLogLikelihood(const Trace& trace, const Mat<S>& target) const;
 

@@ -7,16 +7,19 @@ namespace srl::runtime::encode {
 
 std::string_view ToString(RetrainSchedule schedule) {
   switch (schedule) {
-    case RetrainSchedule::kOnce: return "once";
-    case RetrainSchedule::kEachIteration: return "each_iteration";
-    case RetrainSchedule::kAllData: return "all_data";
+    case RetrainSchedule::kOnce:
+      return "once";
+    case RetrainSchedule::kEachIteration:
+      return "each_iteration";
+    case RetrainSchedule::kAllData:
+      return "all_data";
   }
   return "?";
 }
 
 std::optional<RetrainSchedule> ParseRetrainSchedule(std::string_view text) {
-  for (RetrainSchedule schedule : {RetrainSchedule::kOnce, RetrainSchedule::kEachIteration,
-                                   RetrainSchedule::kAllData}) {
+  for (RetrainSchedule schedule :
+       {RetrainSchedule::kOnce, RetrainSchedule::kEachIteration, RetrainSchedule::kAllData}) {
     if (ToString(schedule) == text) return schedule;
   }
   return std::nullopt;
@@ -37,9 +40,12 @@ double WeightOf(const ScheduleConfig& config, int age) {
 bool Selected(const ScheduleConfig& config, int age) {
   if (age < 0) return false;  // collected after the current iteration
   switch (config.schedule) {
-    case RetrainSchedule::kOnce: return true;  // filtered to iteration 0 by the caller
-    case RetrainSchedule::kEachIteration: return age < config.window_iterations;
-    case RetrainSchedule::kAllData: return true;
+    case RetrainSchedule::kOnce:
+      return true;  // filtered to iteration 0 by the caller
+    case RetrainSchedule::kEachIteration:
+      return age < config.window_iterations;
+    case RetrainSchedule::kAllData:
+      return true;
   }
   return false;
 }

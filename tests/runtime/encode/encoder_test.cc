@@ -13,6 +13,8 @@
 #include "runtime/core/atomic_file.h"
 #include "runtime/core/errors.h"
 #include "runtime/encode/nn_serialize.h"
+#include "runtime/encode/schedule.h"
+#include "tests/runtime/encode/gradient_check.h"
 #include "tests/runtime/encode/pendulum_data.h"
 
 namespace srl::runtime::encode {
@@ -79,8 +81,8 @@ TEST_F(EncoderTest, PcaMatchesSvdReference) {
   for (int k = 0; k < 5; ++k) {
     // Same component up to sign; the sign convention makes the largest basis entry positive.
     const double sign = features.col(k).dot(reference.col(k)) < 0.0 ? -1.0 : 1.0;
-    EXPECT_LT((features.col(k) - sign * reference.col(k)).norm(),
-              1e-8 * reference.col(k).norm()) << "component " << k;
+    EXPECT_LT((features.col(k) - sign * reference.col(k)).norm(), 1e-8 * reference.col(k).norm())
+        << "component " << k;
   }
   // In-sample error = the discarded singular values' energy.
   const Eigen::VectorXd s = svd.singularValues();
@@ -98,7 +100,6 @@ TEST_F(EncoderTest, DaeReconstructionBeatsTheMeanImage) {
   TrainSummary summary;
   auto dae = Trained(config, 3, &summary);
   EXPECT_EQ(dae->feature_size(), 10);
-  std::cerr << "dae " << HeldOutError(*dae) << " mean " << MeanError() << " ep " << summary.epochs_run << " s " << summary.seconds << "\n";
   EXPECT_LT(HeldOutError(*dae), 0.3 * MeanError());
   EXPECT_LT(summary.reconstruction_error, 0.3 * MeanError());
 }
@@ -109,7 +110,6 @@ TEST_F(EncoderTest, VaeReconstructionBeatsTheMeanImage) {
   config.hidden = {64};
   TrainSummary summary;
   auto vae = Trained(config, 4, &summary);
-  std::cerr << "vae " << HeldOutError(*vae) << " mean " << MeanError() << " ep " << summary.epochs_run << " s " << summary.seconds << " loss " << summary.validation_loss << "\n";
   EXPECT_LT(HeldOutError(*vae), 0.3 * MeanError());
 }
 
@@ -136,7 +136,6 @@ TEST_F(EncoderTest, VaeElboIncreasesOverTraining) {
     vae->Train(*train_, stage, rng);
     elbo.push_back(-held_out_negative_elbo());
   }
-  std::cerr << "elbo " << elbo[0] << " " << elbo[1] << " " << elbo[2] << " " << elbo[3] << "\n";
   for (size_t k = 1; k < elbo.size(); ++k) EXPECT_GT(elbo[k], elbo[k - 1]) << "stage " << k;
 }
 
@@ -153,9 +152,8 @@ TEST_F(EncoderTest, DynamicsPredictNextImageBetterThanCopying) {
   for (const EncoderConfig& config : {dae, vae}) {
     auto encoder = Trained(config, 6);
     EXPECT_TRUE(encoder->uses_transitions());
-    const double error = MeanSquaredError(encoder->Predict(test_->obs, test_->actions),
-                                          test_->next_obs);
-    std::cerr << "dyn " << error << " copy " << copy_error << "\n";
+    const double error =
+        MeanSquaredError(encoder->Predict(test_->obs, test_->actions), test_->next_obs);
     EXPECT_LT(error, 0.9 * copy_error) << ToString(config.kind);
   }
 }
@@ -256,6 +254,68 @@ TEST_F(EncoderTest, DivergenceIsReportedAsNumericalError) {
   config.training.learning_rate = 1e4;
   config.training.patience = 0;
   EXPECT_THROW(Trained(config, 14), NumericalError);
+}
+
+// Tactile-like windows: 12 steps x 19 electrodes driven by 3 hidden factors through a fixed
+// smooth map, plus 1 % noise.
+TransitionData TactileWindows(int n, uint64_t seed) {
+  Rng rng = MakeStream(seed, "tactile");
+  Rng map_rng = MakeStream(99, "tactile-map");
+  const Eigen::MatrixXd mixing = testing::NormalMatrix(map_rng, 3, 228);
+  TransitionData data;
+  data.obs.resize(n, 228);
+  for (int i = 0; i < n; ++i) {
+    const Eigen::RowVector3d factors(UniformReal(rng, -1, 1), UniformReal(rng, -1, 1),
+                                     UniformReal(rng, -1, 1));
+    for (int j = 0; j < 228; ++j) {
+      data.obs(i, j) = std::tanh(factors.dot(mixing.col(j))) + Normal(rng, 0.0, 0.01);
+    }
+  }
+  return data;
+}
+
+TEST(TactileEncoderTest, ConstantSigmaVaeWithRecencyWeightsReconstructs) {
+  // The tactile network 228-512-3 with one learned decoder sigma, 15 epochs, trained on four
+  // iterations of data weighted 3 / 2 / 1 by recency.
+  EncoderConfig config;
+  config.kind = EncoderKind::kVae;
+  config.input_size = 228;
+  config.hidden = {512};
+  config.latent = 3;
+  config.decoder_sigma = DecoderSigma::kConstant;
+  config.training.epochs = 15;
+  config.training.batch_size = 50;
+  const TransitionData all = TactileWindows(600, 1);
+  const TransitionData held_out = TactileWindows(200, 2);
+  std::vector<int> iteration(600);
+  for (int i = 0; i < 600; ++i) iteration[i] = i / 150;
+  ScheduleConfig schedule;
+  schedule.schedule = RetrainSchedule::kAllData;
+  const TransitionData set = BuildTrainingSet(all, SelectTrainingSamples(schedule, iteration, 3));
+  EXPECT_EQ(set.weights[599], 3.0);
+  Rng init = MakeStream(16, "init");
+  Rng rng = MakeStream(16, "train");
+  auto vae = MakeEncoder(config, init);
+  vae->Train(set, config.training, rng);
+  EXPECT_EQ(vae->feature_size(), 3);
+  const double error = MeanSquaredError(vae->Reconstruct(held_out.obs), held_out.obs);
+  EXPECT_LT(error, 0.2 * MeanImageError(all.obs, held_out.obs));
+}
+
+TEST_F(EncoderTest, WeightsAreNormalisedToMeanOne) {
+  EncoderConfig config = Config(EncoderKind::kVae, 1);
+  config.hidden = {8};
+  TransitionData doubled = *train_;
+  doubled.weights = Eigen::VectorXd::Constant(train_->obs.rows(), 2.0);
+  Rng init_a = MakeStream(17, "init"), init_b = MakeStream(17, "init");
+  Rng rng_a = MakeStream(17, "train"), rng_b = MakeStream(17, "train");
+  auto a = MakeEncoder(config, init_a);
+  auto b = MakeEncoder(config, init_b);
+  a->Train(*train_, config.training, rng_a);
+  b->Train(doubled, config.training, rng_b);
+  EXPECT_EQ(a->Encode(test_->obs), b->Encode(test_->obs));
+  doubled.weights[0] = -1.0;
+  EXPECT_THROW(b->Train(doubled, config.training, rng_b), std::invalid_argument);
 }
 
 TEST_F(EncoderTest, WrongSizesAreRejected) {

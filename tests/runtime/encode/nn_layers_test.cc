@@ -109,7 +109,9 @@ TEST_P(ActivationTest, BackwardMatchesFiniteDifferences) {
 INSTANTIATE_TEST_SUITE_P(AllKinds, ActivationTest,
                          ::testing::Values(Activation::kIdentity, Activation::kRelu,
                                            Activation::kSigmoid, Activation::kSquare),
-                         [](const auto& test_info) { return std::string(ToString(test_info.param)); });
+                         [](const auto& test_info) {
+                           return std::string(ToString(test_info.param));
+                         });
 
 TEST(ActivationTest, ValuesAreTheDocumentedFunctions) {
   MatD a(1, 3);

@@ -42,8 +42,8 @@ double GradientError(const NetworkModel<double>& model, const Batch<double>& bat
   params += 0.1 * NormalMatrix(rng, params.size(), 1).col(0);
   VecD analytic = VecD::Zero(params.size());
   model.Loss(params, batch, &analytic);
-  const VecD numerical = NumericalGradient(
-      [&](const VecD& p) { return model.Loss(p, batch, nullptr); }, params);
+  const VecD numerical =
+      NumericalGradient([&](const VecD& p) { return model.Loss(p, batch, nullptr); }, params);
   return RelativeError(analytic, numerical);
 }
 
@@ -111,11 +111,11 @@ TEST(VaeNetworkTest, KlTermIsTheClosedFormOfTheEncoderGaussian) {
   const MatD mu = vae.Encode(params, batch.input);
   const MatD sigma = vae.EncodeSigma(params, batch.input);
   // 0.5 sum (mu^2 + sigma^2 - log sigma^2 - 1), weighted mean over rows.
-  const VecD kl = (0.5 * (mu.array().square() + sigma.array().square() -
-                          sigma.array().square().log() - 1.0))
-                      .matrix()
-                      .rowwise()
-                      .sum();
+  const VecD kl =
+      (0.5 * (mu.array().square() + sigma.array().square() - sigma.array().square().log() - 1.0))
+          .matrix()
+          .rowwise()
+          .sum();
   const auto terms = vae.Elbo(params, batch);
   EXPECT_NEAR(terms.kl, kl.dot(batch.weights) / kRows, 1e-12);
   EXPECT_NEAR(-terms.elbo(), vae.Loss(params, batch, nullptr), 1e-10);

@@ -31,8 +31,8 @@ inline TransitionData PendulumTransitions(int rollouts, int steps, uint64_t seed
       const double torque = UniformReal(rng, -30.0, 30.0);
       data.obs.row(row) = camera.Observe(state, before, rng).transpose();
       const double inertia = mass_kg * length_m * length_m;
-      const double acceleration = gravity / length_m * std::sin(state[0]) +
-                                  (torque - friction * state[1]) / inertia;
+      const double acceleration =
+          gravity / length_m * std::sin(state[0]) + (torque - friction * state[1]) / inertia;
       Eigen::Vector2d next(state[0] + dt_s * state[1], state[1] + dt_s * acceleration);
       data.next_obs.row(row) = camera.Observe(next, state, rng).transpose();
       data.actions(row, 0) = torque / 30.0;
