@@ -1,5 +1,6 @@
 // Values against their schema: types, units (converted to SI), integer-ness, ranges, enum
 // values, and sweeps (a list for a scalar key, a list of lists for a list key).
+#include <algorithm>
 #include <cmath>
 
 #include "lang/checker_internal.h"
@@ -282,6 +283,15 @@ Setting ConvertSetting(const ast::Value& value, const FieldSchema& field, Contex
   for (const ast::Value& item : items) {
     std::optional<FieldValue> one = converter.One(item);
     if (!one) {
+      setting.bad = true;
+      continue;
+    }
+    // Two equal points would give two runs of one name and one configuration.
+    auto equal = std::find(setting.options.begin(), setting.options.end(), *one);
+    if (equal != setting.options.end()) {
+      Diagnostic* d = context.Error(item.range(), StrCat("'", field.name, "' sweeps over ",
+                                                         SourceText(item.range()), " twice"));
+      if (d) d->notes.push_back({equal->range, "the same value here"});
       setting.bad = true;
       continue;
     }
