@@ -41,7 +41,8 @@ void RenderLocated(const SourceRange& range, Severity severity, const std::strin
   size_t shown_begin = line_begin;
   size_t shown_end = line_end;
   if (line.size() > kMaxQuotedBytes) {
-    shown_begin = begin > line_begin + kContextBeforeBytes ? begin - kContextBeforeBytes : line_begin;
+    shown_begin =
+        begin > line_begin + kContextBeforeBytes ? begin - kContextBeforeBytes : line_begin;
     while (shown_begin > line_begin && IsContinuationByte(text[shown_begin])) --shown_begin;
     shown_end = std::min(line_end, shown_begin + kMaxQuotedBytes);
     while (shown_end < line_end && IsContinuationByte(text[shown_end])) ++shown_end;
@@ -102,8 +103,8 @@ std::string Render(const Diagnostic& diagnostic) {
   if (diagnostic.range.valid()) {
     RenderLocated(diagnostic.range, diagnostic.severity, diagnostic.message, &out);
   } else {
-    out += std::string("srl: ") + SeverityName(diagnostic.severity) + ": " + diagnostic.message +
-           "\n";
+    out +=
+        std::string("srl: ") + SeverityName(diagnostic.severity) + ": " + diagnostic.message + "\n";
   }
   for (const Note& note : diagnostic.notes) {
     if (note.range.valid()) {

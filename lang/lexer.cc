@@ -28,19 +28,32 @@ bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' ||
 
 TokenKind PunctuationKind(char c) {
   switch (c) {
-    case '{': return TokenKind::kLeftBrace;
-    case '}': return TokenKind::kRightBrace;
-    case '[': return TokenKind::kLeftBracket;
-    case ']': return TokenKind::kRightBracket;
-    case '=': return TokenKind::kEquals;
-    case ',': return TokenKind::kComma;
-    case '.': return TokenKind::kDot;
-    case ':': return TokenKind::kColon;
-    case '*': return TokenKind::kStar;
-    case '/': return TokenKind::kSlash;
-    case '^': return TokenKind::kCaret;
-    case '%': return TokenKind::kPercent;
-    default: return TokenKind::kError;
+    case '{':
+      return TokenKind::kLeftBrace;
+    case '}':
+      return TokenKind::kRightBrace;
+    case '[':
+      return TokenKind::kLeftBracket;
+    case ']':
+      return TokenKind::kRightBracket;
+    case '=':
+      return TokenKind::kEquals;
+    case ',':
+      return TokenKind::kComma;
+    case '.':
+      return TokenKind::kDot;
+    case ':':
+      return TokenKind::kColon;
+    case '*':
+      return TokenKind::kStar;
+    case '/':
+      return TokenKind::kSlash;
+    case '^':
+      return TokenKind::kCaret;
+    case '%':
+      return TokenKind::kPercent;
+    default:
+      return TokenKind::kError;
   }
 }
 
@@ -136,9 +149,8 @@ class Lexer {
         }
         size_t escape_end = i + 2;
         while (escape_end < text_.size() && (text_[escape_end] & 0xC0) == 0x80) ++escape_end;
-        Report(Range(i, escape_end),
-                    Concat({"unknown escape '", text_.substr(i, escape_end - i),
-                            "' in string (use \\\" \\\\ \\n or \\t)"}));
+        Report(Range(i, escape_end), Concat({"unknown escape '", text_.substr(i, escape_end - i),
+                                             "' in string (use \\\" \\\\ \\n or \\t)"}));
         ok = false;
         i = escape_end;
         continue;
@@ -168,8 +180,7 @@ class Lexer {
     if ((At(i) == '.' && IsDigit(At(i + 1))) || IsDigit(At(i))) {
       // `1.2.3`: take the whole malformed literal as one bad token.
       while (i < text_.size() && (IsIdentifierChar(text_[i]) || text_[i] == '.')) ++i;
-      Report(Range(begin, i),
-                  Concat({"invalid number '", text_.substr(begin, i - begin), "'"}));
+      Report(Range(begin, i), Concat({"invalid number '", text_.substr(begin, i - begin), "'"}));
       Emit(TokenKind::kError, begin, i);
       return;
     }
@@ -202,7 +213,8 @@ class Lexer {
         ++end;
       }
       char hex[8];
-      std::snprintf(hex, sizeof hex, "0x%02X", static_cast<unsigned>(static_cast<unsigned char>(c)));
+      std::snprintf(hex, sizeof hex, "0x%02X",
+                    static_cast<unsigned>(static_cast<unsigned char>(c)));
       message = Concat({"unexpected control character ", hex});
     } else {
       message = Concat({"unexpected '", std::string_view(&text_[pos_], 1), "'"});

@@ -45,9 +45,7 @@ class Parser {
  private:
   // Token access. `pos_` indexes all tokens (trivia included); Peek skips trivia without
   // consuming it, Take consumes it (collecting comments into pending_) and one more token.
-  size_t Significant(size_t i) const {
-    return next_significant_[std::min(i, tokens_.size() - 1)];
-  }
+  size_t Significant(size_t i) const { return next_significant_[std::min(i, tokens_.size() - 1)]; }
   size_t PeekIndex(int n = 0) const {
     size_t i = Significant(pos_);
     for (int k = 0; k < n; ++k) i = Significant(i + 1);
@@ -93,7 +91,8 @@ class Parser {
     pending_.clear();
   }
   void TakeTrailing(Comments* comments) {
-    if (tokens_[pos_].kind == TokenKind::kComment) comments->trailing = MakeComment(tokens_[pos_++]);
+    if (tokens_[pos_].kind == TokenKind::kComment)
+      comments->trailing = MakeComment(tokens_[pos_++]);
     // Comments met inside the node move above it.
     for (auto& comment : pending_) comments->leading.push_back(std::move(comment));
     pending_.clear();
@@ -263,8 +262,7 @@ bool Parser::ParseEntry(ast::Entry* entry) {
   }
   const Token& equals = Peek();
   if (equals.kind != TokenKind::kEquals) {
-    Fail(equals, AfterOrAt(last_, equals),
-         "expected '=' after key '" + entry->DottedPath() + "'");
+    Fail(equals, AfterOrAt(last_, equals), "expected '=' after key '" + entry->DottedPath() + "'");
     return false;
   }
   Take();
@@ -407,8 +405,7 @@ bool Parser::ParseList(ast::List* list) {
     const Token& token = Peek();
     bool next_key = token.kind == TokenKind::kIdentifier &&
                     (PeekIs(TokenKind::kEquals, 1) || PeekIs(TokenKind::kDot, 1));
-    if (next_key || token.kind == TokenKind::kRightBrace ||
-        token.kind == TokenKind::kEndOfFile) {
+    if (next_key || token.kind == TokenKind::kRightBrace || token.kind == TokenKind::kEndOfFile) {
       ok = ParseListEnd(open, &done);
       break;
     }
@@ -540,8 +537,8 @@ bool Parser::ParseUnitFactor(char op, ast::Unit* unit) {
     Take();
     const Token& exponent = Peek();
     std::string_view text = exponent.text;
-    bool integer = exponent.kind == TokenKind::kNumber &&
-                   text.find_first_of(".eE") == std::string_view::npos;
+    bool integer =
+        exponent.kind == TokenKind::kNumber && text.find_first_of(".eE") == std::string_view::npos;
     if (!integer) {
       Fail(exponent, AfterOrAt(last_, exponent), "expected an integer exponent after '^'");
       return false;

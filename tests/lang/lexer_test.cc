@@ -9,25 +9,44 @@ namespace {
 
 const char* KindName(TokenKind kind) {
   switch (kind) {
-    case TokenKind::kIdentifier: return "id";
-    case TokenKind::kNumber: return "num";
-    case TokenKind::kString: return "str";
-    case TokenKind::kComment: return "comment";
-    case TokenKind::kLeftBrace: return "{";
-    case TokenKind::kRightBrace: return "}";
-    case TokenKind::kLeftBracket: return "[";
-    case TokenKind::kRightBracket: return "]";
-    case TokenKind::kEquals: return "=";
-    case TokenKind::kComma: return ",";
-    case TokenKind::kDot: return ".";
-    case TokenKind::kColon: return ":";
-    case TokenKind::kStar: return "*";
-    case TokenKind::kSlash: return "/";
-    case TokenKind::kCaret: return "^";
-    case TokenKind::kPercent: return "%";
-    case TokenKind::kNewline: return "nl";
-    case TokenKind::kError: return "error";
-    case TokenKind::kEndOfFile: return "eof";
+    case TokenKind::kIdentifier:
+      return "id";
+    case TokenKind::kNumber:
+      return "num";
+    case TokenKind::kString:
+      return "str";
+    case TokenKind::kComment:
+      return "comment";
+    case TokenKind::kLeftBrace:
+      return "{";
+    case TokenKind::kRightBrace:
+      return "}";
+    case TokenKind::kLeftBracket:
+      return "[";
+    case TokenKind::kRightBracket:
+      return "]";
+    case TokenKind::kEquals:
+      return "=";
+    case TokenKind::kComma:
+      return ",";
+    case TokenKind::kDot:
+      return ".";
+    case TokenKind::kColon:
+      return ":";
+    case TokenKind::kStar:
+      return "*";
+    case TokenKind::kSlash:
+      return "/";
+    case TokenKind::kCaret:
+      return "^";
+    case TokenKind::kPercent:
+      return "%";
+    case TokenKind::kNewline:
+      return "nl";
+    case TokenKind::kError:
+      return "error";
+    case TokenKind::kEndOfFile:
+      return "eof";
   }
   return "?";
 }
@@ -70,9 +89,7 @@ TEST(LexerTest, NumbersWithSignsDecimalsAndExponents) {
             "num(-1) num(1e-6) num(2.5E+3) num(+4) num(0.25) num(10) eof");
 }
 
-TEST(LexerTest, NumberWithUnitSuffixSplits) {
-  EXPECT_EQ(Tokens("50ms"), "num(50) id(ms) eof");
-}
+TEST(LexerTest, NumberWithUnitSuffixSplits) { EXPECT_EQ(Tokens("50ms"), "num(50) id(ms) eof"); }
 
 TEST(LexerTest, DimensionsWithoutSpacesSplitAtX) {
   EXPECT_EQ(Tokens("20x20"), "num(20) id(x) num(20) eof");

@@ -428,8 +428,7 @@ TEST_F(ParserTest, AllErrorsOfAFileAreReported) {
   EXPECT_NE(errors.find("f.srl:8:11: error: expected a number after 'x' in dimensions"),
             std::string::npos)
       << errors;
-  EXPECT_NE(errors.find("f.srl:10:15: error: expected a key or '}', found '%'"),
-            std::string::npos)
+  EXPECT_NE(errors.find("f.srl:10:15: error: expected a key or '}', found '%'"), std::string::npos)
       << errors;
 }
 
