@@ -102,9 +102,8 @@ void BM_CollectRollouts(benchmark::State& state) {
   }
   state.SetItemsProcessed(steps);
   // Seconds per environment step (printed with an SI prefix: 30u = 30 microseconds).
-  state.counters["time_per_step"] = benchmark::Counter(static_cast<double>(steps),
-                                                     benchmark::Counter::kIsRate |
-                                                         benchmark::Counter::kInvert);
+  state.counters["time_per_step"] = benchmark::Counter(
+      static_cast<double>(steps), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.SetLabel(state.range(1) == 0 ? "state" : "camera");
 }
 BENCHMARK(BM_CollectRollouts)

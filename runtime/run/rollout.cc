@@ -37,8 +37,8 @@ Rollout Finish(ActiveRollout& active, uint64_t index, EndReason reason, int stat
   rollout.observations = ToMatrix(active.observations, observation_size);
   rollout.actions = ToMatrix(active.actions, action_size);
   rollout.executed_actions = ToMatrix(active.executed_actions, action_size);
-  rollout.rewards = Eigen::Map<const Eigen::VectorXd>(active.rewards.data(),
-                                                      static_cast<Eigen::Index>(active.rewards.size()));
+  rollout.rewards = Eigen::Map<const Eigen::VectorXd>(
+      active.rewards.data(), static_cast<Eigen::Index>(active.rewards.size()));
   rollout.end_reason = reason;
   return rollout;
 }
@@ -46,11 +46,10 @@ Rollout Finish(ActiveRollout& active, uint64_t index, EndReason reason, int stat
 void CheckRows(const Eigen::MatrixXd& matrix, Eigen::Index rows, Eigen::Index cols,
                const char* what) {
   if (matrix.rows() != rows || (cols >= 0 && matrix.cols() != cols)) {
-    throw std::invalid_argument(std::string("rollout: ") + what + " returned " +
-                                std::to_string(matrix.rows()) + " x " +
-                                std::to_string(matrix.cols()) + ", expected " +
-                                std::to_string(rows) + " rows" +
-                                (cols >= 0 ? " x " + std::to_string(cols) : std::string()));
+    throw std::invalid_argument(
+        std::string("rollout: ") + what + " returned " + std::to_string(matrix.rows()) + " x " +
+        std::to_string(matrix.cols()) + ", expected " + std::to_string(rows) + " rows" +
+        (cols >= 0 ? " x " + std::to_string(cols) : std::string()));
   }
 }
 
@@ -120,8 +119,8 @@ std::vector<Rollout> CollectRollouts(const Environment& env, const Sensor& senso
     size_t kept = 0;
     for (size_t i = 0; i < active.size(); ++i) {
       ActiveRollout& a = active[i];
-      const StepResult result = env.Step(a.state, actions.row(i).transpose(),
-                                         a.streams.control_noise);
+      const StepResult result =
+          env.Step(a.state, actions.row(i).transpose(), a.streams.control_noise);
       const Eigen::VectorXd next_observation =
           sensor.Observe(result.next_state, a.state, a.streams.sensor_noise);
       a.state = result.next_state;
@@ -138,8 +137,8 @@ std::vector<Rollout> CollectRollouts(const Environment& env, const Sensor& senso
         reason = EndReason::kStepLimit;
       }
       if (reason != EndReason::kNone) {
-        done[a.slot] = Finish(a, options.first_index + a.slot, reason, state_size,
-                              observation_size, action_size);
+        done[a.slot] = Finish(a, options.first_index + a.slot, reason, state_size, observation_size,
+                              action_size);
         continue;
       }
       if (kept != i) {

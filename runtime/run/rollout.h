@@ -29,12 +29,12 @@ struct RolloutStreams {
 /// One roll-out of T steps. Row t of `states`/`observations` is the state/observation before
 /// step t; the last row (T) is the state reached by the final step, recorded before the reset.
 struct Rollout {
-  uint64_t index = 0;                // roll-out index: which streams it used
-  Eigen::MatrixXd states;            // (T+1) x S, true environment state
-  Eigen::MatrixXd observations;      // (T+1) x O
-  Eigen::MatrixXd actions;           // T x A, clipped commanded actions
-  Eigen::MatrixXd executed_actions;  // T x A, what the plant received (with control noise)
-  Eigen::VectorXd rewards;           // T, reward of (state t, action t)
+  uint64_t index = 0;                       // roll-out index: which streams it used
+  Eigen::MatrixXd states;                   // (T+1) x S, true environment state
+  Eigen::MatrixXd observations;             // (T+1) x O
+  Eigen::MatrixXd actions;                  // T x A, clipped commanded actions
+  Eigen::MatrixXd executed_actions;         // T x A, what the plant received (with control noise)
+  Eigen::VectorXd rewards;                  // T, reward of (state t, action t)
   EndReason end_reason = EndReason::kNone;  // kReset (the reset coin) or kStepLimit
 
   int steps() const { return static_cast<int>(rewards.size()); }
@@ -49,7 +49,7 @@ struct RolloutOptions {
   uint64_t seed = 0;         // stream seed, e.g. the evaluation seed
   uint64_t first_index = 0;  // roll-outs first_index .. first_index + count - 1
   int count = 1;
-  bool explore = true;  // passed to Policy::Act
+  bool explore = true;   // passed to Policy::Act
   int max_steps = 1000;  // truncation (EndReason::kStepLimit)
   /// Append a column with the time since the roll-out started (s) to the features, for
   /// open-loop policies such as SinePolicy.

@@ -55,8 +55,7 @@ std::vector<Rollout> RunRollouts(const Pendulum& pendulum, const Camera& camera,
     rollout_options.seed = options.seed;
     rollout_options.first_index = index;
     rollout_options.count = 1;
-    rollout_options.max_steps =
-        static_cast<int>(std::min<long>(pendulum.max_steps(), remaining));
+    rollout_options.max_steps = static_cast<int>(std::min<long>(pendulum.max_steps(), remaining));
     rollout_options.append_time_feature = options.policy == SimulatePolicy::kSine;
     rollouts.push_back(
         CollectRollouts(pendulum, camera, IdentityFeaturizer(), *policy, rollout_options).front());

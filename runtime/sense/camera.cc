@@ -46,12 +46,11 @@ std::vector<std::string> CameraConfig::Validate() const {
         "must be in [1, 4096]");
   check(std::isfinite(blur_fraction) && blur_fraction > 0.0, "blur_fraction", blur_fraction,
         "must be > 0");
-  check(std::isfinite(pixel_noise_fraction) && pixel_noise_fraction >= 0.0,
-        "pixel_noise_fraction", pixel_noise_fraction, "must be >= 0");
+  check(std::isfinite(pixel_noise_fraction) && pixel_noise_fraction >= 0.0, "pixel_noise_fraction",
+        pixel_noise_fraction, "must be >= 0");
   check(std::isfinite(rod_length_fraction) && rod_length_fraction > 0.0, "rod_length_fraction",
         rod_length_fraction, "must be > 0");
-  check(supersample >= 1 && supersample <= 64, "supersample", supersample,
-        "must be in [1, 64]");
+  check(supersample >= 1 && supersample <= 64, "supersample", supersample, "must be in [1, 64]");
   return problems;
 }
 
@@ -153,8 +152,7 @@ Eigen::VectorXd Camera::NoisyImage(double theta, Rng& noise) const {
 }
 
 Eigen::VectorXd Camera::Observe(const Eigen::Ref<const Eigen::VectorXd>& now,
-                                const Eigen::Ref<const Eigen::VectorXd>& before,
-                                Rng& noise) const {
+                                const Eigen::Ref<const Eigen::VectorXd>& before, Rng& noise) const {
   if (now.size() < 1 || before.size() < 1) {
     throw std::invalid_argument("camera: state must hold the pendulum angle at index 0");
   }
@@ -182,8 +180,8 @@ Image Camera::DifferencePart(const Eigen::Ref<const Eigen::VectorXd>& observatio
   if (!config_.difference) throw std::logic_error("camera: configured without difference image");
   const Eigen::Index pixels = config_.resolution_rows * config_.resolution_cols;
   Image image = ImagePart(observation);
-  image.pixels = Eigen::Map<const ImageArray>(observation.data() + pixels,
-                                              config_.resolution_rows, config_.resolution_cols);
+  image.pixels = Eigen::Map<const ImageArray>(observation.data() + pixels, config_.resolution_rows,
+                                              config_.resolution_cols);
   return image;
 }
 

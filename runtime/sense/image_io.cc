@@ -44,8 +44,8 @@ void WriteMat(const cv::Mat& canvas, const std::string& path) {
   if (!cv::imencode(".png", canvas, bytes)) {
     throw std::runtime_error("cannot encode PNG for '" + path + "'");
   }
-  WriteFileAtomically(path, std::string_view(reinterpret_cast<const char*>(bytes.data()),
-                                             bytes.size()));
+  WriteFileAtomically(path,
+                      std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 }  // namespace
@@ -73,8 +73,9 @@ void WriteContactSheet(const std::vector<Image>& frames, const std::string& path
   if (frames.empty()) throw std::invalid_argument("contact sheet: no frames for '" + path + "'");
   if (options.columns < 1 || options.separator_px < 0 || options.separator_grey < 0 ||
       options.separator_grey > 255) {
-    throw std::invalid_argument("contact sheet: need columns >= 1, separator_px >= 0 and "
-                                "separator_grey in [0, 255]");
+    throw std::invalid_argument(
+        "contact sheet: need columns >= 1, separator_px >= 0 and "
+        "separator_grey in [0, 255]");
   }
   const int rows = frames.front().rows();
   const int cols = frames.front().cols();

@@ -44,8 +44,8 @@ int RightHandSide(sunrealtype /*t*/, N_Vector y, N_Vector ydot, void* user_data)
   const sunrealtype* state = N_VGetArrayPointer(y);
   sunrealtype* rate = N_VGetArrayPointer(ydot);
   rate[0] = state[1];
-  rate[1] = (d.gravity_torque_nm * std::sin(state[0]) + d.torque_nm -
-             d.friction_nms * state[1]) / d.inertia_kgm2;
+  rate[1] = (d.gravity_torque_nm * std::sin(state[0]) + d.torque_nm - d.friction_nms * state[1]) /
+            d.inertia_kgm2;
   return 0;
 }
 
@@ -209,14 +209,14 @@ Eigen::Vector2d Pendulum::Integrate(const Eigen::Ref<const Eigen::VectorXd>& sta
   sunrealtype reached = 0.0;
   if (flag == CV_SUCCESS) flag = CVode(memory, duration_s, y, &reached, CV_NORMAL);
   if (flag < 0) {
-    throw NumericalError(kStage, "CVODE failed (" + FlagName(flag) + ") at t = " +
-                                     std::to_string(reached) + " s integrating " +
+    throw NumericalError(kStage, "CVODE failed (" + FlagName(flag) +
+                                     ") at t = " + std::to_string(reached) + " s integrating " +
                                      DescribeStep(state, torque_nm, duration_s));
   }
   const Eigen::Vector2d next(values[0], values[1]);
   if (!next.allFinite()) {
-    throw NumericalError(kStage, "non-finite result integrating " +
-                                     DescribeStep(state, torque_nm, duration_s));
+    throw NumericalError(
+        kStage, "non-finite result integrating " + DescribeStep(state, torque_nm, duration_s));
   }
   return next;
 }

@@ -34,22 +34,22 @@ std::optional<IntegrationMethod> ParseIntegrationMethod(std::string_view text);
 
 /// SI units throughout; defaults are the paper's set-up. Comments name the language key.
 struct PendulumConfig {
-  double length_m = 0.5;          // length
-  double mass_kg = 10.0;          // mass
-  double friction_nms = 0.25;     // friction: viscous, N*m*s per rad
-  double gravity_mps2 = 9.81;     // gravity
-  double max_torque_nm = 30.0;    // max_torque: commanded torque is clipped to +-max_torque
-  double dt_s = 0.05;             // dt: control period, torque held constant over it
+  double length_m = 0.5;        // length
+  double mass_kg = 10.0;        // mass
+  double friction_nms = 0.25;   // friction: viscous, N*m*s per rad
+  double gravity_mps2 = 9.81;   // gravity
+  double max_torque_nm = 30.0;  // max_torque: commanded torque is clipped to +-max_torque
+  double dt_s = 0.05;           // dt: control period, torque held constant over it
   /// control_noise: std of the additive torque noise, sqrt(1 / dt) at dt = 0.05 s.
   double control_noise_nm = 4.47213595499958;
   double reset_probability = 0.02;  // reset_probability: chance a roll-out ends after a step
   int max_steps = 1000;             // max_steps: roll-outs are truncated after this many steps
-  PendulumStart start = PendulumStart::kHanging;  // start
-  double start_angle_std_rad = 0.1;               // start_angle_std
-  AngleWrap wrap = AngleWrap::kAsymmetric;        // wrap
-  double angle_weight = 10.0;                     // angle_weight
-  double velocity_weight = 0.1;                   // velocity_weight
-  double action_weight = 1e-3;                    // action_weight
+  PendulumStart start = PendulumStart::kHanging;       // start
+  double start_angle_std_rad = 0.1;                    // start_angle_std
+  AngleWrap wrap = AngleWrap::kAsymmetric;             // wrap
+  double angle_weight = 10.0;                          // angle_weight
+  double velocity_weight = 0.1;                        // velocity_weight
+  double action_weight = 1e-3;                         // action_weight
   IntegrationMethod method = IntegrationMethod::kBdf;  // method
   double rtol = 1e-8;                                  // rtol
   double atol = 1e-10;                                 // atol

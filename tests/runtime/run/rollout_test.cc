@@ -75,8 +75,8 @@ TEST(RolloutTest, StreamsDependOnSeedAndIndexOnly) {
   EXPECT_NE(first, other_index.control_noise());
   EXPECT_NE(first, other_seed.control_noise());
   // The five purposes are distinct streams.
-  const uint64_t draws[] = {a.initial_state(), a.reset_coin(), a.sensor_noise(),
-                            a.policy_noise(), b.control_noise()};
+  const uint64_t draws[] = {a.initial_state(), a.reset_coin(), a.sensor_noise(), a.policy_noise(),
+                            b.control_noise()};
   for (size_t i = 0; i < 5; ++i) {
     for (size_t j = i + 1; j < 5; ++j) EXPECT_NE(draws[i], draws[j]);
   }
@@ -109,8 +109,8 @@ TEST(RolloutTest, TransitionsAreRecordedAsObserved) {
       EXPECT_EQ(pendulum.Integrate(r.states.row(t).transpose(), r.executed_actions(t, 0), 0.05),
                 r.states.row(t + 1).transpose());
       Rng unused(0);
-      const Eigen::VectorXd expected = camera.Observe(r.states.row(t + 1).transpose(),
-                                                      r.states.row(t).transpose(), unused);
+      const Eigen::VectorXd expected =
+          camera.Observe(r.states.row(t + 1).transpose(), r.states.row(t).transpose(), unused);
       EXPECT_EQ(r.observations.row(t + 1).transpose(), expected);
     }
   }
@@ -216,8 +216,7 @@ TEST(RolloutTest, SinePolicyReadsTheTimeFeature) {
   for (const Rollout& r : CollectRollouts(CounterEnvironment(0.0), IdentitySensor(),
                                           IdentityFeaturizer(), policy, options)) {
     for (int t = 0; t < r.steps(); ++t) {
-      EXPECT_NEAR(r.actions(t, 0), 0.5 * std::sin(2.0 * std::numbers::pi * 1.25 * 0.1 * t),
-                  1e-12);
+      EXPECT_NEAR(r.actions(t, 0), 0.5 * std::sin(2.0 * std::numbers::pi * 1.25 * 0.1 * t), 1e-12);
     }
   }
 }
@@ -242,9 +241,9 @@ TEST(RolloutTest, SimplePoliciesActPerRow) {
 TEST(RolloutTest, MismatchesAndNumericalFaultsAreReported) {
   const Pendulum pendulum{PendulumConfig{}};
   RolloutOptions options;
-  EXPECT_THROW(CollectRollouts(pendulum, StateSensor(), IdentityFeaturizer(), ZeroPolicy(2),
-                               options),
-               std::invalid_argument);
+  EXPECT_THROW(
+      CollectRollouts(pendulum, StateSensor(), IdentityFeaturizer(), ZeroPolicy(2), options),
+      std::invalid_argument);
   const Featurizer drops_a_row = [](const Eigen::MatrixXd& obs) {
     return Eigen::MatrixXd(obs.topRows(obs.rows() - 1));
   };

@@ -64,9 +64,8 @@ TEST_F(SimulateTest, WritesTrajectoryFramesAndSheets) {
   for (size_t i = 1; i < csv.size(); ++i) ends += csv[i].find(",none") == std::string::npos;
   EXPECT_EQ(ends, summary.rollouts);
 
-  const cv::Mat frame =
-      cv::imread((fs::path(options.output_dir) / "frames" / "frame-0029.png").string(),
-                 cv::IMREAD_UNCHANGED);
+  const cv::Mat frame = cv::imread(
+      (fs::path(options.output_dir) / "frames" / "frame-0029.png").string(), cv::IMREAD_UNCHANGED);
   EXPECT_EQ(frame.rows, 40);
   EXPECT_EQ(frame.cols, 40);
   const cv::Mat sheet = cv::imread((fs::path(options.output_dir) / "contact_sheet.png").string(),

@@ -37,11 +37,10 @@ Moments ImageMoments(const Image& image) {
 
 TEST(CameraTest, HangingRodPointsDownFromTheCentre) {
   const CameraConfig config;
-  for (const Image& image :
-       {RenderPendulumAnalytic(config, kPi), RenderPendulum(config, kPi)}) {
+  for (const Image& image : {RenderPendulumAnalytic(config, kPi), RenderPendulum(config, kPi)}) {
     const Moments m = ImageMoments(image);
     EXPECT_NEAR(m.mean_x, 10.0, 0.01);  // the drawn route is symmetric up to anti-aliasing
-    EXPECT_GT(m.mean_y, 12.0);  // below the centre row (rows grow downwards)
+    EXPECT_GT(m.mean_y, 12.0);          // below the centre row (rows grow downwards)
     // Brightest pixel at the rod's middle, 4 pixels below the pivot.
     Eigen::Index r, c;
     image.pixels.maxCoeff(&r, &c);
@@ -136,8 +135,7 @@ TEST(CameraTest, WithoutDifferenceObservesOnlyTheImage) {
   const Camera camera(config);
   Rng rng(1);
   EXPECT_EQ(camera.observation_size(), 400);
-  EXPECT_EQ(camera.Observe(Eigen::Vector2d(1.0, 0.0), Eigen::Vector2d(0.0, 0.0), rng).size(),
-            400);
+  EXPECT_EQ(camera.Observe(Eigen::Vector2d(1.0, 0.0), Eigen::Vector2d(0.0, 0.0), rng).size(), 400);
 }
 
 TEST(CameraTest, PixelNoiseHasConfiguredMeanAndStd) {

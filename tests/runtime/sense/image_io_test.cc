@@ -14,9 +14,8 @@ class ImageIoTest : public ::testing::Test {
  protected:
   void SetUp() override {
     folder_ = fs::temp_directory_path() /
-              ("srl-image-io-" + std::string(::testing::UnitTest::GetInstance()
-                                                  ->current_test_info()
-                                                  ->name()));
+              ("srl-image-io-" +
+               std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(folder_);
   }
   void TearDown() override { fs::remove_all(folder_); }
@@ -77,11 +76,11 @@ TEST_F(ImageIoTest, ContactSheetLaysFramesOutInAGrid) {
   // 3 cells of 4 px and 2 separators across, 2 rows of 4 px and 1 separator down.
   ASSERT_EQ(sheet.cols, 3 * 4 + 2);
   ASSERT_EQ(sheet.rows, 2 * 4 + 1);
-  EXPECT_EQ(sheet.at<unsigned char>(0, 0), 0);     // frame 0
-  EXPECT_EQ(sheet.at<unsigned char>(0, 4), 77);    // separator
-  EXPECT_EQ(sheet.at<unsigned char>(0, 5), 64);    // frame 1
-  EXPECT_EQ(sheet.at<unsigned char>(5, 5), 255);   // frame 4, second row
-  EXPECT_EQ(sheet.at<unsigned char>(5, 10), 77);   // unused last cell
+  EXPECT_EQ(sheet.at<unsigned char>(0, 0), 0);    // frame 0
+  EXPECT_EQ(sheet.at<unsigned char>(0, 4), 77);   // separator
+  EXPECT_EQ(sheet.at<unsigned char>(0, 5), 64);   // frame 1
+  EXPECT_EQ(sheet.at<unsigned char>(5, 5), 255);  // frame 4, second row
+  EXPECT_EQ(sheet.at<unsigned char>(5, 10), 77);  // unused last cell
 }
 
 TEST_F(ImageIoTest, BadInputsAreRejected) {

@@ -152,9 +152,8 @@ TEST(PendulumTest, BangBangEnergyPumpingSwingsUp) {
   config.control_noise_nm = 0.0;
   const Pendulum pendulum(config);
   // Torque along the velocity puts in energy at the full rate |a thetadot|.
-  const double largest = LargestExcursionFromHanging(pendulum, 400, [](const auto& state) {
-    return state[1] >= 0.0 ? 30.0 : -30.0;
-  });
+  const double largest = LargestExcursionFromHanging(
+      pendulum, 400, [](const auto& state) { return state[1] >= 0.0 ? 30.0 : -30.0; });
   EXPECT_GT(largest, kPi);  // went over the top
 }
 
