@@ -154,6 +154,12 @@ std::optional<UnitValue> EvaluateUnit(const ast::Unit& unit, DiagnosticSink& sin
       ok = false;
       continue;
     }
+    if (factor.exponent > 16 || factor.exponent < -16) {
+      sink.Error(factor.name.range, StrCat("unit exponent ", std::to_string(factor.exponent),
+                                           " is out of range (at most 16)"));
+      ok = false;
+      continue;
+    }
     const int exponent = factor.op == '/' ? -factor.exponent : factor.exponent;
     result.scale *= std::pow(word->scale, exponent);
     result.dimension = result.dimension * word->dimension.Power(exponent);

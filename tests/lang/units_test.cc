@@ -69,6 +69,13 @@ TEST(UnitsTest, UnknownUnitIsAnErrorWithSuggestion) {
   EXPECT_EQ(sink.diagnostics()[0].notes[0].message, "did you mean 'ms'?");
 }
 
+TEST(UnitsTest, HugeExponentsAreRejected) {
+  DiagnosticSink sink;
+  EXPECT_FALSE(EvaluateUnit(MakeUnit({{'*', "N", 2147483647}}), sink).has_value());
+  ASSERT_EQ(sink.diagnostics().size(), 1u);
+  EXPECT_EQ(sink.diagnostics()[0].message, "unit exponent 2147483647 is out of range (at most 16)");
+}
+
 TEST(UnitsTest, DimensionsDescribeThemselves) {
   EXPECT_EQ(Dimension::Time().Describe(), "a time (s)");
   EXPECT_EQ(Dimension::Torque().Describe(), "a torque (N*m)");
