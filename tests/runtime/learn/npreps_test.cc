@@ -1,0 +1,169 @@
+#include "runtime/learn/npreps.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "runtime/core/errors.h"
+#include "runtime/learn/embedding.h"
+#include "tests/runtime/learn/reference_dual.h"
+#include "tests/runtime/learn/synthetic_data.h"
+
+namespace srl::runtime::learn {
+namespace {
+
+using testing::LinearBatch;
+
+const Eigen::VectorXd kLimit = Eigen::VectorXd::Constant(1, 2.0);
+
+NpRepsConfig SmallConfig() {
+  NpRepsConfig config;
+  config.cv_evaluations = 60;
+  config.rff_features = 60;
+  return config;
+}
+
+TEST(NpRepsTest, UpdateMeetsKlBoundAndReportsEveryStage) {
+  const SampleBatch batch = LinearBatch(1, 8, 20);
+  const UpdateResult result = NpRepsUpdate(SmallConfig(), batch, kLimit, 42);
+  const UpdateReport& r = result.report;
+  ASSERT_NE(result.policy, nullptr);
+  EXPECT_EQ(r.n, 160);
+  EXPECT_EQ(r.m, 168);
+  EXPECT_TRUE(r.solver_status == "Solve_Succeeded" || r.solver_status == "Solved_To_Acceptable_Level")
+      << r.solver_status;
+  EXPECT_GT(r.solver_iterations, 0);
+  EXPECT_LE(r.kl, 1.1 * 0.5);
+  EXPECT_GE(r.kl, 0.9 * 0.5);
+  EXPECT_GT(r.eta, 0.0);
+  EXPECT_GT(r.ess, 1.0);
+  EXPECT_LT(r.ess, 160.0);
+  EXPECT_NEAR(r.weights.mean(), 1.0, 1e-12);
+  EXPECT_EQ(r.state_kernel_lengths.size(), 2);
+  EXPECT_GE(r.lambda, 1e-6);
+  EXPECT_LE(r.lambda, 10.0);
+  EXPECT_GT(r.cv_evaluations, 0);
+  EXPECT_GE(r.policy.noise_std, 1e-3 * 2.0);
+  EXPECT_GE(r.seconds.kernels, 0.0);
+  EXPECT_EQ(result.policy->action_size(), 1);
+}
+
+TEST(NpRepsTest, IpoptAgreesWithReferenceOnKernelDual) {
+  const SampleBatch batch = LinearBatch(2, 6, 15);
+  const UpdateReport r = NpRepsUpdate(SmallConfig(), batch, kLimit, 7).report;
+  const Rollouts rollouts = SplitRollouts(batch.rollout_id);
+  const Eigen::MatrixXd reps =
+      RepresenterStates(batch.x, batch.x_next, rollouts, RepresenterSet::kAll);
+  const BellmanBlocks blocks = ComputeBellmanBlocks(
+      batch.x, batch.x_next, rollouts, reps,
+      ExpandGroupLengths(batch.layout, 2, r.state_kernel_lengths));
+  const TransitionEmbedding embedding(
+      batch.x, batch.actions,
+      {r.embedding_state_lengths, r.embedding_action_lengths, r.lambda});
+  DualProblem problem;
+  problem.bellman = BellmanErrorMatrix(embedding, blocks, batch.gamma);
+  problem.rewards = batch.rewards;
+  const testing::ReferenceSolution reference = testing::SolveReference(problem);
+  EXPECT_NEAR(r.dual_value, reference.value, 1e-6 * std::abs(reference.value));
+}
+
+TEST(NpRepsTest, SameSeedGivesBitIdenticalResult) {
+  const SampleBatch batch = LinearBatch(3, 6, 15);
+  const UpdateResult a = NpRepsUpdate(SmallConfig(), batch, kLimit, 5);
+  const UpdateResult b = NpRepsUpdate(SmallConfig(), batch, kLimit, 5);
+  EXPECT_EQ(a.report.eta, b.report.eta);
+  EXPECT_EQ(a.report.kl, b.report.kl);
+  EXPECT_EQ(a.report.dual_value, b.report.dual_value);
+  EXPECT_EQ(a.report.lambda, b.report.lambda);
+  EXPECT_EQ(a.report.solver_iterations, b.report.solver_iterations);
+  EXPECT_TRUE(a.report.weights == b.report.weights);
+  EXPECT_TRUE(a.report.embedding_state_lengths == b.report.embedding_state_lengths);
+  EXPECT_EQ(a.report.policy.noise_std, b.report.policy.noise_std);
+  EXPECT_TRUE(a.policy->fit().mean == b.policy->fit().mean);
+  EXPECT_TRUE(a.policy->fit().covariance == b.policy->fit().covariance);
+  EXPECT_TRUE(a.policy->Mean(batch.x) == b.policy->Mean(batch.x));
+  const UpdateResult c = NpRepsUpdate(SmallConfig(), batch, kLimit, 6);
+  EXPECT_FALSE(a.policy->Mean(batch.x) == c.policy->Mean(batch.x));
+}
+
+TEST(NpRepsTest, StatesOnlyRepresenters) {
+  NpRepsConfig config = SmallConfig();
+  config.representers = RepresenterSet::kStates;
+  const UpdateReport r = NpRepsUpdate(config, LinearBatch(4, 5, 12), kLimit, 1).report;
+  EXPECT_EQ(r.m, r.n);
+  EXPECT_LE(r.kl, 0.55);
+}
+
+TEST(NpRepsTest, BlockedFeaturesGetOneBandwidthPerBlock) {
+  SampleBatch batch = LinearBatch(5, 5, 12);
+  // Two "image" blocks: the state twice over, each block its own bandwidth.
+  Eigen::MatrixXd x(batch.x.rows(), 4), x_next(batch.x.rows(), 4);
+  x << batch.x, 3.0 * batch.x;
+  x_next << batch.x_next, 3.0 * batch.x_next;
+  batch.x = x;
+  batch.x_next = x_next;
+  batch.layout.block_sizes = {2, 2};
+  const UpdateReport r = NpRepsUpdate(SmallConfig(), batch, kLimit, 1).report;
+  ASSERT_EQ(r.state_kernel_lengths.size(), 2);
+  EXPECT_NEAR(r.state_kernel_lengths[1], 3.0 * r.state_kernel_lengths[0],
+              1e-9 * r.state_kernel_lengths[1]);
+  EXPECT_EQ(r.embedding_state_lengths[0], r.embedding_state_lengths[1]);
+  EXPECT_EQ(r.embedding_state_lengths[2], r.embedding_state_lengths[3]);
+}
+
+TEST(NpRepsTest, NonFiniteRewardNamesDualStage) {
+  SampleBatch batch = LinearBatch(6, 3, 10);
+  batch.rewards[4] = std::numeric_limits<double>::infinity();
+  try {
+    NpRepsUpdate(SmallConfig(), batch, kLimit, 1);
+    FAIL() << "expected NumericalError";
+  } catch (const NumericalError& error) {
+    EXPECT_EQ(error.stage(), "learn.dual");
+    EXPECT_NE(std::string(error.what()).find("reward at transition 4"), std::string::npos);
+  }
+}
+
+TEST(NpRepsTest, NonFiniteFeatureNamesKernelStage) {
+  SampleBatch batch = LinearBatch(7, 3, 10);
+  batch.x_next(9, 1) = std::nan("");
+  try {
+    NpRepsUpdate(SmallConfig(), batch, kLimit, 1);
+    FAIL() << "expected NumericalError";
+  } catch (const NumericalError& error) {
+    EXPECT_EQ(error.stage(), "learn.kernels");
+    EXPECT_NE(std::string(error.what()).find("transition 9"), std::string::npos);
+  }
+}
+
+TEST(NpRepsTest, InconsistentBatchIsInvalidArgument) {
+  SampleBatch batch = LinearBatch(8, 3, 10);
+  batch.rollout_id.pop_back();
+  EXPECT_THROW(NpRepsUpdate(SmallConfig(), batch, kLimit, 1), std::invalid_argument);
+  NpRepsConfig bad = SmallConfig();
+  bad.epsilon = -1;
+  EXPECT_THROW(NpRepsUpdate(bad, LinearBatch(8, 3, 10), kLimit, 1), std::invalid_argument);
+}
+
+TEST(NpRepsTest, ConfigValidatesAndNamesParse) {
+  NpRepsConfig config;
+  EXPECT_TRUE(config.Validate().empty());
+  config.lambda_max = 1e-9;
+  config.rff_features = 0;
+  const std::vector<std::string> problems = config.Validate();
+  ASSERT_EQ(problems.size(), 2u);
+  EXPECT_NE(problems[0].find("lambda_max"), std::string::npos);
+  EXPECT_EQ(ParseHessianMode(ToString(HessianMode::kLimitedMemory)), HessianMode::kLimitedMemory);
+  EXPECT_EQ(ParseRepresenterSet("states"), RepresenterSet::kStates);
+  EXPECT_EQ(ParsePolicyFitMethod("evidence"), PolicyFitMethod::kEvidence);
+  EXPECT_EQ(ParsePolicyFitMethod("ml"), std::nullopt);
+  std::vector<std::string> keys;
+  config.Visit([&](const char* key, auto&) { keys.push_back(key); });
+  EXPECT_EQ(keys, (std::vector<std::string>{"epsilon", "representers", "state_bandwidth",
+                                            "cv_representers", "cv_evaluations", "lambda_min",
+                                            "lambda_max", "ridge", "hessian", "rff_features",
+                                            "policy_fit", "initial_std", "noise_floor"}));
+}
+
+}  // namespace
+}  // namespace srl::runtime::learn

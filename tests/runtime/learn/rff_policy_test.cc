@@ -1,0 +1,221 @@
+#include "runtime/learn/rff_policy.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "runtime/learn/embedding.h"
+#include "runtime/learn/kernels.h"
+
+namespace srl::runtime::learn {
+namespace {
+
+Eigen::MatrixXd RandomMatrix(uint64_t seed, int rows, int cols, double scale = 1.0) {
+  Rng rng(seed);
+  Eigen::MatrixXd m(rows, cols);
+  for (int i = 0; i < rows; ++i) {
+    for (int j = 0; j < cols; ++j) m(i, j) = Normal(rng, 0.0, scale);
+  }
+  return m;
+}
+
+TEST(RffPolicyTest, FeaturesApproximateGaussianKernelAtRateOneOverSqrtF) {
+  const Eigen::MatrixXd x = RandomMatrix(1, 40, 3);
+  const Eigen::Vector3d l(0.8, 1.2, 1.0);
+  const Eigen::MatrixXd exact = GaussianKernel(x, x, l);
+  std::vector<double> scaled_errors;
+  for (int f : {100, 400, 1600, 6400}) {
+    double sum_sq = 0.0;
+    for (uint64_t seed = 0; seed < 4; ++seed) {
+      const Eigen::MatrixXd phi = RandomFourierFeatures(3, f, seed).Map(x, l);
+      sum_sq += (phi * phi.transpose() - exact).squaredNorm();
+    }
+    const double rms = std::sqrt(sum_sq / (4.0 * static_cast<double>(exact.size())));
+    scaled_errors.push_back(rms * std::sqrt(static_cast<double>(f)));
+  }
+  // rms error * sqrt(F) stays constant (Monte Carlo rate): within 25 % of its first value.
+  for (double e : scaled_errors) EXPECT_NEAR(e, scaled_errors[0], 0.25 * scaled_errors[0]);
+  EXPECT_GT(scaled_errors[0], 0.1);
+}
+
+TEST(RffPolicyTest, SharedMultiplierProjectionMatchesMap) {
+  const RandomFourierFeatures rff(2, 50, 3);
+  const Eigen::MatrixXd x = RandomMatrix(2, 10, 2);
+  const Eigen::Vector2d base(0.5, 2.0);
+  const Eigen::MatrixXd direct = rff.Map(x, 3.0 * base);
+  const Eigen::MatrixXd via = rff.FromProjection(rff.Project(x, base), 1.0 / 3.0);
+  EXPECT_LT((direct - via).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+// Function-space closed form of ordinary Bayesian linear regression.
+TEST(RffPolicyTest, EqualWeightsGiveOrdinaryBayesianRegression) {
+  const Eigen::MatrixXd phi = RandomMatrix(4, 30, 12, 0.3);
+  const Eigen::MatrixXd a = RandomMatrix(5, 30, 2);
+  const Eigen::MatrixXd phi_star = RandomMatrix(6, 5, 12, 0.3);
+  const double sp = 1.7, sn = 0.4;
+  const BayesianLinearFit fit = FitTemperedRegression(phi, a, Eigen::VectorXd::Ones(30), sp, sn);
+  const Eigen::MatrixXd gram =
+      sp * sp * phi * phi.transpose() + sn * sn * Eigen::MatrixXd::Identity(30, 30);
+  const Eigen::MatrixXd cross = sp * sp * phi_star * phi.transpose();
+  const Eigen::MatrixXd mean = cross * gram.ldlt().solve(a);
+  const Eigen::MatrixXd cov = sp * sp * phi_star * phi_star.transpose() -
+                              cross * gram.ldlt().solve(cross.transpose());
+  EXPECT_LT((PredictiveMean(fit, phi_star) - mean).cwiseAbs().maxCoeff(), 1e-10);
+  const Eigen::VectorXd var = PredictiveVariance(fit, phi_star);
+  for (int i = 0; i < 5; ++i) EXPECT_NEAR(var[i], sn * sn + cov(i, i), 1e-10);
+}
+
+TEST(RffPolicyTest, ZeroWeightSamplesHaveNoInfluence) {
+  const Eigen::MatrixXd phi = RandomMatrix(7, 20, 8, 0.3);
+  const Eigen::MatrixXd a = RandomMatrix(8, 20, 1);
+  Eigen::VectorXd w = Eigen::VectorXd::LinSpaced(20, 0.2, 2.0);
+  Eigen::MatrixXd phi_more(25, 8), a_more(25, 1);
+  phi_more << phi, RandomMatrix(9, 5, 8, 0.3);
+  a_more << a, Eigen::MatrixXd::Constant(5, 1, 1e3);
+  Eigen::VectorXd w_more(25);
+  w_more << w, Eigen::VectorXd::Zero(5);
+  const BayesianLinearFit base = FitTemperedRegression(phi, a, w, 1.0, 0.3);
+  const BayesianLinearFit more = FitTemperedRegression(phi_more, a_more, w_more, 1.0, 0.3);
+  EXPECT_LT((base.mean - more.mean).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((base.covariance - more.covariance).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_NEAR(TemperedLogEvidence(phi, a, w, 1.0, 0.3),
+              TemperedLogEvidence(phi_more, a_more, w_more, 1.0, 0.3), 1e-9);
+}
+
+TEST(RffPolicyTest, IntegerWeightEqualsRepeatedSample) {
+  const Eigen::MatrixXd phi = RandomMatrix(10, 6, 4, 0.5);
+  const Eigen::MatrixXd a = RandomMatrix(11, 6, 1);
+  Eigen::VectorXd w = Eigen::VectorXd::Ones(6);
+  w[2] = 3.0;
+  Eigen::MatrixXd phi_rep(8, 4), a_rep(8, 1);
+  phi_rep << phi, phi.row(2), phi.row(2);
+  a_rep << a, a.row(2), a.row(2);
+  const BayesianLinearFit tempered = FitTemperedRegression(phi, a, w, 1.0, 0.5);
+  const BayesianLinearFit repeated =
+      FitTemperedRegression(phi_rep, a_rep, Eigen::VectorXd::Ones(8), 1.0, 0.5);
+  EXPECT_LT((tempered.mean - repeated.mean).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+TEST(RffPolicyTest, TemperedEvidenceMatchesDenseFormula) {
+  const Eigen::MatrixXd phi = RandomMatrix(12, 15, 6, 0.4);
+  const Eigen::MatrixXd a = RandomMatrix(13, 15, 2);
+  const Eigen::VectorXd w = Eigen::VectorXd::LinSpaced(15, 0.3, 2.5);
+  const double sp = 1.3, sn = 0.6;
+  const Eigen::MatrixXd c = sp * sp * phi * phi.transpose() +
+                            Eigen::MatrixXd((sn * sn * w.cwiseInverse()).asDiagonal());
+  const Eigen::LLT<Eigen::MatrixXd> llt(c);
+  const double log_det = 2.0 * llt.matrixLLT().diagonal().array().log().sum();
+  double expected = 0.0;
+  for (int k = 0; k < 2; ++k) {
+    expected += -0.5 * a.col(k).dot(llt.solve(a.col(k))) - 0.5 * log_det -
+                7.5 * std::log(2 * std::numbers::pi);
+    for (int i = 0; i < 15; ++i) {
+      expected += 0.5 * (1 - w[i]) * std::log(2 * std::numbers::pi * sn * sn) - 0.5 * std::log(w[i]);
+    }
+  }
+  EXPECT_NEAR(TemperedLogEvidence(phi, a, w, sp, sn), expected, 1e-9 * std::abs(expected));
+}
+
+RffPolicy MakePolicy() {
+  const Eigen::MatrixXd x = RandomMatrix(14, 40, 2);
+  Eigen::MatrixXd a(40, 1);
+  for (int i = 0; i < 40; ++i) a(i, 0) = std::sin(x(i, 0));
+  RandomFourierFeatures rff(2, 50, 4);
+  const Eigen::Vector2d l(1.0, 1.0);
+  BayesianLinearFit fit = FitTemperedRegression(rff.Map(x, l), a, Eigen::VectorXd::Ones(40), 1.0, 0.3);
+  return RffPolicy(std::move(rff), l, std::move(fit), Eigen::VectorXd::Constant(1, 0.5));
+}
+
+TEST(RffPolicyTest, ExplorationMatchesPredictiveMoments) {
+  const RffPolicy policy = MakePolicy();
+  const Eigen::MatrixXd state = Eigen::MatrixXd::Constant(1, 2, 0.3);
+  const double mean = policy.Mean(state)(0, 0), var = policy.Variance(state)[0];
+  std::vector<Rng> rngs{Rng(5)};
+  const int draws = 20000;
+  double sum = 0.0, sum_sq = 0.0;
+  for (int k = 0; k < draws; ++k) {
+    const double a = policy.Act(state, rngs, true)(0, 0);
+    sum += a;
+    sum_sq += a * a;
+  }
+  const double sample_mean = sum / draws, sample_var = sum_sq / draws - sample_mean * sample_mean;
+  EXPECT_NEAR(sample_mean, mean, 4.0 * std::sqrt(var / draws));
+  EXPECT_NEAR(sample_var, var, 4.0 * var * std::sqrt(2.0 / draws));
+}
+
+TEST(RffPolicyTest, EachRowDrawsFromItsOwnStream) {
+  const RffPolicy policy = MakePolicy();
+  const Eigen::MatrixXd states = RandomMatrix(15, 3, 2);
+  std::vector<Rng> rngs{Rng(1), Rng(2), Rng(3)};
+  const Eigen::MatrixXd all = policy.Act(states, rngs, true);
+  std::vector<Rng> one{Rng(2)};
+  EXPECT_EQ(policy.Act(states.row(1), one, true)(0, 0), all(1, 0));
+  std::vector<Rng> none;
+  EXPECT_EQ(policy.Act(states, none, false), policy.Mean(states));
+  EXPECT_THROW(policy.Act(states, none, true), std::invalid_argument);
+  std::vector<Rng> wide{Rng(1), Rng(2), Rng(3)};
+  const Eigen::MatrixXd clipped = policy.ActClipped(states * 10, wide, true);
+  EXPECT_LE(clipped.cwiseAbs().maxCoeff(), 0.5);
+}
+
+TEST(RffPolicyTest, InitialPolicyIsWideZeroMeanGaussian) {
+  const GaussianInitialPolicy policy(Eigen::VectorXd::Constant(1, 30.0), 1.0);
+  EXPECT_EQ(policy.Act(Eigen::MatrixXd::Zero(4, 3), {}, false), Eigen::MatrixXd::Zero(4, 1));
+  std::vector<Rng> rngs{Rng(9)};
+  const int draws = 20000;
+  double sum = 0.0, sum_sq = 0.0, clipped_max = 0.0;
+  for (int k = 0; k < draws; ++k) {
+    const double a = policy.Act(Eigen::MatrixXd::Zero(1, 3), rngs, true)(0, 0);
+    sum += a;
+    sum_sq += a * a;
+    clipped_max = std::max(clipped_max,
+                           std::abs(ClipActions(Eigen::MatrixXd::Constant(1, 1, a),
+                                                Eigen::VectorXd::Constant(1, 30.0))(0, 0)));
+  }
+  EXPECT_NEAR(sum / draws, 0.0, 4.0 * 30.0 / std::sqrt(draws));
+  EXPECT_NEAR(std::sqrt(sum_sq / draws), 30.0, 30.0 * 4.0 / std::sqrt(2.0 * draws));
+  EXPECT_LE(clipped_max, 30.0);
+}
+
+TEST(RffPolicyTest, FitRecoversSmoothMeanAndNoiseLevel) {
+  Rng rng(17);
+  const int rollouts = 10, steps = 30, n = rollouts * steps;
+  Eigen::MatrixXd x(n, 1), a(n, 1);
+  std::vector<int> ids;
+  for (int i = 0; i < n; ++i) {
+    x(i, 0) = UniformReal(rng, -3.0, 3.0);
+    a(i, 0) = 2.0 * std::sin(x(i, 0)) + Normal(rng, 0.0, 0.2);
+    ids.push_back(i / steps);
+  }
+  const Rollouts split = SplitRollouts(ids);
+  const Eigen::VectorXd base = MedianRuleGroupLengths(x, FeatureLayout{}, 1.0, 1);
+  for (PolicyFitMethod method : {PolicyFitMethod::kHeldOut, PolicyFitMethod::kEvidence}) {
+    RffPolicyOptions options;
+    options.method = method;
+    const RffPolicyFit fit = FitRffPolicy(x, a, Eigen::VectorXd::Ones(n), split, base,
+                                          Eigen::VectorXd::Constant(1, 5.0), options, 3);
+    EXPECT_NEAR(fit.hyper.noise_std, 0.2, 0.05);
+    const Eigen::MatrixXd grid = Eigen::VectorXd::LinSpaced(13, -2.5, 2.5);
+    const Eigen::MatrixXd mean = fit.policy->Mean(grid);
+    for (int i = 0; i < 13; ++i) EXPECT_NEAR(mean(i, 0), 2.0 * std::sin(grid(i, 0)), 0.15);
+  }
+}
+
+TEST(RffPolicyTest, NoiseFloorHolds) {
+  const int n = 40;
+  Eigen::MatrixXd x = Eigen::VectorXd::LinSpaced(n, -1, 1), a = 0.5 * x;
+  std::vector<int> ids;
+  for (int i = 0; i < n; ++i) ids.push_back(i / 10);
+  RffPolicyOptions options;
+  options.noise_floor_fraction = 0.01;
+  const RffPolicyFit fit = FitRffPolicy(x, a, Eigen::VectorXd::Ones(n), SplitRollouts(ids),
+                                        Eigen::VectorXd::Ones(1), Eigen::VectorXd::Constant(1, 2.0),
+                                        options, 1);
+  EXPECT_GE(fit.hyper.noise_std, 0.02);
+}
+
+}  // namespace
+}  // namespace srl::runtime::learn
