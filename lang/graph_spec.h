@@ -39,7 +39,9 @@ struct FieldValue {
                                std::vector<int64_t>>;
   ValueType type = ValueType::kNumber;
   Storage value;
-  SourceRange range;       // where the value was written; invalid when defaulted
+  /// Where the value was written (invalid when defaulted); points into the SourceSet the
+  /// experiment was loaded with, so it is valid only while that set lives.
+  SourceRange range;
   bool defaulted = false;  // true when the schema's default was used
 
   /// Canonical text: shortest round-trip numbers in SI, `[1, 2]` lists, `20x20` dims,
@@ -85,7 +87,7 @@ struct RunSpec {
   uint64_t seed = 0;               // DeriveRunSeed(experiment seed, k)
   int iterations = 0;              // policy updates
   /// The world, sensors, encoders, learner and evaluate used by the run, in that order
-  /// (blocks of one keyword in order of definition); unused blocks are left out.
+  /// (blocks of one keyword sorted by name); blocks the run does not use are left out.
   std::vector<ComponentSpec> components;
   /// Order-independent rendering of every resolved value except the seed; hash it with
   /// Fnv1a64 for caching. Identical configurations give identical text.
