@@ -141,7 +141,7 @@ void RunUpdate(benchmark::State& state, const SampleBatch& batch, HessianMode mo
   for (auto _ : state) {
     UpdateResult result = NpRepsUpdate(config, batch, Eigen::VectorXd::Constant(1, kMaxTorque), 11);
     benchmark::DoNotOptimize(result.policy);
-    const StageSeconds& s = result.report.seconds;
+    const StageSeconds& s = result.report.cpu_seconds;
     total.kernels += s.kernels;
     total.cv += s.cv;
     total.embedding += s.embedding;
@@ -150,6 +150,7 @@ void RunUpdate(benchmark::State& state, const SampleBatch& batch, HessianMode mo
     last = result.report;
   }
   const double runs = static_cast<double>(state.iterations());
+  // CPU seconds per stage: the machine is shared, so wall time overstates the work.
   state.counters["kernels_s"] = total.kernels / runs;
   state.counters["cv_s"] = total.cv / runs;
   state.counters["embedding_s"] = total.embedding / runs;
@@ -236,7 +237,6 @@ BENCHMARK(BM_Dual)
     ->Repetitions(3);
 BENCHMARK(BM_NpRepsUpdateLatent)
     ->Arg(static_cast<int>(HessianMode::kExact))
-    ->Arg(static_cast<int>(HessianMode::kLimitedMemory))
     ->Unit(benchmark::kSecond)
     ->Iterations(1)
     ->Repetitions(3);

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <sstream>
 #include <stdexcept>
 
@@ -12,19 +13,23 @@
 namespace srl::runtime::learn {
 namespace {
 
+// Wall-clock and CPU time of consecutive stages (CPU time shows the work on a loaded machine).
 class StageTimer {
  public:
-  StageTimer() : start_(std::chrono::steady_clock::now()) {}
-  /// Seconds since construction or the previous call.
-  double Lap() {
+  StageTimer() : start_(std::chrono::steady_clock::now()), cpu_start_(std::clock()) {}
+  /// Records the seconds since construction or the previous call into `wall` and `cpu`.
+  void Lap(double& wall, double& cpu) {
     const auto now = std::chrono::steady_clock::now();
-    const double seconds = std::chrono::duration<double>(now - start_).count();
+    const std::clock_t cpu_now = std::clock();
+    wall = std::chrono::duration<double>(now - start_).count();
+    cpu = static_cast<double>(cpu_now - cpu_start_) / CLOCKS_PER_SEC;
     start_ = now;
-    return seconds;
+    cpu_start_ = cpu_now;
   }
 
  private:
   std::chrono::steady_clock::time_point start_;
+  std::clock_t cpu_start_;
 };
 
 void CheckFiniteRows(const Eigen::MatrixXd& m, const char* what, const char* stage) {
@@ -145,7 +150,7 @@ UpdateResult NpRepsUpdate(const NpRepsConfig& config, const SampleBatch& batch,
       ComputeBellmanBlocks(batch.x, batch.x_next, rollouts, representers, ks_lengths);
   report.n = static_cast<int>(batch.x.rows());
   report.m = static_cast<int>(representers.rows());
-  report.seconds.kernels = timer.Lap();
+  timer.Lap(report.seconds.kernels, report.cpu_seconds.kernels);
 
   // CV of the k_sa bandwidths and lambda.
   EmbeddingCvOptions cv;
@@ -161,7 +166,7 @@ UpdateResult NpRepsUpdate(const NpRepsConfig& config, const SampleBatch& batch,
   report.lambda = chosen.parameters.lambda;
   report.cv_error = chosen.error;
   report.cv_evaluations = chosen.evaluations;
-  report.seconds.cv = timer.Lap();
+  timer.Lap(report.seconds.cv, report.cpu_seconds.cv);
 
   // Embedding and Bellman-error matrix.
   DualProblem dual;
@@ -172,7 +177,7 @@ UpdateResult NpRepsUpdate(const NpRepsConfig& config, const SampleBatch& batch,
   dual.rewards = batch.rewards;
   dual.epsilon = config.epsilon;
   dual.ridge = config.ridge;
-  report.seconds.embedding = timer.Lap();
+  timer.Lap(report.seconds.embedding, report.cpu_seconds.embedding);
 
   // Dual.
   DualSolverOptions solver;
@@ -187,7 +192,7 @@ UpdateResult NpRepsUpdate(const NpRepsConfig& config, const SampleBatch& batch,
   report.solver_iterations = solution.solver_iterations;
   report.dual_accepted = solution.accepted;
   report.weights = solution.weights;
-  report.seconds.dual = timer.Lap();
+  timer.Lap(report.seconds.dual, report.cpu_seconds.dual);
 
   // Policy.
   RffPolicyOptions policy;
@@ -198,7 +203,7 @@ UpdateResult NpRepsUpdate(const NpRepsConfig& config, const SampleBatch& batch,
                                   action_limit, policy, DeriveSeed(seed, "rff"));
   result.policy = std::move(fit.policy);
   report.policy = fit.hyper;
-  report.seconds.policy = timer.Lap();
+  timer.Lap(report.seconds.policy, report.cpu_seconds.policy);
   return result;
 }
 

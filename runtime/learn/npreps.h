@@ -110,7 +110,9 @@ struct UpdateReport {
   Eigen::VectorXd weights;
   int n = 0;
   int m = 0;
+  /// Wall-clock and process CPU seconds per stage (not part of the determinism guarantee).
   StageSeconds seconds;
+  StageSeconds cpu_seconds;
 };
 
 struct UpdateResult {
