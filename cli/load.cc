@@ -1,0 +1,32 @@
+#include "cli/load.h"
+
+#include <ostream>
+#include <set>
+
+#include "lang/frontend.h"
+#include "runtime/graph/component_graph.h"
+
+namespace srl::cli {
+
+LoadResult LoadAndCompile(const std::string& path, const std::vector<std::string>& overrides,
+                          lang::SourceSet& sources, std::ostream& err) {
+  lang::DiagnosticSink sink;
+  LoadResult result;
+  std::optional<lang::CheckedExperiment> experiment =
+      lang::LoadExperiment(path, overrides, sources, sink);
+  if (experiment) {
+    // Seeds share a configuration: compile each distinct one once.
+    std::set<std::string> compiled;
+    for (const lang::RunSpec& run : experiment->runs) {
+      if (!compiled.insert(run.canonical_config).second) continue;
+      runtime::CompileGraph(run, sink);
+    }
+  }
+  err << lang::RenderAll(sink);
+  for (const lang::Diagnostic& d : sink.diagnostics())
+    if (d.severity == lang::Severity::kWarning) ++result.warnings;
+  if (!sink.has_errors()) result.experiment = std::move(experiment);
+  return result;
+}
+
+}  // namespace srl::cli

@@ -1,0 +1,119 @@
+// `srl run FILE`: train and evaluate every run of an experiment, then print a summary.
+#include <filesystem>
+#include <ostream>
+
+#include "cli/command.h"
+#include "cli/flags.h"
+#include "cli/load.h"
+#include "cli/progress.h"
+#include "runtime/core/atomic_file.h"
+#include "runtime/report/summary_table.h"
+#include "runtime/run/run_loop.h"
+
+namespace srl::cli {
+namespace {
+
+const std::vector<FlagSpec>& RunFlags() {
+  static const std::vector<FlagSpec> flags = {
+      {"set", "KEY=VALUE", "override a value, checked like the file's own (repeatable)"},
+      {"out", "DIR", "output folder (default: runs)"},
+      {"only", "TEXT", "run only the runs whose name contains TEXT (repeatable)"},
+      {"fresh", "", "ignore checkpoints and start every run from the beginning"},
+      {"quiet", "", "print only the summary table and failures"},
+  };
+  return flags;
+}
+
+constexpr const char* kRunHelp =
+    "usage: srl run FILE [--set KEY=VALUE]... [--out DIR] [--only TEXT]... [--fresh] [--quiet]\n\n"
+    "Trains and evaluates every run of the experiment (variants x sweep points x seeds), one\n"
+    "after another, writing DIR/<run name>/ with curve.csv, timings.csv, manifest.json and a\n"
+    "checkpoint; a run started again resumes from its checkpoint. Ends with a summary table\n"
+    "(final reward and area under the curve, mean ± std over seeds). Exit code 1 if any run\n"
+    "failed (the failure is in its manifest.json), 2 on bad input.\n\n"
+    "examples:\n"
+    "  srl run experiments/pendulum_state.srl\n"
+    "  srl run experiments/pendulum.srl --set experiment.seeds=1 --set experiment.iterations=5\n"
+    "  srl run experiments/fig4_encoders.srl --only /pca5/ --out /tmp/fig4\n\n";
+
+bool Selected(const std::string& name, const std::vector<std::string>& only) {
+  if (only.empty()) return true;
+  for (const std::string& text : only)
+    if (name.find(text) != std::string::npos) return true;
+  return false;
+}
+
+}  // namespace
+
+int RunRun(const Invocation& in) {
+  std::string error;
+  const auto flags = ParseFlags(in.args, RunFlags(), &error);
+  if (!flags) {
+    in.err << "srl run: error: " << error << "\n";
+    return kExitBadInput;
+  }
+  if (flags->Has("help")) {
+    in.out << kRunHelp << FlagsHelp(RunFlags());
+    return kExitOk;
+  }
+  if (flags->positional.size() != 1) {
+    in.err << "srl run: error: expected exactly one experiment file\n" << kRunHelp;
+    return kExitBadInput;
+  }
+  const std::string& path = flags->positional[0];
+  lang::SourceSet sources;
+  LoadResult loaded = LoadAndCompile(path, flags->Values("set"), sources, in.err);
+  if (!loaded.experiment) return kExitBadInput;
+  const std::string out = flags->Value("out").value_or("runs");
+  const std::vector<std::string> only = flags->Values("only");
+  std::vector<const lang::RunSpec*> runs;
+  for (const lang::RunSpec& run : loaded.experiment->runs)
+    if (Selected(run.name, only)) runs.push_back(&run);
+  if (runs.empty()) {
+    in.err << "srl run: error: no run matches --only (see srl check --list)\n";
+    return kExitBadInput;
+  }
+  const ProgressPrinter::Mode mode = flags->Has("quiet")  ? ProgressPrinter::Mode::kQuiet
+                                     : in.err_is_terminal ? ProgressPrinter::Mode::kTerminal
+                                                          : ProgressPrinter::Mode::kLines;
+  ProgressPrinter progress(in.err, mode, static_cast<int>(runs.size()));
+  std::vector<runtime::RunResult> results;
+  int failures = 0;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    const lang::RunSpec& run = *runs[i];
+    runtime::RunOptions options;
+    options.folder = (std::filesystem::path(out) / run.name).string();
+    options.resume = !flags->Has("fresh");
+    options.experiment_file = path;
+    progress.BeginRun(static_cast<int>(i) + 1);
+    runtime::RunOutcome outcome;
+    try {
+      outcome = runtime::ExecuteRun(run, options, progress);
+    } catch (const std::invalid_argument& e) {
+      // The run cannot be set up (e.g. a component without an implementation): it fails,
+      // the others go on.
+      outcome.status = runtime::RunStatus::kFailed;
+      outcome.failure = runtime::RunFailure{"setup", e.what(), -1};
+    }
+    progress.EndRun();
+    const bool failed = outcome.status != runtime::RunStatus::kCompleted;
+    if (failed) {
+      ++failures;
+      in.err << "srl run: error: " << run.name << " failed";
+      if (outcome.failure) {
+        in.err << " in " << outcome.failure->stage;
+        if (outcome.failure->iteration >= 0) in.err << " at iteration " << outcome.failure->iteration;
+        in.err << ": " << outcome.failure->message;
+      }
+      in.err << "\n";
+    }
+    results.push_back({runtime::RunGroup(run.name), outcome.records, failed});
+  }
+  const std::string table = runtime::SummaryMarkdown(runtime::Summarize(results));
+  in.out << "\n" << table;
+  runtime::WriteFileAtomically(
+      (std::filesystem::path(out) / loaded.experiment->name / "summary.md").string(), table);
+  return failures > 0 ? kExitRunFailed : kExitOk;
+}
+
+}  // namespace srl::cli

@@ -1,0 +1,135 @@
+// `srl simulate FILE`: watch a world and its camera under a simple policy.
+#include <ostream>
+
+#include "cli/command.h"
+#include "cli/flags.h"
+#include "cli/load.h"
+#include "runtime/core/errors.h"
+#include "runtime/run/simulate.h"
+#include "runtime/run/spec_reader.h"
+
+namespace srl::cli {
+namespace {
+
+const std::vector<FlagSpec>& SimulateFlags() {
+  static const std::vector<FlagSpec> flags = {
+      {"set", "KEY=VALUE", "override a value (repeatable)"},
+      {"policy", "NAME", "zero, constant, random (default) or sine"},
+      {"steps", "N", "control steps in all, across resets (default 200)"},
+      {"amplitude", "NM", "torque scale of the policy in N*m (default 30)"},
+      {"frequency", "HZ", "frequency of the sine policy (default 0.5)"},
+      {"seed", "N", "seed of the streams (default 0)"},
+      {"out", "DIR", "output folder (default: simulate/<experiment>)"},
+      {"upscale", "N", "pixel size of the upscaled frames (default 10)"},
+  };
+  return flags;
+}
+
+constexpr const char* kSimulateHelp =
+    "usage: srl simulate FILE [--policy zero|constant|random|sine] [--steps N] [--out DIR]\n\n"
+    "Runs the experiment's world and camera under a simple policy, starting a new roll-out\n"
+    "after each reset, and writes trajectory.csv (time, state, action, reward, end reason),\n"
+    "frames/frame-NNNN.png (upscaled), contact_sheet.png and difference_sheet.png.\n\n"
+    "examples:\n"
+    "  srl simulate experiments/pendulum.srl --policy random --steps 200\n"
+    "  srl simulate experiments/pendulum.srl --policy sine --amplitude 30 --frequency 0.6\n\n";
+
+bool ParseNumberFlag(const ParsedFlags& flags, const std::string& name, double& out,
+                     std::string* error) {
+  const auto text = flags.Value(name);
+  if (!text) return true;
+  char* end = nullptr;
+  out = std::strtod(text->c_str(), &end);
+  if (text->empty() || *end != '\0') {
+    *error = "--" + name + " needs a number, got '" + *text + "'";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+int RunSimulate(const Invocation& in) {
+  std::string error;
+  const auto flags = ParseFlags(in.args, SimulateFlags(), &error);
+  if (!flags) {
+    in.err << "srl simulate: error: " << error << "\n";
+    return kExitBadInput;
+  }
+  if (flags->Has("help")) {
+    in.out << kSimulateHelp << FlagsHelp(SimulateFlags());
+    return kExitOk;
+  }
+  if (flags->positional.size() != 1) {
+    in.err << "srl simulate: error: expected exactly one experiment file\n" << kSimulateHelp;
+    return kExitBadInput;
+  }
+  runtime::SimulateOptions options;
+  if (auto policy = flags->Value("policy")) {
+    const auto parsed = runtime::ParseSimulatePolicy(*policy);
+    if (!parsed) {
+      in.err << "srl simulate: error: unknown policy '" << *policy
+             << "' (zero, constant, random, sine)\n";
+      return kExitBadInput;
+    }
+    options.policy = *parsed;
+  }
+  for (const auto& [name, field] : {std::pair<const char*, int*>{"steps", &options.steps},
+                                    {"upscale", &options.upscale}}) {
+    if (auto text = flags->Value(name)) {
+      const auto count = ParseCount(*text);
+      if (!count || *count < 1 || *count > 1000000) {
+        in.err << "srl simulate: error: --" << name << " needs a positive count, got '"
+               << *text << "'\n";
+        return kExitBadInput;
+      }
+      *field = static_cast<int>(*count);
+    }
+  }
+  if (auto text = flags->Value("seed")) {
+    const auto seed = ParseCount(*text);
+    if (!seed) {
+      in.err << "srl simulate: error: --seed needs a non-negative integer\n";
+      return kExitBadInput;
+    }
+    options.seed = static_cast<uint64_t>(*seed);
+  }
+  if (!ParseNumberFlag(*flags, "amplitude", options.amplitude_nm, &error) ||
+      !ParseNumberFlag(*flags, "frequency", options.frequency_hz, &error)) {
+    in.err << "srl simulate: error: " << error << "\n";
+    return kExitBadInput;
+  }
+  lang::SourceSet sources;
+  LoadResult loaded = LoadAndCompile(flags->positional[0], flags->Values("set"), sources, in.err);
+  if (!loaded.experiment) return kExitBadInput;
+  const lang::RunSpec& run = loaded.experiment->runs.front();
+  const lang::ComponentSpec& world = run.Only("world");
+  const lang::ComponentSpec* camera = nullptr;
+  for (const lang::ComponentSpec& c : run.components)
+    if (c.keyword == "sensor" && c.type == "camera") camera = &c;
+  if (world.type != "pendulum") {
+    in.err << "srl simulate: error: world type '" << world.type
+           << "' cannot be simulated by this build yet\n";
+    return kExitRunFailed;
+  }
+  options.output_dir = flags->Value("out").value_or("simulate/" + loaded.experiment->name);
+  const runtime::PendulumConfig world_config = runtime::ReadConfig<runtime::PendulumConfig>(world);
+  const runtime::CameraConfig camera_config =
+      camera ? runtime::ReadConfig<runtime::CameraConfig>(*camera) : runtime::CameraConfig{};
+  try {
+    const runtime::SimulateSummary summary =
+        runtime::Simulate(world_config, camera_config, options);
+    in.err << "simulated " << summary.steps << " steps in " << summary.rollouts
+           << " roll-out(s) (" << summary.resets << " reset(s)), reward per step "
+           << summary.reward_per_step << "\n";
+    for (const std::string& file : summary.files)
+      if (file.find("/frames/") == std::string::npos) in.out << file << "\n";
+    in.out << options.output_dir << "/frames/ (" << summary.steps << " frames)\n";
+  } catch (const runtime::NumericalError& e) {
+    in.err << "srl simulate: error: " << e.what() << "\n";
+    return kExitRunFailed;
+  }
+  return kExitOk;
+}
+
+}  // namespace srl::cli

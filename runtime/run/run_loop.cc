@@ -1,0 +1,273 @@
+#include "runtime/run/run_loop.h"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+
+#include "runtime/core/atomic_file.h"
+#include "runtime/core/errors.h"
+#include "runtime/learn/library_versions.h"
+#include "runtime/learn/npreps.h"
+#include "runtime/run/feature_stage.h"
+#include "runtime/run/run_state.h"
+#include "runtime/sense/library_versions.h"
+#include "runtime/world/library_versions.h"
+
+namespace srl::runtime {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// Everything one run needs while it goes: components, state, output paths.
+class RunLoop {
+ public:
+  RunLoop(const lang::RunSpec& spec, const RunOptions& options, RunObserver& observer)
+      : spec_(spec),
+        options_(options),
+        observer_(observer),
+        setup_(BuildRunSetup(spec)),
+        features_(setup_),
+        config_hash_(Fnv1a64(spec.canonical_config + "\nseed = " + std::to_string(spec.seed))) {}
+
+  RunOutcome Run();
+
+ private:
+  std::string Path(const std::string& file) const {
+    return (std::filesystem::path(options_.folder) / file).string();
+  }
+  void StartManifest();
+  bool TryResume();
+  void InitialIteration();
+  void Iteration(int iteration);
+  IterationRecord Evaluate(const Policy& policy, StageTimes& times) const;
+  void CollectTraining(const Policy& policy, int iteration, int count, StageTimes& times);
+  learn::SampleBatch WindowBatch(int iteration) const;
+  void Commit(const IterationRecord& record, const StageTimes& times);
+  void Finish(RunOutcome& outcome);
+
+  const lang::RunSpec& spec_;
+  const RunOptions& options_;
+  RunObserver& observer_;
+  RunSetup setup_;
+  FeatureStage features_;
+  const uint64_t config_hash_;
+  RunState state_;
+  Manifest manifest_;
+  Clock::time_point started_ = Clock::now();
+};
+
+void RunLoop::StartManifest() {
+  manifest_.run_name = spec_.name;
+  manifest_.experiment = spec_.experiment;
+  manifest_.experiment_file = options_.experiment_file;
+  manifest_.variant = spec_.variant;
+  manifest_.seed_index = spec_.seed_index;
+  manifest_.seed = spec_.seed;
+  manifest_.config_hash = lang::HashHex(config_hash_);
+  manifest_.canonical_config = spec_.canonical_config;
+  manifest_.iterations_planned = setup_.loop.iterations;
+  FillBuildInfo(manifest_);
+  manifest_.libraries = {{"eigen", EigenVersion()},     {"ipopt", IpoptVersion()},
+                         {"sundials", SundialsVersion()}, {"opencv", OpenCvVersion()},
+                         {"bullet", BulletVersion()}};
+  manifest_.host = HostName();
+  manifest_.started_at = UtcNowIso8601();
+  WriteFileAtomically(Path("manifest.json"), ManifestJson(manifest_));
+}
+
+bool RunLoop::TryResume() {
+  const std::string path = Path("checkpoint.bin");
+  if (!options_.resume || !std::filesystem::exists(path)) return false;
+  std::string error;
+  RunState loaded;
+  if (!DeserializeRunState(ReadFile(path), config_hash_, *setup_.sensor, &loaded, &error)) {
+    return false;  // another configuration or a damaged file: start afresh
+  }
+  features_.Load(loaded.encoder_file.empty() ? "" : Path(loaded.encoder_file));
+  state_ = std::move(loaded);
+  return true;
+}
+
+IterationRecord RunLoop::Evaluate(const Policy& policy, StageTimes& times) const {
+  const Clock::time_point start = Clock::now();
+  RolloutOptions options;
+  options.seed = setup_.loop.eval_seed;
+  options.count = setup_.loop.eval_rollouts;
+  options.max_steps = spec_.Only("world").Integer("max_steps");
+  options.explore = true;
+  const std::vector<Rollout> stochastic = CollectRollouts(
+      *setup_.world, *setup_.sensor, features_.featurizer(), policy, options);
+  options.explore = false;
+  const std::vector<Rollout> mean = CollectRollouts(*setup_.world, *setup_.sensor,
+                                                    features_.featurizer(), policy, options);
+  IterationRecord record;
+  record.eval_reward = RewardPerStep(stochastic);
+  record.eval_mean_policy_reward = RewardPerStep(mean);
+  record.eval_mean_steps = static_cast<double>(TotalSteps(stochastic)) / stochastic.size();
+  // Spread of the per-roll-out averages (sample std).
+  const double average = MeanRolloutAverageReward(stochastic);
+  double sum_squares = 0.0;
+  for (const Rollout& r : stochastic) {
+    const double d = r.rewards.mean() - average;
+    sum_squares += d * d;
+  }
+  record.eval_reward_std =
+      stochastic.size() > 1 ? std::sqrt(sum_squares / (stochastic.size() - 1)) : 0.0;
+  if (setup_.loop.headline_mean_policy) {
+    std::swap(record.eval_reward, record.eval_mean_policy_reward);
+  }
+  times.evaluate_s = SecondsSince(start);
+  return record;
+}
+
+void RunLoop::CollectTraining(const Policy& policy, int iteration, int count, StageTimes& times) {
+  const Clock::time_point start = Clock::now();
+  RolloutOptions options;
+  options.seed = DeriveSeed(setup_.seed, "collect");
+  options.first_index = state_.rollouts.size();
+  options.count = count;
+  options.explore = true;
+  options.max_steps = spec_.Only("world").Integer("max_steps");
+  std::vector<Rollout> rollouts =
+      CollectRollouts(*setup_.world, *setup_.sensor, features_.featurizer(), policy, options);
+  for (Rollout& r : rollouts) state_.rollouts.push_back({std::move(r), iteration, options.seed});
+  times.collect_s = SecondsSince(start);
+}
+
+learn::SampleBatch RunLoop::WindowBatch(int iteration) const {
+  const int total = static_cast<int>(state_.rollouts.size());
+  const int window = iteration == 1 ? total : std::min(total, setup_.loop.window_rollouts());
+  std::vector<const Rollout*> rollouts;
+  for (int i = total - window; i < total; ++i) rollouts.push_back(&state_.rollouts[i].data);
+  const encode::TransitionData transitions = TransitionsOf(rollouts);
+  learn::SampleBatch batch;
+  batch.x = features_.Features(transitions.obs);
+  batch.x_next = features_.Features(transitions.next_obs);
+  batch.actions = transitions.actions;
+  batch.rewards.resize(transitions.obs.rows());
+  long row = 0;
+  for (size_t r = 0; r < rollouts.size(); ++r) {
+    const int steps = rollouts[r]->steps();
+    batch.rewards.segment(row, steps) = rollouts[r]->rewards;
+    batch.rollout_id.insert(batch.rollout_id.end(), steps, static_cast<int>(r));
+    row += steps;
+  }
+  batch.gamma = 1.0 - setup_.world->reset_probability();
+  batch.layout = setup_.layout;
+  return batch;
+}
+
+void RunLoop::Commit(const IterationRecord& record, const StageTimes& times) {
+  state_.records.push_back(record);
+  state_.times.push_back(times);
+  state_.completed_iterations = record.iteration;
+  // Encoder weights first, under a new name; the checkpoint then names them.
+  const std::string previous = state_.encoder_file;
+  if (features_.has_encoder()) {
+    state_.encoder_file = "encoder-" + std::to_string(record.iteration) + ".weights";
+    features_.Save(Path(state_.encoder_file));
+  }
+  WriteFileAtomically(Path("curve.csv"), CurveCsv(state_.records));
+  WriteFileAtomically(Path("timings.csv"), TimingsCsv(state_.times));
+  WriteFileAtomically(Path("checkpoint.bin"), SerializeRunState(state_, config_hash_));
+  if (!previous.empty() && previous != state_.encoder_file) {
+    std::filesystem::remove(Path(previous));
+  }
+  manifest_.iterations_completed = record.iteration;
+  manifest_.wall_seconds = SecondsSince(started_);
+  WriteFileAtomically(Path("manifest.json"), ManifestJson(manifest_));
+  observer_.OnIteration(spec_.name, record, setup_.loop.iterations);
+}
+
+void RunLoop::InitialIteration() {
+  StageTimes times;
+  const learn::GaussianInitialPolicy initial(setup_.world->action_limit(),
+                                             setup_.learner.initial_std_fraction);
+  CollectTraining(initial, 0, setup_.loop.initial_rollouts, times);
+  IterationRecord record = Evaluate(initial, times);
+  record.iteration = 0;
+  record.rollouts = 0;
+  Commit(record, times);
+}
+
+void RunLoop::Iteration(int iteration) {
+  StageTimes times;
+  times.iteration = iteration;
+  const Clock::time_point encoder_start = Clock::now();
+  const std::optional<encode::TrainSummary> fit = features_.Refit(state_, iteration);
+  times.encoder_s = SecondsSince(encoder_start);
+  const learn::SampleBatch batch = WindowBatch(iteration);
+  learn::UpdateResult update = learn::NpRepsUpdate(
+      setup_.learner, batch, setup_.world->action_limit(), DeriveSeed(setup_.seed, "learner"));
+  const learn::UpdateReport& report = update.report;
+  times.kernels_s = report.seconds.kernels;
+  times.cv_s = report.seconds.cv;
+  times.embedding_s = report.seconds.embedding;
+  times.dual_s = report.seconds.dual;
+  times.policy_s = report.seconds.policy;
+  IterationRecord record = Evaluate(*update.policy, times);
+  record.iteration = iteration;
+  record.rollouts = setup_.loop.initial_rollouts + (iteration - 1) * setup_.loop.rollouts_per_iteration;
+  record.samples = report.n;
+  record.kl = report.kl;
+  record.eta = report.eta;
+  record.ess = report.ess;
+  record.feature_violation = report.max_feature_violation;
+  record.dual_value = report.dual_value;
+  record.solver_status = report.solver_status;
+  record.solver_iterations = report.solver_iterations;
+  record.lambda = report.lambda;
+  if (fit) {
+    record.encoder_loss = fit->training_loss;
+    record.encoder_reconstruction = fit->reconstruction_error;
+  }
+  if (iteration < setup_.loop.iterations) {
+    CollectTraining(*update.policy, iteration, setup_.loop.rollouts_per_iteration, times);
+  }
+  Commit(record, times);
+}
+
+void RunLoop::Finish(RunOutcome& outcome) {
+  outcome.records = state_.records;
+  manifest_.status = outcome.status;
+  manifest_.failure = outcome.failure;
+  manifest_.finished_at = UtcNowIso8601();
+  manifest_.wall_seconds = SecondsSince(started_);
+  if (!state_.records.empty() && outcome.status == RunStatus::kCompleted) {
+    manifest_.final_reward = state_.records.back().eval_reward;
+  }
+  WriteFileAtomically(Path("manifest.json"), ManifestJson(manifest_));
+}
+
+RunOutcome RunLoop::Run() {
+  RunOutcome outcome;
+  StartManifest();
+  if (TryResume()) outcome.resumed_at = state_.completed_iterations;
+  observer_.OnStart(spec_.name, setup_.loop.iterations, outcome.resumed_at);
+  int iteration = state_.completed_iterations + 1;
+  try {
+    if (iteration == 0) InitialIteration(), ++iteration;
+    for (; iteration <= setup_.loop.iterations; ++iteration) Iteration(iteration);
+    outcome.status = RunStatus::kCompleted;
+  } catch (const NumericalError& e) {
+    // A numerical fault ends this run only; the record says where.
+    outcome.status = RunStatus::kFailed;
+    outcome.failure = RunFailure{e.stage(), e.what(), iteration};
+  }
+  Finish(outcome);
+  return outcome;
+}
+
+}  // namespace
+
+RunOutcome ExecuteRun(const lang::RunSpec& run, const RunOptions& options,
+                      RunObserver& observer) {
+  RunLoop loop(run, options, observer);
+  return loop.Run();
+}
+
+}  // namespace srl::runtime

@@ -1,0 +1,47 @@
+// The iteration loop of one run (ALGORITHMS.md 6): initial roll-outs, then per iteration
+// encoder refit, NP-REPS update, evaluation on fixed seeds, new roll-outs; a record and a
+// checkpoint after every iteration, so that a killed run resumes where it stopped.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "lang/graph_spec.h"
+#include "runtime/report/iteration_record.h"
+#include "runtime/report/manifest.h"
+#include "runtime/run/run_setup.h"
+
+namespace srl::runtime {
+
+/// Told about progress; called on the run's thread.
+class RunObserver {
+ public:
+  virtual ~RunObserver() = default;
+  virtual void OnStart(const std::string& run, int iterations, int resumed_at) {}
+  virtual void OnIteration(const std::string& run, const IterationRecord& record,
+                           int iterations) {}
+};
+
+struct RunOptions {
+  std::string folder;  // the run's output folder (curve.csv, manifest.json, ...)
+  bool resume = true;  // continue from checkpoint.bin when it matches the configuration
+  std::string experiment_file;
+};
+
+struct RunOutcome {
+  RunStatus status = RunStatus::kRunning;
+  std::optional<RunFailure> failure;
+  std::vector<IterationRecord> records;
+  int resumed_at = -1;  // the iteration the run resumed after, -1 when it started fresh
+};
+
+/// Runs `run` to the end, writing its folder as it goes. Numerical faults (NumericalError:
+/// solver failure, NaN) end the run as failed, recorded in manifest.json with stage and
+/// iteration; they are not rethrown.
+/// @throws std::invalid_argument when the run cannot be set up (see BuildRunSetup);
+///         std::runtime_error when the folder cannot be written.
+RunOutcome ExecuteRun(const lang::RunSpec& run, const RunOptions& options,
+                      RunObserver& observer);
+
+}  // namespace srl::runtime

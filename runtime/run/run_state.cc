@@ -1,0 +1,177 @@
+#include "runtime/run/run_state.h"
+
+#include <cstring>
+#include <stdexcept>
+
+#include "runtime/core/random.h"
+
+namespace srl::runtime {
+namespace {
+
+constexpr char kMagic[8] = {'S', 'R', 'L', 'C', 'K', 'P', 'T', '1'};
+constexpr uint32_t kFormatVersion = 1;
+
+class Writer {
+ public:
+  template <typename T>
+  void Put(const T& value) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    bytes_.append(reinterpret_cast<const char*>(&value), sizeof(T));
+  }
+  void PutString(const std::string& text) {
+    Put<uint64_t>(text.size());
+    bytes_ += text;
+  }
+  void PutMatrix(const Eigen::MatrixXd& m) {
+    Put<int64_t>(m.rows());
+    Put<int64_t>(m.cols());
+    bytes_.append(reinterpret_cast<const char*>(m.data()), sizeof(double) * m.size());
+  }
+  std::string& bytes() { return bytes_; }
+
+ private:
+  std::string bytes_;
+};
+
+class Reader {
+ public:
+  explicit Reader(std::string_view bytes) : bytes_(bytes) {}
+  template <typename T>
+  T Get() {
+    T value;
+    Need(sizeof(T));
+    std::memcpy(&value, bytes_.data() + pos_, sizeof(T));
+    pos_ += sizeof(T);
+    return value;
+  }
+  std::string GetString() {
+    const uint64_t size = Get<uint64_t>();
+    Need(size);
+    std::string text(bytes_.substr(pos_, size));
+    pos_ += size;
+    return text;
+  }
+  Eigen::MatrixXd GetMatrix() {
+    const int64_t rows = Get<int64_t>(), cols = Get<int64_t>();
+    if (rows < 0 || cols < 0 || (cols > 0 && rows > (int64_t{1} << 40) / cols)) Fail();
+    Need(sizeof(double) * rows * cols);
+    Eigen::MatrixXd m(rows, cols);
+    std::memcpy(m.data(), bytes_.data() + pos_, sizeof(double) * m.size());
+    pos_ += sizeof(double) * m.size();
+    return m;
+  }
+  bool at_end() const { return pos_ == bytes_.size(); }
+
+ private:
+  void Need(uint64_t size) const {
+    if (size > bytes_.size() - pos_) Fail();
+  }
+  [[noreturn]] static void Fail() { throw std::out_of_range("truncated checkpoint"); }
+
+  std::string_view bytes_;
+  size_t pos_ = 0;
+};
+
+}  // namespace
+
+Eigen::MatrixXd ReplayObservations(const Sensor& sensor, const Eigen::MatrixXd& states,
+                                   uint64_t stream_seed, uint64_t index) {
+  RolloutStreams streams = RolloutStreams::For(stream_seed, index);
+  Eigen::MatrixXd observations(states.rows(), sensor.observation_size());
+  for (Eigen::Index t = 0; t < states.rows(); ++t) {
+    const Eigen::VectorXd now = states.row(t).transpose();
+    const Eigen::VectorXd before = states.row(t > 0 ? t - 1 : 0).transpose();
+    observations.row(t) = sensor.Observe(now, before, streams.sensor_noise).transpose();
+  }
+  return observations;
+}
+
+std::string SerializeRunState(const RunState& state, uint64_t config_hash) {
+  Writer w;
+  w.bytes().append(kMagic, sizeof(kMagic));
+  w.Put<uint32_t>(kFormatVersion);
+  w.Put<uint64_t>(config_hash);
+  w.Put<int32_t>(state.completed_iterations);
+  w.Put<uint64_t>(state.rollouts.size());
+  for (const StoredRollout& r : state.rollouts) {
+    w.Put<uint64_t>(r.data.index);
+    w.Put<int32_t>(r.iteration);
+    w.Put<uint64_t>(r.stream_seed);
+    w.Put<int32_t>(static_cast<int32_t>(r.data.end_reason));
+    w.PutMatrix(r.data.states);
+    w.PutMatrix(r.data.actions);
+    w.PutMatrix(r.data.executed_actions);
+    w.PutMatrix(r.data.rewards);
+  }
+  w.PutString(CurveCsv(state.records));
+  w.Put<uint64_t>(state.times.size());
+  for (const StageTimes& t : state.times) {
+    w.Put<int32_t>(t.iteration);
+    for (double s : {t.encoder_s, t.kernels_s, t.cv_s, t.embedding_s, t.dual_s, t.policy_s,
+                     t.evaluate_s, t.collect_s})
+      w.Put(s);
+  }
+  w.PutString(state.encoder_file);
+  w.Put<uint64_t>(Fnv1a64(w.bytes()));
+  return std::move(w.bytes());
+}
+
+bool DeserializeRunState(const std::string& bytes, uint64_t config_hash, const Sensor& sensor,
+                         RunState* state, std::string* error) {
+  if (bytes.size() < sizeof(kMagic) + sizeof(uint64_t) ||
+      std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0) {
+    *error = "not a checkpoint file";
+    return false;
+  }
+  const std::string_view payload(bytes.data(), bytes.size() - sizeof(uint64_t));
+  uint64_t checksum;
+  std::memcpy(&checksum, bytes.data() + payload.size(), sizeof(checksum));
+  if (checksum != Fnv1a64(payload)) {
+    *error = "checksum mismatch (corrupt or half-written checkpoint)";
+    return false;
+  }
+  try {
+    Reader r(payload.substr(sizeof(kMagic)));
+    if (r.Get<uint32_t>() != kFormatVersion) throw std::runtime_error("other format version");
+    if (r.Get<uint64_t>() != config_hash) throw std::runtime_error("other configuration");
+    RunState loaded;
+    loaded.completed_iterations = r.Get<int32_t>();
+    const uint64_t count = r.Get<uint64_t>();
+    for (uint64_t i = 0; i < count; ++i) {
+      StoredRollout s;
+      s.data.index = r.Get<uint64_t>();
+      s.iteration = r.Get<int32_t>();
+      s.stream_seed = r.Get<uint64_t>();
+      s.data.end_reason = static_cast<EndReason>(r.Get<int32_t>());
+      s.data.states = r.GetMatrix();
+      s.data.actions = r.GetMatrix();
+      s.data.executed_actions = r.GetMatrix();
+      s.data.rewards = r.GetMatrix();
+      s.data.observations =
+          ReplayObservations(sensor, s.data.states, s.stream_seed, s.data.index);
+      loaded.rollouts.push_back(std::move(s));
+    }
+    std::string csv_error;
+    auto records = ParseCurveCsv(r.GetString(), &csv_error);
+    if (!records) throw std::runtime_error("records: " + csv_error);
+    loaded.records = std::move(*records);
+    const uint64_t times = r.Get<uint64_t>();
+    for (uint64_t i = 0; i < times; ++i) {
+      StageTimes t;
+      t.iteration = r.Get<int32_t>();
+      for (double* s : {&t.encoder_s, &t.kernels_s, &t.cv_s, &t.embedding_s, &t.dual_s,
+                        &t.policy_s, &t.evaluate_s, &t.collect_s})
+        *s = r.Get<double>();
+      loaded.times.push_back(t);
+    }
+    loaded.encoder_file = r.GetString();
+    if (!r.at_end()) throw std::runtime_error("trailing bytes");
+    *state = std::move(loaded);
+    return true;
+  } catch (const std::exception& e) {
+    *error = e.what();
+    return false;
+  }
+}
+
+}  // namespace srl::runtime
