@@ -1,6 +1,7 @@
 #include "runtime/run/rollout.h"
 
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -29,14 +30,19 @@ Eigen::MatrixXd ToMatrix(const std::vector<double>& rows, Eigen::Index cols) {
   return Eigen::Map<const RowMajorMatrix>(rows.data(), count, cols);
 }
 
-Rollout Finish(ActiveRollout& active, uint64_t index, EndReason reason, int state_size,
-               int observation_size, int action_size) {
+struct Sizes {
+  int state = 0;
+  int observation = 0;
+  int action = 0;
+};
+
+Rollout Finish(const ActiveRollout& active, uint64_t index, EndReason reason, const Sizes& sizes) {
   Rollout rollout;
   rollout.index = index;
-  rollout.states = ToMatrix(active.states, state_size);
-  rollout.observations = ToMatrix(active.observations, observation_size);
-  rollout.actions = ToMatrix(active.actions, action_size);
-  rollout.executed_actions = ToMatrix(active.executed_actions, action_size);
+  rollout.states = ToMatrix(active.states, sizes.state);
+  rollout.observations = ToMatrix(active.observations, sizes.observation);
+  rollout.actions = ToMatrix(active.actions, sizes.action);
+  rollout.executed_actions = ToMatrix(active.executed_actions, sizes.action);
   rollout.rewards = Eigen::Map<const Eigen::VectorXd>(
       active.rewards.data(), static_cast<Eigen::Index>(active.rewards.size()));
   rollout.end_reason = reason;
@@ -64,6 +70,25 @@ void CheckSetUp(const Environment& env, const Policy& policy, const RolloutOptio
   }
 }
 
+// One step of one roll-out: act, observe, record, then toss its reset coin.
+EndReason StepOne(const Environment& env, const Sensor& sensor,
+                  const Eigen::Ref<const Eigen::VectorXd>& action, int step,
+                  const RolloutOptions& options, ActiveRollout& a) {
+  const StepResult result = env.Step(a.state, action, a.streams.control_noise);
+  a.observation = sensor.Observe(result.next_state, a.state, a.streams.sensor_noise);
+  a.state = result.next_state;
+  Append(a.states, a.state);
+  Append(a.observations, a.observation);
+  Append(a.actions, result.clipped_action);
+  Append(a.executed_actions, result.executed_action);
+  a.rewards.push_back(result.reward);
+  // The coin is tossed after every step, also the last one allowed, so its stream does not
+  // depend on max_steps.
+  if (Bernoulli(a.streams.reset_coin, env.reset_probability())) return EndReason::kReset;
+  if (step + 1 >= options.max_steps) return EndReason::kStepLimit;
+  return EndReason::kNone;
+}
+
 }  // namespace
 
 RolloutStreams RolloutStreams::For(uint64_t seed, uint64_t index) {
@@ -81,31 +106,30 @@ std::vector<Rollout> CollectRollouts(const Environment& env, const Sensor& senso
                                      const Featurizer& featurize, const Policy& policy,
                                      const RolloutOptions& options) {
   CheckSetUp(env, policy, options);
-  const int state_size = env.state_size();
-  const int observation_size = sensor.observation_size();
-  const int action_size = env.action_size();
-  const double reset_probability = env.reset_probability();
+  const Sizes sizes{env.state_size(), sensor.observation_size(), env.action_size()};
 
-  std::vector<ActiveRollout> active(static_cast<size_t>(options.count));
-  std::vector<Rng> policy_rngs;
-  policy_rngs.reserve(active.size());
-  for (size_t i = 0; i < active.size(); ++i) {
-    ActiveRollout& a = active[i];
-    a.slot = i;
-    a.streams = RolloutStreams::For(options.seed, options.first_index + i);
-    a.state = env.SampleInitialState(a.streams.initial_state);
-    a.observation = sensor.Observe(a.state, a.state, a.streams.sensor_noise);
-    Append(a.states, a.state);
-    Append(a.observations, a.observation);
-    policy_rngs.push_back(a.streams.policy_noise);
+  // Heap-allocated so that dropping a finished roll-out moves a pointer, not five engines.
+  std::vector<std::unique_ptr<ActiveRollout>> active;
+  std::vector<Rng> policy_rngs;  // row i of the batch draws from policy_rngs[i]
+  for (int i = 0; i < options.count; ++i) {
+    auto a = std::make_unique<ActiveRollout>();
+    a->slot = static_cast<size_t>(i);
+    a->streams = RolloutStreams::For(options.seed, options.first_index + a->slot);
+    a->state = env.SampleInitialState(a->streams.initial_state);
+    a->observation = sensor.Observe(a->state, a->state, a->streams.sensor_noise);
+    Append(a->states, a->state);
+    Append(a->observations, a->observation);
+    policy_rngs.push_back(a->streams.policy_noise);
+    active.push_back(std::move(a));
   }
 
   std::vector<Rollout> done(active.size());
+  std::vector<bool> finished;
   Eigen::MatrixXd batch;
   for (int step = 0; !active.empty(); ++step) {
     const Eigen::Index n = static_cast<Eigen::Index>(active.size());
-    batch.resize(n, observation_size);
-    for (Eigen::Index i = 0; i < n; ++i) batch.row(i) = active[i].observation.transpose();
+    batch.resize(n, sizes.observation);
+    for (Eigen::Index i = 0; i < n; ++i) batch.row(i) = active[i]->observation.transpose();
     Eigen::MatrixXd features = featurize(batch);
     CheckRows(features, n, -1, "featurizer");
     if (options.append_time_feature) {
@@ -113,42 +137,25 @@ std::vector<Rollout> CollectRollouts(const Environment& env, const Sensor& senso
       features.col(features.cols() - 1).setConstant(step * env.dt_s());
     }
     const Eigen::MatrixXd actions = policy.Act(features, policy_rngs, options.explore);
-    CheckRows(actions, n, action_size, "policy");
+    CheckRows(actions, n, sizes.action, "policy");
 
-    // Step every roll-out, then keep the unfinished ones in order.
-    size_t kept = 0;
+    finished.assign(active.size(), false);
     for (size_t i = 0; i < active.size(); ++i) {
-      ActiveRollout& a = active[i];
-      const StepResult result =
-          env.Step(a.state, actions.row(i).transpose(), a.streams.control_noise);
-      const Eigen::VectorXd next_observation =
-          sensor.Observe(result.next_state, a.state, a.streams.sensor_noise);
-      a.state = result.next_state;
-      a.observation = next_observation;
-      Append(a.states, a.state);
-      Append(a.observations, a.observation);
-      Append(a.actions, result.clipped_action);
-      Append(a.executed_actions, result.executed_action);
-      a.rewards.push_back(result.reward);
-      EndReason reason = EndReason::kNone;
-      if (Bernoulli(a.streams.reset_coin, reset_probability)) {
-        reason = EndReason::kReset;
-      } else if (step + 1 >= options.max_steps) {
-        reason = EndReason::kStepLimit;
-      }
-      if (reason != EndReason::kNone) {
-        done[a.slot] = Finish(a, options.first_index + a.slot, reason, state_size, observation_size,
-                              action_size);
-        continue;
-      }
-      if (kept != i) {
-        active[kept] = std::move(a);
-        policy_rngs[kept] = policy_rngs[i];
-      }
-      ++kept;
+      ActiveRollout& a = *active[i];
+      const EndReason reason = StepOne(env, sensor, actions.row(i).transpose(), step, options, a);
+      if (reason == EndReason::kNone) continue;
+      done[a.slot] = Finish(a, options.first_index + a.slot, reason, sizes);
+      finished[i] = true;
     }
-    active.resize(kept);
-    policy_rngs.resize(kept);
+    // Drop finished roll-outs by moving the last row into their place (from the back, so
+    // the row moved in is always unfinished). The order is deterministic.
+    for (size_t i = active.size(); i-- > 0;) {
+      if (!finished[i]) continue;
+      active[i] = std::move(active.back());
+      policy_rngs[i] = policy_rngs.back();
+      active.pop_back();
+      policy_rngs.pop_back();
+    }
   }
   return done;
 }

@@ -191,7 +191,8 @@ Eigen::Vector2d Pendulum::Integrate(const Eigen::Ref<const Eigen::VectorXd>& sta
   if (!state.allFinite() || !std::isfinite(torque_nm) || !std::isfinite(duration_s)) {
     throw NumericalError(kStage, "non-finite input " + DescribeStep(state, torque_nm, duration_s));
   }
-  if (duration_s <= 0.0) return state;
+  if (duration_s < 0.0) throw std::invalid_argument("pendulum: negative duration");
+  if (duration_s == 0.0) return state;
   Dynamics dynamics = MakeDynamics(config_, torque_nm);
   CvodeWorkspace& workspace = ThreadWorkspace(config_.method);
   void* memory = workspace.memory();

@@ -41,7 +41,7 @@ class Pendulum : public Environment {
   /// r = -angle_weight wrap(theta)^2 - velocity_weight thetadot^2 - action_weight a^2.
   double Reward(const Eigen::Ref<const Eigen::VectorXd>& state, double clipped_action) const;
   /// State after `duration_s` under the constant executed torque, by CVODE (no noise drawn).
-  /// @throws NumericalError as Step.
+  /// @throws NumericalError as Step; std::invalid_argument for a negative duration.
   Eigen::Vector2d Integrate(const Eigen::Ref<const Eigen::VectorXd>& state, double torque_nm,
                             double duration_s) const;
   /// Time derivative of the state under a constant torque.
