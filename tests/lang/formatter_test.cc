@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -244,6 +247,30 @@ TEST(FormatterTest, FormattedTextParsesToTheSameTree) {
       EXPECT_EQ(a.blocks.size(), b.blocks.size());
     }
   }
+}
+
+// Every experiment file of the repository that parses formats to a fixed point, keeping its
+// comments.
+TEST(FormatterTest, FormatIsIdempotentOnTheRepositoryFiles) {
+  int formatted = 0;
+  for (const char* folder : {"experiments", "tests/lang/testdata"}) {
+    std::filesystem::path root = std::filesystem::path(SRL_SOURCE_DIR) / folder;
+    if (!std::filesystem::exists(root)) continue;
+    for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
+      if (entry.path().extension() != ".srl") continue;
+      std::ifstream in(entry.path(), std::ios::binary);
+      std::stringstream text;
+      text << in.rdbuf();
+      SourceFile file = SourceFile::FromString(entry.path().string(), text.str());
+      DiagnosticSink sink;
+      std::optional<std::string> once = FormatSource(file, sink);
+      if (!once) continue;  // a syntax failure case
+      EXPECT_EQ(Formatted(*once), *once) << entry.path();
+      EXPECT_EQ(CountComments(*once), CountComments(text.str())) << entry.path();
+      ++formatted;
+    }
+  }
+  EXPECT_GT(formatted, 0);
 }
 
 }  // namespace
