@@ -54,8 +54,8 @@ struct TrainSummary {
   int best_epoch = 0;  // the epoch whose weights were kept
 };
 
-/// Language keys: kind, hidden, latent, components, corruption, dynamics, decoder_sigma,
-/// learning_rate, epochs, batch_size, validation, patience.
+/// The encoder block of an experiment (keys in Visit). input_size and action_size come from the
+/// connected sensor and world.
 struct EncoderConfig {
   EncoderKind kind = EncoderKind::kVae;
   int input_size = 800;
@@ -70,6 +70,24 @@ struct EncoderConfig {
   DecoderSigma decoder_sigma = DecoderSigma::kLearned;
   double fixed_sigma = 0.1;  // with DecoderSigma::kFixed
   TrainOptions training;
+
+  /// Calls v(key, field) for every field the experiment language sets, in order. Fields are
+  /// int, double, std::vector<int>, LatentDynamics or DecoderSigma; the kind is the block's.
+  template <typename Visitor>
+  void Visit(Visitor&& v) {
+    v("hidden", hidden);
+    v("latent", latent);
+    v("components", components);
+    v("corruption", corruption);
+    v("dynamics", dynamics);
+    v("decoder_sigma", decoder_sigma);
+    v("fixed_sigma", fixed_sigma);
+    v("learning_rate", training.learning_rate);
+    v("epochs", training.epochs);
+    v("batch_size", training.batch_size);
+    v("validation", training.validation_fraction);
+    v("patience", training.patience);
+  }
 
   /// The hidden widths actually used (the defaults filled in).
   std::vector<int> HiddenSizes() const;

@@ -1,5 +1,6 @@
 #include "runtime/encode/nn_adam.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace srl::runtime::encode {
@@ -15,14 +16,23 @@ void Adam<S>::Step(const Vec<S>& gradient, Vec<S>& params) {
   ++steps_;
   const S beta1 = static_cast<S>(options_.beta1);
   const S beta2 = static_cast<S>(options_.beta2);
-  first_ = beta1 * first_ + (S(1) - beta1) * gradient;
-  second_ = beta2 * second_ + (S(1) - beta2) * gradient.cwiseAbs2();
   // Bias corrections folded into the step size and epsilon (Kingma & Ba, end of section 2).
   const double correction1 = 1.0 - std::pow(options_.beta1, static_cast<double>(steps_));
   const double correction2 = 1.0 - std::pow(options_.beta2, static_cast<double>(steps_));
   const S step = static_cast<S>(options_.learning_rate * std::sqrt(correction2) / correction1);
   const S epsilon = static_cast<S>(options_.epsilon * std::sqrt(correction2));
-  params.array() -= step * first_.array() / (second_.array().sqrt() + epsilon);
+  // In blocks that stay in cache: one pass over memory instead of three.
+  constexpr Eigen::Index kBlock = 4096;
+  const Eigen::Index n = params.size();
+  for (Eigen::Index start = 0; start < n; start += kBlock) {
+    const Eigen::Index len = std::min(kBlock, n - start);
+    auto g = gradient.segment(start, len).array();
+    auto m = first_.segment(start, len).array();
+    auto v = second_.segment(start, len).array();
+    m = beta1 * m + (S(1) - beta1) * g;
+    v = beta2 * v + (S(1) - beta2) * g.square();
+    params.segment(start, len).array() -= step * m / (v.sqrt() + epsilon);
+  }
 }
 
 template class Adam<float>;

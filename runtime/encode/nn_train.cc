@@ -30,10 +30,14 @@ Eigen::VectorXd NormalisedWeights(const Eigen::VectorXd& weights, Eigen::Index n
 
 namespace {
 
-// The whole training set in the network's scalar type, with the rows to draw batches from.
+// The whole training set in the network's scalar type. Row-major, so that gathering a
+// minibatch copies contiguous samples.
+template <typename S>
+using RowMajorMat = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
 template <typename S>
 struct Samples {
-  Mat<S> input, actions, target;
+  RowMajorMat<S> input, actions, target;
   Vec<S> weights;
 };
 
@@ -53,19 +57,26 @@ Samples<S> PrepareSamples(const NetworkModel<S>& model, const TransitionData& da
   }
   Samples<S> samples;
   samples.input = data.obs.cast<S>();
-  samples.target = dynamics ? Mat<S>(data.next_obs.cast<S>()) : samples.input;
+  samples.target = dynamics ? RowMajorMat<S>(data.next_obs.cast<S>()) : samples.input;
   if (dynamics) samples.actions = data.actions.cast<S>();
   samples.weights = NormalisedWeights(data.weights, n).cast<S>();
   return samples;
 }
 
 template <typename S>
+Mat<S> GatherRows(const RowMajorMat<S>& source, const std::vector<Eigen::Index>& rows) {
+  RowMajorMat<S> gathered(static_cast<Eigen::Index>(rows.size()), source.cols());
+  for (size_t k = 0; k < rows.size(); ++k) gathered.row(k) = source.row(rows[k]);
+  return gathered;
+}
+
+template <typename S>
 Batch<S> Gather(const NetworkModel<S>& model, const Samples<S>& samples,
                 const std::vector<Eigen::Index>& rows) {
   Batch<S> batch;
-  batch.input = samples.input(rows, Eigen::all);
-  batch.target = samples.target(rows, Eigen::all);
-  if (model.action_size() > 0) batch.actions = samples.actions(rows, Eigen::all);
+  batch.input = GatherRows(samples.input, rows);
+  batch.target = GatherRows(samples.target, rows);
+  if (model.action_size() > 0) batch.actions = GatherRows(samples.actions, rows);
   batch.weights = samples.weights(rows);
   return batch;
 }
@@ -74,11 +85,11 @@ template <typename S>
 void DrawBatchNoise(const NetworkModel<S>& model, double corruption, Rng& rng, Batch<S>& batch) {
   const Eigen::Index rows = batch.input.rows();
   if (model.corrupts_input() && corruption > 0.0) {
+    // Drawn in storage (column-major) order: sequential writes.
     batch.mask.resize(rows, model.input_size());
-    for (Eigen::Index i = 0; i < rows; ++i) {
-      for (Eigen::Index j = 0; j < batch.mask.cols(); ++j) {
-        batch.mask(i, j) = Bernoulli(rng, corruption) ? S(0) : S(1);
-      }
+    S* mask = batch.mask.data();
+    for (Eigen::Index k = 0; k < batch.mask.size(); ++k) {
+      mask[k] = Bernoulli(rng, corruption) ? S(0) : S(1);
     }
   }
   if (model.samples_latent()) {

@@ -29,6 +29,14 @@ struct ScheduleConfig {
   /// kAllData: weight of the latest iteration's samples, then the one before, ...; the last
   /// entry applies to all older iterations.
   std::vector<double> recency_weights = {3.0, 2.0, 1.0};
+
+  /// Calls v(key, field): RetrainSchedule, int (iterations), std::vector<double>.
+  template <typename Visitor>
+  void Visit(Visitor&& v) {
+    v("retrain", schedule);
+    v("window", window_iterations);
+    v("recency_weights", recency_weights);
+  }
 };
 
 /// Whether to train at iteration `iteration` (0 = after the initial roll-outs).

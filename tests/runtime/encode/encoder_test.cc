@@ -318,6 +318,23 @@ TEST_F(EncoderTest, WeightsAreNormalisedToMeanOne) {
   EXPECT_THROW(b->Train(doubled, config.training, rng_b), std::invalid_argument);
 }
 
+TEST(EncoderConfigTest, VisitListsTheLanguageKeysInOrder) {
+  EncoderConfig config;
+  std::vector<std::string> keys;
+  config.Visit([&](std::string_view key, auto&) { keys.emplace_back(key); });
+  EXPECT_EQ(keys,
+            (std::vector<std::string>{"hidden", "latent", "components", "corruption", "dynamics",
+                                      "decoder_sigma", "fixed_sigma", "learning_rate", "epochs",
+                                      "batch_size", "validation", "patience"}));
+  EXPECT_EQ(config.HiddenSizes(), std::vector<int>{512});
+  config.kind = EncoderKind::kDae;
+  EXPECT_EQ(config.HiddenSizes(), (std::vector<int>{120, 50}));
+  EXPECT_EQ(ParseEncoderKind("dae"), EncoderKind::kDae);
+  EXPECT_EQ(ParseDecoderSigma("constant"), DecoderSigma::kConstant);
+  EXPECT_EQ(ParseLatentDynamics("cubic"), std::nullopt);
+  EXPECT_EQ(ToString(LatentDynamics::kLinear), "linear");
+}
+
 TEST_F(EncoderTest, WrongSizesAreRejected) {
   Rng init = MakeStream(15, "init");
   EncoderConfig config = Config(EncoderKind::kVae, 1);
