@@ -228,6 +228,58 @@ TEST_F(EncoderTest, CorruptOrMismatchedWeightFileIsAClearError) {
   EXPECT_EQ(vae->Encode(test_->obs), Trained(config, 11)->Encode(test_->obs));
 }
 
+TEST_F(EncoderTest, EarlyStoppingKeepsTheBestEpoch) {
+  // 60 images, 20 % held out, a network that overfits them quickly.
+  TransitionData small;
+  small.obs = train_->obs.topRows(60);
+  EncoderConfig config = Config(EncoderKind::kVae, 300);
+  config.hidden = {64};
+  config.training.batch_size = 16;
+  config.training.validation_fraction = 0.2;
+  config.training.patience = 3;
+  config.training.learning_rate = 0.01;
+  Rng init = MakeStream(18, "init");
+  Rng rng = MakeStream(18, "train");
+  auto vae = MakeEncoder(config, init);
+  const TrainSummary summary = vae->Train(small, config.training, rng);
+  ASSERT_TRUE(summary.stopped_early);
+  EXPECT_EQ(summary.epochs_run, summary.best_epoch + 3);
+  EXPECT_LT(summary.epochs_run, 300);
+  // The kept weights are the best epoch's: retraining them for 0 epochs on the same split and
+  // noise (same seed) scores them exactly.
+  TrainOptions probe = config.training;
+  probe.epochs = 0;
+  Rng same = MakeStream(18, "train");
+  EXPECT_EQ(vae->Clone()->Train(small, probe, same).validation_loss, summary.validation_loss);
+}
+
+TEST_F(EncoderTest, TrainWarmStartsFromTheCurrentWeights) {
+  EncoderConfig config = Config(EncoderKind::kDae, 0);
+  config.hidden = {32};
+  Rng init = MakeStream(19, "init");
+  Rng rng = MakeStream(19, "train");
+  auto dae = MakeEncoder(config, init);
+  const Eigen::MatrixXd before = dae->Encode(test_->obs);
+  dae->Train(*train_, config.training, rng);
+  EXPECT_EQ(dae->Encode(test_->obs), before);  // 0 epochs: unchanged
+  // Score on the held-out images with a fixed stream: 0 epochs, no split.
+  auto score = [&] {
+    TrainOptions probe = config.training;
+    probe.validation_fraction = 0.0;
+    TransitionData held_out;
+    held_out.obs = test_->obs;
+    Rng fixed = MakeStream(19, "probe");
+    return dae->Clone()->Train(held_out, probe, fixed).validation_loss;
+  };
+  TrainOptions few = config.training;
+  few.epochs = 3;
+  few.learning_rate = 0.01;
+  dae->Train(*train_, few, rng);
+  const double first = score();
+  dae->Train(*train_, few, rng);
+  EXPECT_LT(score(), first);
+}
+
 TEST_F(EncoderTest, NanDuringTrainingIsReportedWithTheEpoch) {
   TransitionData bad = *train_;
   bad.obs(17, 3) = std::nan("");
