@@ -22,6 +22,7 @@
 #include <numbers>
 #include <vector>
 
+#include "runtime/core/errors.h"
 #include "runtime/core/random.h"
 #include "runtime/learn/dual.h"
 #include "runtime/learn/embedding.h"
@@ -79,8 +80,8 @@ Eigen::VectorXd RodImage(double theta) {
     for (int col = 0; col < w; ++col) {
       const double px = col + 0.5 - centre, py = centre - (row + 0.5);  // y axis up
       const double u = px * ux + py * uy, v = -px * uy + py * ux;
-      image[row * w + col] = std::exp(-v * v / (2 * sigma * sigma)) *
-                             (cdf((length - u) / sigma) - cdf(-u / sigma));
+      image[row * w + col] =
+          std::exp(-v * v / (2 * sigma * sigma)) * (cdf((length - u) / sigma) - cdf(-u / sigma));
     }
   }
   return image / 0.6827;  // about the peak value, so intensities are near [0, 1]
@@ -181,8 +182,7 @@ const DualProblem& LatentDual() {
     const Rollouts rollouts = SplitRollouts(batch.rollout_id);
     const Eigen::MatrixXd representers =
         RepresenterStates(batch.x, batch.x_next, rollouts, RepresenterSet::kAll);
-    const Eigen::VectorXd ks =
-        ExpandGroupLengths(batch.layout, 5, report.state_kernel_lengths);
+    const Eigen::VectorXd ks = ExpandGroupLengths(batch.layout, 5, report.state_kernel_lengths);
     const BellmanBlocks blocks =
         ComputeBellmanBlocks(batch.x, batch.x_next, rollouts, representers, ks);
     const TransitionEmbedding embedding(
@@ -200,9 +200,16 @@ void BM_Dual(benchmark::State& state) {
   const DualProblem& problem = LatentDual();
   DualSolverOptions options;
   options.hessian = static_cast<HessianMode>(state.range(0));
+  // L-BFGS needs thousands of iterations on kernel duals; allow them, to compare at equal g*.
+  options.max_iterations = 5000;
   DualSolution s;
   for (auto _ : state) {
-    s = SolveDual(problem, options);
+    try {
+      s = SolveDual(problem, options);
+    } catch (const NumericalError& error) {
+      state.SkipWithError(error.what());
+      return;
+    }
     benchmark::DoNotOptimize(s.eta);
   }
   state.counters["iterations"] = s.solver_iterations;

@@ -85,9 +85,10 @@ DualEvaluation EvaluateDual(const DualProblem& problem, double eta, const Eigen:
   return out;
 }
 
-double SolveEtaForKl(const Eigen::VectorXd& delta, double epsilon, double eta_min,
-                     double eta_max) {
-  auto kl_at = [&](double log_eta) { return KlFromUniform(SoftmaxWeights(delta, std::exp(log_eta))); };
+double SolveEtaForKl(const Eigen::VectorXd& delta, double epsilon, double eta_min, double eta_max) {
+  auto kl_at = [&](double log_eta) {
+    return KlFromUniform(SoftmaxWeights(delta, std::exp(log_eta)));
+  };
   double lo = std::log(eta_min), hi = std::log(eta_max);
   if (kl_at(lo) <= epsilon) return eta_min;
   if (kl_at(hi) >= epsilon) return eta_max;

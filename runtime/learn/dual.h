@@ -42,8 +42,7 @@ double KlFromUniform(const Eigen::VectorXd& p);
 /// The eta with KL(p(eta)) = epsilon for fixed delta, by bisection on log eta within
 /// [eta_min, eta_max] (KL decreases monotonically in eta). Returns eta_min when even there
 /// KL < epsilon (e.g. equal deltas), eta_max when KL > epsilon at eta_max.
-double SolveEtaForKl(const Eigen::VectorXd& delta, double epsilon, double eta_min,
-                     double eta_max);
+double SolveEtaForKl(const Eigen::VectorXd& delta, double epsilon, double eta_min, double eta_max);
 
 enum class HessianMode {
   kExact,          ///< value, gradient and the exact dense Hessian

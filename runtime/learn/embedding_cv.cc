@@ -14,7 +14,8 @@ namespace {
 
 // Squared distances restricted to the columns of one component, scaled by base lengths.
 Eigen::MatrixXd ComponentDistances(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
-                                   const Eigen::VectorXd& lengths, const std::vector<int>& columns) {
+                                   const Eigen::VectorXd& lengths,
+                                   const std::vector<int>& columns) {
   Eigen::MatrixXd sa(a.rows(), static_cast<Eigen::Index>(columns.size()));
   Eigen::MatrixXd sb(b.rows(), static_cast<Eigen::Index>(columns.size()));
   Eigen::VectorXd l(static_cast<Eigen::Index>(columns.size()));
@@ -28,15 +29,16 @@ Eigen::MatrixXd ComponentDistances(const Eigen::MatrixXd& a, const Eigen::Matrix
 
 }  // namespace
 
-EmbeddingCvObjective::EmbeddingCvObjective(
-    const Eigen::MatrixXd& x, const Eigen::MatrixXd& actions, const Eigen::MatrixXd& x_next,
-    const Rollouts& rollouts, const std::vector<int>& state_group,
-    const Eigen::VectorXd& base_state_lengths, const Eigen::VectorXd& base_action_lengths,
-    const Eigen::MatrixXd& evaluation_states, const Eigen::VectorXd& ks_lengths,
-    const EmbeddingCvOptions& options)
-    : state_groups_(state_group.empty()
-                        ? 0
-                        : *std::max_element(state_group.begin(), state_group.end()) + 1),
+EmbeddingCvObjective::EmbeddingCvObjective(const Eigen::MatrixXd& x, const Eigen::MatrixXd& actions,
+                                           const Eigen::MatrixXd& x_next, const Rollouts& rollouts,
+                                           const std::vector<int>& state_group,
+                                           const Eigen::VectorXd& base_state_lengths,
+                                           const Eigen::VectorXd& base_action_lengths,
+                                           const Eigen::MatrixXd& evaluation_states,
+                                           const Eigen::VectorXd& ks_lengths,
+                                           const EmbeddingCvOptions& options)
+    : state_groups_(
+          state_group.empty() ? 0 : *std::max_element(state_group.begin(), state_group.end()) + 1),
       state_group_(state_group),
       base_state_lengths_(base_state_lengths),
       base_action_lengths_(base_action_lengths),
@@ -137,8 +139,8 @@ EmbeddingCvResult CrossValidateEmbedding(const Eigen::MatrixXd& x, const Eigen::
                                          const Eigen::MatrixXd& representers,
                                          const Eigen::VectorXd& ks_lengths,
                                          const EmbeddingCvOptions& options, uint64_t seed) {
-  const std::vector<int> evaluation = SeededSubset(static_cast<int>(representers.rows()),
-                                                   options.evaluation_representers, seed);
+  const std::vector<int> evaluation =
+      SeededSubset(static_cast<int>(representers.rows()), options.evaluation_representers, seed);
   const EmbeddingCvObjective objective(x, actions, x_next, rollouts, state_group,
                                        base_state_lengths, base_action_lengths,
                                        SelectRows(representers, evaluation), ks_lengths, options);

@@ -31,7 +31,8 @@ class EmbeddingCvObjective {
   /// `ks_lengths` are the fixed k_s bandwidths. @throws std::invalid_argument with < 2 roll-outs.
   EmbeddingCvObjective(const Eigen::MatrixXd& x, const Eigen::MatrixXd& actions,
                        const Eigen::MatrixXd& x_next, const Rollouts& rollouts,
-                       const std::vector<int>& state_group, const Eigen::VectorXd& base_state_lengths,
+                       const std::vector<int>& state_group,
+                       const Eigen::VectorXd& base_state_lengths,
                        const Eigen::VectorXd& base_action_lengths,
                        const Eigen::MatrixXd& evaluation_states, const Eigen::VectorXd& ks_lengths,
                        const EmbeddingCvOptions& options = {});

@@ -99,8 +99,8 @@ Eigen::VectorXd ExpandGroupLengths(const FeatureLayout& layout, int dimension,
   const std::vector<int> group = layout.GroupOfDimension(dimension);
   if (group_lengths.size() != layout.group_count(dimension)) {
     throw std::invalid_argument("learn.kernels: " + std::to_string(group_lengths.size()) +
-                                " bandwidths for " +
-                                std::to_string(layout.group_count(dimension)) + " groups");
+                                " bandwidths for " + std::to_string(layout.group_count(dimension)) +
+                                " groups");
   }
   Eigen::VectorXd lengths(dimension);
   for (int d = 0; d < dimension; ++d) lengths[d] = group_lengths[group[d]];
@@ -131,8 +131,8 @@ Eigen::MatrixXd SelectRows(const Eigen::MatrixXd& x, const std::vector<int>& row
 Eigen::VectorXd MedianRuleGroupLengths(const Eigen::MatrixXd& x, const FeatureLayout& layout,
                                        double scale, uint64_t seed, int max_points) {
   const int dimension = static_cast<int>(x.cols());
-  const Eigen::MatrixXd sub = SelectRows(x, SeededSubset(static_cast<int>(x.rows()), max_points,
-                                                         seed));
+  const Eigen::MatrixXd sub =
+      SelectRows(x, SeededSubset(static_cast<int>(x.rows()), max_points, seed));
   const Eigen::Index s = sub.rows();
   std::vector<double> pair_values;
   pair_values.reserve(static_cast<size_t>(s * (s - 1) / 2));
@@ -141,7 +141,8 @@ Eigen::VectorXd MedianRuleGroupLengths(const Eigen::MatrixXd& x, const FeatureLa
     for (int d = 0; d < dimension; ++d) {
       pair_values.clear();
       for (Eigen::Index i = 0; i < s; ++i) {
-        for (Eigen::Index j = i + 1; j < s; ++j) pair_values.push_back(std::abs(sub(i, d) - sub(j, d)));
+        for (Eigen::Index j = i + 1; j < s; ++j)
+          pair_values.push_back(std::abs(sub(i, d) - sub(j, d)));
       }
       const double fallback = PositiveOr(ColumnStd(sub, d), 1.0);
       lengths[d] = scale * PositiveOr(MedianOf(pair_values), fallback);
@@ -153,8 +154,7 @@ Eigen::VectorXd MedianRuleGroupLengths(const Eigen::MatrixXd& x, const FeatureLa
   for (size_t b = 0; b < layout.block_sizes.size(); ++b) {
     const int size = layout.block_sizes[b];
     const Eigen::MatrixXd block = sub.middleCols(begin, size);
-    const Eigen::MatrixXd dist =
-        ScaledSquaredDistances(block, block, Eigen::VectorXd::Ones(size));
+    const Eigen::MatrixXd dist = ScaledSquaredDistances(block, block, Eigen::VectorXd::Ones(size));
     pair_values.clear();
     for (Eigen::Index j = 0; j < s; ++j) {
       for (Eigen::Index i = 0; i < j; ++i) pair_values.push_back(std::sqrt(dist(i, j)));

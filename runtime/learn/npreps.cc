@@ -35,8 +35,8 @@ class StageTimer {
 void CheckFiniteRows(const Eigen::MatrixXd& m, const char* what, const char* stage) {
   for (Eigen::Index i = 0; i < m.rows(); ++i) {
     if (!m.row(i).allFinite()) {
-      throw NumericalError(stage, std::string("non-finite ") + what + " at transition " +
-                                      std::to_string(i));
+      throw NumericalError(
+          stage, std::string("non-finite ") + what + " at transition " + std::to_string(i));
     }
   }
 }
@@ -46,11 +46,10 @@ void CheckBatch(const NpRepsConfig& config, const SampleBatch& batch,
   const std::vector<std::string> problems = config.Validate();
   if (!problems.empty()) throw std::invalid_argument("learn: invalid config: " + problems[0]);
   const Eigen::Index n = batch.x.rows();
-  const auto size_ok = batch.x_next.rows() == n && batch.actions.rows() == n &&
-                       batch.rewards.size() == n &&
-                       static_cast<Eigen::Index>(batch.rollout_id.size()) == n &&
-                       batch.x_next.cols() == batch.x.cols() &&
-                       batch.actions.cols() == action_limit.size() && n > 0;
+  const auto size_ok =
+      batch.x_next.rows() == n && batch.actions.rows() == n && batch.rewards.size() == n &&
+      static_cast<Eigen::Index>(batch.rollout_id.size()) == n &&
+      batch.x_next.cols() == batch.x.cols() && batch.actions.cols() == action_limit.size() && n > 0;
   if (!size_ok) {
     std::ostringstream message;
     message << "learn: inconsistent batch: x " << n << "x" << batch.x.cols() << ", x_next "
@@ -78,6 +77,35 @@ void CheckBatch(const NpRepsConfig& config, const SampleBatch& batch,
 std::vector<int> CvStateGroups(const FeatureLayout& layout, int dimension) {
   if (layout.is_blocked()) return layout.GroupOfDimension(dimension);
   return std::vector<int>(dimension, 0);
+}
+
+EmbeddingCvOptions CvOptions(const NpRepsConfig& config) {
+  EmbeddingCvOptions cv;
+  cv.evaluation_representers = config.cv_representers;
+  cv.max_evaluations = config.cv_evaluations;
+  cv.lambda_min = config.lambda_min;
+  cv.lambda_max = config.lambda_max;
+  return cv;
+}
+
+RffPolicyOptions PolicyOptions(const NpRepsConfig& config) {
+  RffPolicyOptions policy;
+  policy.feature_count = config.rff_features;
+  policy.method = config.policy_fit;
+  policy.noise_floor_fraction = config.noise_floor_fraction;
+  return policy;
+}
+
+void RecordDual(const DualSolution& solution, UpdateReport& report) {
+  report.eta = solution.eta;
+  report.kl = solution.kl;
+  report.ess = solution.ess;
+  report.max_feature_violation = solution.max_feature_violation;
+  report.dual_value = solution.dual_value;
+  report.solver_status = solution.solver_status;
+  report.solver_iterations = solution.solver_iterations;
+  report.dual_accepted = solution.accepted;
+  report.weights = solution.weights;
 }
 
 }  // namespace
@@ -110,7 +138,8 @@ std::optional<PolicyFitMethod> ParsePolicyFitMethod(std::string_view text) {
 std::vector<std::string> NpRepsConfig::Validate() const {
   std::vector<std::string> out;
   auto positive = [&](const char* key, double value) {
-    if (!(value > 0.0)) out.push_back(std::string(key) + " = " + std::to_string(value) + ": must be > 0");
+    if (!(value > 0.0))
+      out.push_back(std::string(key) + " = " + std::to_string(value) + ": must be > 0");
   };
   positive("epsilon", epsilon);
   positive("state_bandwidth", state_bandwidth_scale);
@@ -121,9 +150,12 @@ std::vector<std::string> NpRepsConfig::Validate() const {
     out.push_back("lambda_max = " + std::to_string(lambda_max) + ": must be >= lambda_min");
   }
   if (!(ridge >= 0.0)) out.push_back("ridge = " + std::to_string(ridge) + ": must be >= 0");
-  if (cv_representers < 1) out.push_back("cv_representers = " + std::to_string(cv_representers) + ": must be >= 1");
-  if (cv_evaluations < 1) out.push_back("cv_evaluations = " + std::to_string(cv_evaluations) + ": must be >= 1");
-  if (rff_features < 1) out.push_back("rff_features = " + std::to_string(rff_features) + ": must be >= 1");
+  if (cv_representers < 1)
+    out.push_back("cv_representers = " + std::to_string(cv_representers) + ": must be >= 1");
+  if (cv_evaluations < 1)
+    out.push_back("cv_evaluations = " + std::to_string(cv_evaluations) + ": must be >= 1");
+  if (rff_features < 1)
+    out.push_back("rff_features = " + std::to_string(rff_features) + ": must be >= 1");
   return out;
 }
 
@@ -138,7 +170,8 @@ UpdateResult NpRepsUpdate(const NpRepsConfig& config, const SampleBatch& batch,
   // Kernels: k_s by the median rule, representers, Kcur / Knext / k0.
   const Rollouts rollouts = SplitRollouts(batch.rollout_id);
   const uint64_t median_seed = DeriveSeed(seed, "median");
-  const Eigen::VectorXd median_groups = MedianRuleGroupLengths(batch.x, batch.layout, 1.0, median_seed);
+  const Eigen::VectorXd median_groups =
+      MedianRuleGroupLengths(batch.x, batch.layout, 1.0, median_seed);
   const Eigen::VectorXd median_state = ExpandGroupLengths(batch.layout, d, median_groups);
   const Eigen::VectorXd median_action =
       MedianRuleGroupLengths(batch.actions, FeatureLayout{}, 1.0, median_seed);
@@ -153,14 +186,9 @@ UpdateResult NpRepsUpdate(const NpRepsConfig& config, const SampleBatch& batch,
   timer.Lap(report.seconds.kernels, report.cpu_seconds.kernels);
 
   // CV of the k_sa bandwidths and lambda.
-  EmbeddingCvOptions cv;
-  cv.evaluation_representers = config.cv_representers;
-  cv.max_evaluations = config.cv_evaluations;
-  cv.lambda_min = config.lambda_min;
-  cv.lambda_max = config.lambda_max;
   const EmbeddingCvResult chosen = CrossValidateEmbedding(
       batch.x, batch.actions, batch.x_next, rollouts, CvStateGroups(batch.layout, d), median_state,
-      median_action, representers, ks_lengths, cv, DeriveSeed(seed, "cv"));
+      median_action, representers, ks_lengths, CvOptions(config), DeriveSeed(seed, "cv"));
   report.embedding_state_lengths = chosen.parameters.state_lengths;
   report.embedding_action_lengths = chosen.parameters.action_lengths;
   report.lambda = chosen.parameters.lambda;
@@ -183,24 +211,12 @@ UpdateResult NpRepsUpdate(const NpRepsConfig& config, const SampleBatch& batch,
   DualSolverOptions solver;
   solver.hessian = config.hessian;
   const DualSolution solution = SolveDual(dual, solver);
-  report.eta = solution.eta;
-  report.kl = solution.kl;
-  report.ess = solution.ess;
-  report.max_feature_violation = solution.max_feature_violation;
-  report.dual_value = solution.dual_value;
-  report.solver_status = solution.solver_status;
-  report.solver_iterations = solution.solver_iterations;
-  report.dual_accepted = solution.accepted;
-  report.weights = solution.weights;
+  RecordDual(solution, report);
   timer.Lap(report.seconds.dual, report.cpu_seconds.dual);
 
   // Policy.
-  RffPolicyOptions policy;
-  policy.feature_count = config.rff_features;
-  policy.method = config.policy_fit;
-  policy.noise_floor_fraction = config.noise_floor_fraction;
   RffPolicyFit fit = FitRffPolicy(batch.x, batch.actions, solution.weights, rollouts, median_state,
-                                  action_limit, policy, DeriveSeed(seed, "rff"));
+                                  action_limit, PolicyOptions(config), DeriveSeed(seed, "rff"));
   result.policy = std::move(fit.policy);
   report.policy = fit.hyper;
   timer.Lap(report.seconds.policy, report.cpu_seconds.policy);

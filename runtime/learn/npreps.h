@@ -29,19 +29,19 @@ std::optional<PolicyFitMethod> ParsePolicyFitMethod(std::string_view text);
 
 /// Learner settings; comments name the language key. Defaults: ALGORITHMS 10.
 struct NpRepsConfig {
-  double epsilon = 0.5;                                 // epsilon: KL bound
-  RepresenterSet representers = RepresenterSet::kAll;   // representers
-  double state_bandwidth_scale = 1.0;                   // state_bandwidth: c_s of the median rule
-  int cv_representers = 300;                            // cv_representers
-  int cv_evaluations = 150;                             // cv_evaluations
-  double lambda_min = 1e-6;                             // lambda_min
-  double lambda_max = 10.0;                             // lambda_max
-  double ridge = 1e-6;                                  // ridge: rho on ||alpha||^2
-  HessianMode hessian = HessianMode::kExact;            // hessian
-  int rff_features = 300;                               // rff_features
+  double epsilon = 0.5;                                // epsilon: KL bound
+  RepresenterSet representers = RepresenterSet::kAll;  // representers
+  double state_bandwidth_scale = 1.0;                  // state_bandwidth: c_s of the median rule
+  int cv_representers = 300;                           // cv_representers
+  int cv_evaluations = 150;                            // cv_evaluations
+  double lambda_min = 1e-6;                            // lambda_min
+  double lambda_max = 10.0;                            // lambda_max
+  double ridge = 1e-6;                                 // ridge: rho on ||alpha||^2
+  HessianMode hessian = HessianMode::kExact;           // hessian
+  int rff_features = 300;                              // rff_features
   PolicyFitMethod policy_fit = PolicyFitMethod::kHeldOut;  // policy_fit
-  double initial_std_fraction = 1.0;                    // initial_std: sigma0 / u_max
-  double noise_floor_fraction = 1e-3;                   // noise_floor: sigma_n floor / u_max
+  double initial_std_fraction = 1.0;                       // initial_std: sigma0 / u_max
+  double noise_floor_fraction = 1e-3;                      // noise_floor: sigma_n floor / u_max
 
   /// One message per problem ("epsilon = -1: must be > 0"); empty when valid.
   std::vector<std::string> Validate() const;
@@ -67,10 +67,10 @@ struct NpRepsConfig {
 
 /// The learner's data window: n transitions, one per row.
 struct SampleBatch {
-  Eigen::MatrixXd x;           ///< n x d features of s_i
-  Eigen::MatrixXd x_next;      ///< n x d features of s'_i
-  Eigen::MatrixXd actions;     ///< n x k clipped commanded actions
-  Eigen::VectorXd rewards;     ///< n
+  Eigen::MatrixXd x;        ///< n x d features of s_i
+  Eigen::MatrixXd x_next;   ///< n x d features of s'_i
+  Eigen::MatrixXd actions;  ///< n x k clipped commanded actions
+  Eigen::VectorXd rewards;  ///< n
   /// Roll-out of each transition; a roll-out's transitions are contiguous and in time order,
   /// so its first transition's x is the roll-out's initial state.
   std::vector<int> rollout_id;

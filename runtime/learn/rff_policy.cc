@@ -4,9 +4,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
-#include <limits>
 #include <string>
 
 #include "runtime/core/errors.h"
@@ -43,8 +43,7 @@ Posterior FactorPosterior(const Eigen::MatrixXd& phi, const Eigen::MatrixXd& act
   return out;
 }
 
-void CheckRows(const Eigen::MatrixXd& features, int input_size, std::span<Rng> rngs,
-               bool explore) {
+void CheckRows(const Eigen::MatrixXd& features, int input_size, std::span<Rng> rngs, bool explore) {
   if (features.cols() != input_size) {
     throw std::invalid_argument("learn.policy: features have " + std::to_string(features.cols()) +
                                 " columns, policy expects " + std::to_string(input_size));
@@ -74,7 +73,8 @@ struct PolicyParameterBox {
 
   std::array<double, 3> Decode(const Eigen::VectorXd& theta) const {
     std::array<double, 3> out;
-    for (int k = 0; k < 3; ++k) out[k] = std::exp(std::clamp(theta[k], centre[k] - 8, centre[k] + 8));
+    for (int k = 0; k < 3; ++k)
+      out[k] = std::exp(std::clamp(theta[k], centre[k] - 8, centre[k] + 8));
     out[2] = std::max(out[2], noise_floor);
     return out;
   }
@@ -92,9 +92,10 @@ double HeldOutLogDensity(const RandomFourierFeatures& rff, const Eigen::MatrixXd
     const Eigen::MatrixXd phi_train = SelectRows(phi, train);
     const Eigen::MatrixXd phi_test = SelectRows(phi, test);
     Eigen::VectorXd w_train(static_cast<Eigen::Index>(train.size()));
-    for (size_t i = 0; i < train.size(); ++i) w_train[static_cast<Eigen::Index>(i)] = weights[train[i]];
-    const Posterior posterior = FactorPosterior(phi_train, SelectRows(actions, train), w_train,
-                                                hyper[1], hyper[2]);
+    for (size_t i = 0; i < train.size(); ++i)
+      w_train[static_cast<Eigen::Index>(i)] = weights[train[i]];
+    const Posterior posterior =
+        FactorPosterior(phi_train, SelectRows(actions, train), w_train, hyper[1], hyper[2]);
     if (!posterior.ok) return -std::numeric_limits<double>::infinity();
     // v = sn^2 + phi^T A^{-1} phi = sn^2 + ||L^{-1} phi||^2.
     const Eigen::MatrixXd mean = phi_test * posterior.mean;
@@ -154,10 +155,11 @@ BayesianLinearFit FitTemperedRegression(const Eigen::MatrixXd& phi, const Eigen:
                                         double noise_std) {
   const Posterior posterior = FactorPosterior(phi, actions, weights, prior_std, noise_std);
   if (!posterior.ok) {
-    throw NumericalError("learn.policy", "posterior precision of the policy regression is not "
-                                         "positive definite (sigma_p = " +
-                                             std::to_string(prior_std) +
-                                             ", sigma_n = " + std::to_string(noise_std) + ")");
+    throw NumericalError("learn.policy",
+                         "posterior precision of the policy regression is not "
+                         "positive definite (sigma_p = " +
+                             std::to_string(prior_std) +
+                             ", sigma_n = " + std::to_string(noise_std) + ")");
   }
   const Eigen::Index f = phi.cols();
   BayesianLinearFit fit;
@@ -181,7 +183,8 @@ Eigen::VectorXd PredictiveVariance(const BayesianLinearFit& fit, const Eigen::Ma
 double TemperedLogEvidence(const Eigen::MatrixXd& phi, const Eigen::MatrixXd& actions,
                            const Eigen::VectorXd& weights, double prior_std, double noise_std) {
   // Woodbury with Lambda = W / sn^2 on the samples with w > 0:
-  // C^{-1} = Lambda - Lambda Phi A^{-1} Phi^T Lambda, log|C| = sum log(sn^2/w) + log|A| + F log sp^2.
+  // C^{-1} = Lambda - Lambda Phi A^{-1} Phi^T Lambda, log|C| = sum log(sn^2/w) + log|A| + F log
+  // sp^2.
   const double noise_var = noise_std * noise_std, prior_var = prior_std * prior_std;
   const Eigen::Index f = phi.cols();
   Eigen::MatrixXd a = Eigen::MatrixXd::Identity(f, f) / prior_var;
@@ -219,8 +222,8 @@ Eigen::MatrixXd ClipActions(const Eigen::MatrixXd& actions, const Eigen::VectorX
   return out;
 }
 
-RffPolicy::RffPolicy(RandomFourierFeatures features, Eigen::VectorXd lengths,
-                     BayesianLinearFit fit, Eigen::VectorXd action_limit)
+RffPolicy::RffPolicy(RandomFourierFeatures features, Eigen::VectorXd lengths, BayesianLinearFit fit,
+                     Eigen::VectorXd action_limit)
     : features_(std::move(features)),
       lengths_(std::move(lengths)),
       fit_(std::move(fit)),
@@ -280,8 +283,9 @@ RffPolicyFit FitRffPolicy(const Eigen::MatrixXd& x, const Eigen::MatrixXd& actio
   const Eigen::MatrixXd projection = rff.Project(x, base_lengths);
   const double floor = options.noise_floor_fraction * action_limit.minCoeff();
   const Eigen::RowVectorXd mean_a = actions.colwise().mean();
-  const double spread = std::sqrt((actions.rowwise() - mean_a).squaredNorm() /
-                                  static_cast<double>(std::max<Eigen::Index>(actions.size() - 1, 1)));
+  const double spread =
+      std::sqrt((actions.rowwise() - mean_a).squaredNorm() /
+                static_cast<double>(std::max<Eigen::Index>(actions.size() - 1, 1)));
   const double std_a = std::max(spread, std::max(floor, 1e-12));
   const PolicyParameterBox box{floor, {0.0, std::log(std_a), std::log(0.5 * std_a)}};
   std::array<std::vector<int>, 2> folds;
@@ -315,10 +319,10 @@ RffPolicyFit FitRffPolicy(const Eigen::MatrixXd& x, const Eigen::MatrixXd& actio
   out.hyper.noise_std = h[2];
   out.hyper.objective = -best.value;
   out.hyper.evaluations = best.evaluations;
-  BayesianLinearFit fit = FitTemperedRegression(rff.FromProjection(projection, 1.0 / h[0]),
-                                                actions, weights, h[1], h[2]);
-  out.policy = std::make_unique<RffPolicy>(std::move(rff), out.hyper.lengths, std::move(fit),
-                                           action_limit);
+  BayesianLinearFit fit = FitTemperedRegression(rff.FromProjection(projection, 1.0 / h[0]), actions,
+                                                weights, h[1], h[2]);
+  out.policy =
+      std::make_unique<RffPolicy>(std::move(rff), out.hyper.lengths, std::move(fit), action_limit);
   return out;
 }
 

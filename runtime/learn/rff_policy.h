@@ -31,8 +31,8 @@ class RandomFourierFeatures {
   Eigen::MatrixXd FromProjection(const Eigen::MatrixXd& projection, double inverse_scale) const;
 
  private:
-  Eigen::MatrixXd z_;       // d x F
-  Eigen::RowVectorXd b_;    // F
+  Eigen::MatrixXd z_;     // d x F
+  Eigen::RowVectorXd b_;  // F
 };
 
 /// Posterior of the tempered regression, shared by all action dimensions:

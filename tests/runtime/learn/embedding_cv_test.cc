@@ -34,9 +34,9 @@ struct CvFixture {
 TEST(EmbeddingCvTest, PicksLambdaNearGridBest) {
   const CvFixture f;
   EmbeddingCvOptions options;
-  const EmbeddingCvResult cv = CrossValidateEmbedding(f.batch.x, f.batch.actions, f.batch.x_next,
-                                                      f.rollouts, {0, 0}, f.ks, f.base_action,
-                                                      f.reps, f.ks, options, 3);
+  const EmbeddingCvResult cv =
+      CrossValidateEmbedding(f.batch.x, f.batch.actions, f.batch.x_next, f.rollouts, {0, 0}, f.ks,
+                             f.base_action, f.reps, f.ks, options, 3);
   EXPECT_LE(cv.evaluations, options.max_evaluations);
   const std::vector<int> eval = SeededSubset(static_cast<int>(f.reps.rows()), 300, 3);
   const EmbeddingCvObjective objective(f.batch.x, f.batch.actions, f.batch.x_next, f.rollouts,
@@ -71,9 +71,9 @@ TEST(EmbeddingCvTest, LambdaStaysInBox) {
   EmbeddingCvOptions options;
   options.lambda_min = 0.5;
   options.lambda_max = 2.0;
-  const EmbeddingCvResult cv = CrossValidateEmbedding(f.batch.x, f.batch.actions, f.batch.x_next,
-                                                      f.rollouts, {0, 0}, f.ks, f.base_action,
-                                                      f.reps, f.ks, options, 3);
+  const EmbeddingCvResult cv =
+      CrossValidateEmbedding(f.batch.x, f.batch.actions, f.batch.x_next, f.rollouts, {0, 0}, f.ks,
+                             f.base_action, f.reps, f.ks, options, 3);
   EXPECT_GE(cv.parameters.lambda, 0.5);
   EXPECT_LE(cv.parameters.lambda, 2.0);
 }

@@ -39,7 +39,8 @@ TEST(EmbeddingTest, RepresentersAreStatesThenLastNextStates) {
   const SampleBatch batch = LinearBatch(2, 3, 5);
   const Rollouts rollouts = SplitRollouts(batch.rollout_id);
   ASSERT_EQ(rollouts.count(), 3);
-  const Eigen::MatrixXd all = RepresenterStates(batch.x, batch.x_next, rollouts, RepresenterSet::kAll);
+  const Eigen::MatrixXd all =
+      RepresenterStates(batch.x, batch.x_next, rollouts, RepresenterSet::kAll);
   ASSERT_EQ(all.rows(), 18);
   EXPECT_EQ(all.topRows(15), batch.x);
   EXPECT_EQ(all.row(15), batch.x_next.row(4));
@@ -55,7 +56,8 @@ TEST(EmbeddingTest, SplitRolloutsRejectsInterleavedIds) {
 TEST(EmbeddingTest, BellmanMatrixMatchesDefinition) {
   const SampleBatch batch = LinearBatch(3, 4, 6);
   const Rollouts rollouts = SplitRollouts(batch.rollout_id);
-  const Eigen::MatrixXd reps = RepresenterStates(batch.x, batch.x_next, rollouts, RepresenterSet::kAll);
+  const Eigen::MatrixXd reps =
+      RepresenterStates(batch.x, batch.x_next, rollouts, RepresenterSet::kAll);
   const Eigen::Vector2d ks(0.4, 0.6);
   const BellmanBlocks blocks = ComputeBellmanBlocks(batch.x, batch.x_next, rollouts, reps, ks);
   Eigen::VectorXd k0 = Eigen::VectorXd::Zero(reps.rows());
@@ -86,7 +88,8 @@ TEST(EmbeddingTest, ReproducesLinearGaussianTransition) {
   system.noise_std = 0.2;
   const SampleBatch batch = LinearBatch(4, 30, 20, system);
   const Rollouts rollouts = SplitRollouts(batch.rollout_id);
-  const Eigen::MatrixXd reps = RepresenterStates(batch.x, batch.x_next, rollouts, RepresenterSet::kAll);
+  const Eigen::MatrixXd reps =
+      RepresenterStates(batch.x, batch.x_next, rollouts, RepresenterSet::kAll);
   const Eigen::VectorXd ks = MedianRuleGroupLengths(batch.x, FeatureLayout{}, 1.0, 1);
   const BellmanBlocks blocks = ComputeBellmanBlocks(batch.x, batch.x_next, rollouts, reps, ks);
   const EmbeddingCvResult cv = CrossValidateEmbedding(

@@ -53,8 +53,7 @@ TEST(KernelsTest, StateActionKernelIsProduct) {
   const Eigen::MatrixXd y = RandomMatrix(6, 4, 2), b = RandomMatrix(7, 4, 1);
   const Eigen::Vector2d ls(0.7, 1.3);
   const Eigen::VectorXd la = Eigen::VectorXd::Constant(1, 0.4);
-  const Eigen::MatrixXd expected =
-      GaussianKernel(x, y, ls).cwiseProduct(GaussianKernel(a, b, la));
+  const Eigen::MatrixXd expected = GaussianKernel(x, y, ls).cwiseProduct(GaussianKernel(a, b, la));
   EXPECT_LT((StateActionKernel(x, a, y, b, ls, la) - expected).cwiseAbs().maxCoeff(), 1e-14);
 }
 

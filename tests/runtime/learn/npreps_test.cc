@@ -31,7 +31,8 @@ TEST(NpRepsTest, UpdateMeetsKlBoundAndReportsEveryStage) {
   ASSERT_NE(result.policy, nullptr);
   EXPECT_EQ(r.n, 160);
   EXPECT_EQ(r.m, 168);
-  EXPECT_TRUE(r.solver_status == "Solve_Succeeded" || r.solver_status == "Solved_To_Acceptable_Level")
+  EXPECT_TRUE(r.solver_status == "Solve_Succeeded" ||
+              r.solver_status == "Solved_To_Acceptable_Level")
       << r.solver_status;
   EXPECT_GT(r.solver_iterations, 0);
   EXPECT_LE(r.kl, 1.1 * 0.5);
@@ -55,12 +56,11 @@ TEST(NpRepsTest, IpoptAgreesWithReferenceOnKernelDual) {
   const Rollouts rollouts = SplitRollouts(batch.rollout_id);
   const Eigen::MatrixXd reps =
       RepresenterStates(batch.x, batch.x_next, rollouts, RepresenterSet::kAll);
-  const BellmanBlocks blocks = ComputeBellmanBlocks(
-      batch.x, batch.x_next, rollouts, reps,
-      ExpandGroupLengths(batch.layout, 2, r.state_kernel_lengths));
+  const BellmanBlocks blocks =
+      ComputeBellmanBlocks(batch.x, batch.x_next, rollouts, reps,
+                           ExpandGroupLengths(batch.layout, 2, r.state_kernel_lengths));
   const TransitionEmbedding embedding(
-      batch.x, batch.actions,
-      {r.embedding_state_lengths, r.embedding_action_lengths, r.lambda});
+      batch.x, batch.actions, {r.embedding_state_lengths, r.embedding_action_lengths, r.lambda});
   DualProblem problem;
   problem.bellman = BellmanErrorMatrix(embedding, blocks, batch.gamma);
   problem.rewards = batch.rewards;

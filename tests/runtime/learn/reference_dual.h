@@ -65,8 +65,8 @@ inline ReferenceSolution SolveReference(const DualProblem& problem) {
     const DualEvaluation at = EvaluateDual(problem, out.eta, out.alpha, false);
     if (at.gradient.lpNorm<Eigen::Infinity>() < 1e-12) break;
   }
-  out.eta = SolveEtaForKl(problem.rewards + problem.bellman * out.alpha, problem.epsilon, 1e-8,
-                          1e8);
+  out.eta =
+      SolveEtaForKl(problem.rewards + problem.bellman * out.alpha, problem.epsilon, 1e-8, 1e8);
   out.value = ValueAt(problem, out.eta, out.alpha);
   return out;
 }

@@ -61,8 +61,8 @@ TEST(RffPolicyTest, EqualWeightsGiveOrdinaryBayesianRegression) {
       sp * sp * phi * phi.transpose() + sn * sn * Eigen::MatrixXd::Identity(30, 30);
   const Eigen::MatrixXd cross = sp * sp * phi_star * phi.transpose();
   const Eigen::MatrixXd mean = cross * gram.ldlt().solve(a);
-  const Eigen::MatrixXd cov = sp * sp * phi_star * phi_star.transpose() -
-                              cross * gram.ldlt().solve(cross.transpose());
+  const Eigen::MatrixXd cov =
+      sp * sp * phi_star * phi_star.transpose() - cross * gram.ldlt().solve(cross.transpose());
   EXPECT_LT((PredictiveMean(fit, phi_star) - mean).cwiseAbs().maxCoeff(), 1e-10);
   const Eigen::VectorXd var = PredictiveVariance(fit, phi_star);
   for (int i = 0; i < 5; ++i) EXPECT_NEAR(var[i], sn * sn + cov(i, i), 1e-10);
@@ -104,8 +104,8 @@ TEST(RffPolicyTest, TemperedEvidenceMatchesDenseFormula) {
   const Eigen::MatrixXd a = RandomMatrix(13, 15, 2);
   const Eigen::VectorXd w = Eigen::VectorXd::LinSpaced(15, 0.3, 2.5);
   const double sp = 1.3, sn = 0.6;
-  const Eigen::MatrixXd c = sp * sp * phi * phi.transpose() +
-                            Eigen::MatrixXd((sn * sn * w.cwiseInverse()).asDiagonal());
+  const Eigen::MatrixXd c =
+      sp * sp * phi * phi.transpose() + Eigen::MatrixXd((sn * sn * w.cwiseInverse()).asDiagonal());
   const Eigen::LLT<Eigen::MatrixXd> llt(c);
   const double log_det = 2.0 * llt.matrixLLT().diagonal().array().log().sum();
   double expected = 0.0;
@@ -113,7 +113,8 @@ TEST(RffPolicyTest, TemperedEvidenceMatchesDenseFormula) {
     expected += -0.5 * a.col(k).dot(llt.solve(a.col(k))) - 0.5 * log_det -
                 7.5 * std::log(2 * std::numbers::pi);
     for (int i = 0; i < 15; ++i) {
-      expected += 0.5 * (1 - w[i]) * std::log(2 * std::numbers::pi * sn * sn) - 0.5 * std::log(w[i]);
+      expected +=
+          0.5 * (1 - w[i]) * std::log(2 * std::numbers::pi * sn * sn) - 0.5 * std::log(w[i]);
     }
   }
   EXPECT_NEAR(TemperedLogEvidence(phi, a, w, sp, sn), expected, 1e-9 * std::abs(expected));
@@ -125,7 +126,8 @@ RffPolicy MakePolicy() {
   for (int i = 0; i < 40; ++i) a(i, 0) = std::sin(x(i, 0));
   RandomFourierFeatures rff(2, 50, 4);
   const Eigen::Vector2d l(1.0, 1.0);
-  BayesianLinearFit fit = FitTemperedRegression(rff.Map(x, l), a, Eigen::VectorXd::Ones(40), 1.0, 0.3);
+  BayesianLinearFit fit =
+      FitTemperedRegression(rff.Map(x, l), a, Eigen::VectorXd::Ones(40), 1.0, 0.3);
   return RffPolicy(std::move(rff), l, std::move(fit), Eigen::VectorXd::Constant(1, 0.5));
 }
 
@@ -171,9 +173,9 @@ TEST(RffPolicyTest, InitialPolicyIsWideZeroMeanGaussian) {
     const double a = policy.Act(Eigen::MatrixXd::Zero(1, 3), rngs, true)(0, 0);
     sum += a;
     sum_sq += a * a;
-    clipped_max = std::max(clipped_max,
-                           std::abs(ClipActions(Eigen::MatrixXd::Constant(1, 1, a),
-                                                Eigen::VectorXd::Constant(1, 30.0))(0, 0)));
+    clipped_max =
+        std::max(clipped_max, std::abs(ClipActions(Eigen::MatrixXd::Constant(1, 1, a),
+                                                   Eigen::VectorXd::Constant(1, 30.0))(0, 0)));
   }
   EXPECT_NEAR(sum / draws, 0.0, 4.0 * 30.0 / std::sqrt(draws));
   EXPECT_NEAR(std::sqrt(sum_sq / draws), 30.0, 30.0 * 4.0 / std::sqrt(2.0 * draws));
@@ -211,9 +213,9 @@ TEST(RffPolicyTest, NoiseFloorHolds) {
   for (int i = 0; i < n; ++i) ids.push_back(i / 10);
   RffPolicyOptions options;
   options.noise_floor_fraction = 0.01;
-  const RffPolicyFit fit = FitRffPolicy(x, a, Eigen::VectorXd::Ones(n), SplitRollouts(ids),
-                                        Eigen::VectorXd::Ones(1), Eigen::VectorXd::Constant(1, 2.0),
-                                        options, 1);
+  const RffPolicyFit fit =
+      FitRffPolicy(x, a, Eigen::VectorXd::Ones(n), SplitRollouts(ids), Eigen::VectorXd::Ones(1),
+                   Eigen::VectorXd::Constant(1, 2.0), options, 1);
   EXPECT_GE(fit.hyper.noise_std, 0.02);
 }
 
