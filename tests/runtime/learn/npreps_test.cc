@@ -87,6 +87,43 @@ TEST(NpRepsTest, SameSeedGivesBitIdenticalResult) {
   EXPECT_FALSE(a.policy->Mean(batch.x) == c.policy->Mean(batch.x));
 }
 
+// Average reward per step of `policy` on the linear system, common random numbers per seed.
+double AverageReward(const Policy& policy, const testing::LinearSystem& system, uint64_t seed) {
+  Rng rng(seed);
+  double total = 0.0;
+  int steps = 0;
+  for (int r = 0; r < 100; ++r) {
+    Eigen::Vector2d s;
+    s[0] = Normal(rng, 0.0, 0.5);
+    s[1] = Normal(rng, 0.0, 0.5);
+    std::vector<Rng> policy_noise{Rng(DeriveSeed(seed, static_cast<uint64_t>(r)))};
+    for (int t = 0; t < 25; ++t, ++steps) {
+      const double a = std::clamp(policy.Act(s.transpose(), policy_noise, true)(0, 0), -2.0, 2.0);
+      total += -s.squaredNorm() - 0.01 * a * a;
+      Eigen::Vector2d next = system.Mean(s, a);
+      next[0] += Normal(rng, 0.0, system.noise_std);
+      next[1] += Normal(rng, 0.0, system.noise_std);
+      s = next;
+    }
+  }
+  return total / steps;
+}
+
+TEST(NpRepsTest, OneUpdateImprovesOnTheExplorationPolicy) {
+  const testing::LinearSystem system;
+  const SampleBatch batch = LinearBatch(9, 12, 25, system);
+  const UpdateResult result = NpRepsUpdate(SmallConfig(), batch, kLimit, 3);
+  // The data were collected with N(0, 1) actions clipped to +-2.
+  const GaussianInitialPolicy exploration(kLimit, 0.5);
+  const double before = AverageReward(exploration, system, 11);
+  const double after = AverageReward(*result.policy, system, 11);
+  EXPECT_GT(after, before + 0.1) << "before " << before << ", after " << after;
+  // Negative feedback on the velocity-like second state component.
+  const Eigen::MatrixXd probe = (Eigen::MatrixXd(2, 2) << 0, 0.8, 0, -0.8).finished();
+  const Eigen::MatrixXd mean = result.policy->Mean(probe);
+  EXPECT_LT(mean(0, 0), mean(1, 0));
+}
+
 TEST(NpRepsTest, StatesOnlyRepresenters) {
   NpRepsConfig config = SmallConfig();
   config.representers = RepresenterSet::kStates;
