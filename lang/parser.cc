@@ -23,14 +23,23 @@ ast::Comment MakeComment(const Token& token) {
   return {std::string(token.text.substr(1)), token.range};
 }
 
+// Empty when `tokens` ends with kEndOfFile (the parser then reads them in place), else a copy
+// with one appended.
+std::vector<Token> CopyIfNoEndOfFile(const SourceFile& file, const std::vector<Token>& tokens) {
+  if (!tokens.empty() && tokens.back().kind == TokenKind::kEndOfFile) return {};
+  std::vector<Token> copy = tokens;
+  uint32_t end = static_cast<uint32_t>(file.text().size());
+  copy.push_back({TokenKind::kEndOfFile, {&file, end, end}, {}});
+  return copy;
+}
+
 class Parser {
  public:
   Parser(const SourceFile& file, const std::vector<Token>& tokens, DiagnosticSink& sink)
-      : file_(file), tokens_(tokens), sink_(sink) {
-    if (tokens_.empty() || tokens_.back().kind != TokenKind::kEndOfFile) {
-      uint32_t end = static_cast<uint32_t>(file.text().size());
-      tokens_.push_back({TokenKind::kEndOfFile, {&file, end, end}, {}});
-    }
+      : file_(file),
+        owned_(CopyIfNoEndOfFile(file, tokens)),
+        tokens_(owned_.empty() ? tokens : owned_),
+        sink_(sink) {
     next_significant_.resize(tokens_.size());
     size_t next = tokens_.size() - 1;
     for (size_t i = tokens_.size(); i-- > 0;) {
@@ -136,7 +145,8 @@ class Parser {
   bool StartsStatement(size_t index) const;
 
   const SourceFile& file_;
-  std::vector<Token> tokens_;
+  std::vector<Token> owned_;  // only when the caller's tokens lack the end-of-file token
+  const std::vector<Token>& tokens_;
   std::vector<size_t> next_significant_;
   DiagnosticSink& sink_;
   size_t pos_ = 0;
