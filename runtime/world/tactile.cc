@@ -36,7 +36,8 @@ Eigen::VectorXd MakeState(const tactile::WindowResult& window, const Eigen::Vect
   state.segment<2>(tactile::kTarget) = target;
   state[tactile::kTime] = time_s;
   for (int k = 0; k < samples; ++k) {
-    const Eigen::Index at = tactile::kHeaderSize + static_cast<Eigen::Index>(tactile::kSampleSize) * k;
+    const Eigen::Index at =
+        tactile::kHeaderSize + static_cast<Eigen::Index>(tactile::kSampleSize) * k;
     state.segment<3>(at + tactile::kSampleForce) = window.samples[k].force_n;
     state.segment<3>(at + tactile::kSamplePoint) = window.samples[k].point_m;
   }
@@ -47,8 +48,8 @@ std::string Describe(const Eigen::Ref<const Eigen::VectorXd>& state,
                      const Eigen::Ref<const Eigen::VectorXd>& action) {
   std::ostringstream text;
   text.precision(17);
-  text << "action (" << action.transpose() << ") m at (alpha, beta) = ("
-       << state[tactile::kAlpha] << ", " << state[tactile::kBeta] << ") rad";
+  text << "action (" << action.transpose() << ") m at (alpha, beta) = (" << state[tactile::kAlpha]
+       << ", " << state[tactile::kBeta] << ") rad";
   return text.str();
 }
 
@@ -69,15 +70,12 @@ TactilePlatform::TactilePlatform(const TactileConfig& config) : config_(config) 
   }
 }
 
-int TactilePlatform::state_size() const {
-  return tactile::StateSize(config_.samples_per_window);
-}
+int TactilePlatform::state_size() const { return tactile::StateSize(config_.samples_per_window); }
 
 std::vector<std::string> TactilePlatform::state_names() const {
-  std::vector<std::string> names = {"alpha",    "beta",     "alpha_rate", "beta_rate",
-                                    "finger_x", "finger_y", "finger_z",   "finger_vx",
-                                    "finger_vy", "finger_vz", "target_x", "target_y",
-                                    "time"};
+  std::vector<std::string> names = {"alpha",    "beta",     "alpha_rate", "beta_rate", "finger_x",
+                                    "finger_y", "finger_z", "finger_vx",  "finger_vy", "finger_vz",
+                                    "target_x", "target_y", "time"};
   const char* quantities[tactile::kSampleSize] = {"force_x", "force_y", "force_z",
                                                   "point_x", "point_y", "point_z"};
   for (int k = 0; k < config_.samples_per_window; ++k) {
@@ -118,19 +116,17 @@ StepResult TactilePlatform::Step(const Eigen::Ref<const Eigen::VectorXd>& state,
                                  Rng& /*noise*/) const {
   if (state.size() != state_size() || action.size() != 2) {
     throw std::invalid_argument("tactile: Step needs a state of " + std::to_string(state_size()) +
-                                " and an action of 2 values, got " +
-                                std::to_string(state.size()) + " and " +
-                                std::to_string(action.size()));
+                                " and an action of 2 values, got " + std::to_string(state.size()) +
+                                " and " + std::to_string(action.size()));
   }
   if (!action.allFinite() || !state.allFinite()) {
     throw NumericalError(kStage, "non-finite input: " + Describe(state, action));
   }
   const Eigen::Vector2d clipped =
       action.cwiseMax(-config_.max_increment_m).cwiseMin(config_.max_increment_m);
-  const Eigen::Vector2d target =
-      (state.segment<2>(tactile::kTarget) + clipped)
-          .cwiseMax(-config_.workspace_half_m)
-          .cwiseMin(config_.workspace_half_m);
+  const Eigen::Vector2d target = (state.segment<2>(tactile::kTarget) + clipped)
+                                     .cwiseMax(-config_.workspace_half_m)
+                                     .cwiseMin(config_.workspace_half_m);
   const tactile::WindowResult window =
       tactile::SimulateWindow(config_, ReadScene(state), target, /*hold_pole=*/false);
   StepResult result;

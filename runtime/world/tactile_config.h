@@ -25,21 +25,21 @@ struct TactileConfig {
   int max_steps = 1000;                             // max_steps
 
   // Not language keys: the rest of the scene.
-  int samples_per_window = 12;         // contact samples recorded per control window
-  double pole_mass_kg = 0.05;          // uniform rod plus top plate, one mass
-  double pole_radius_m = 0.005;        // radius of the rod
-  double top_plate_radius_m = 0.015;   // flat plate on top of the rod that the finger touches
+  int samples_per_window = 12;        // contact samples recorded per control window
+  double pole_mass_kg = 0.05;         // uniform rod plus top plate, one mass
+  double pole_radius_m = 0.005;       // radius of the rod
+  double top_plate_radius_m = 0.015;  // flat plate on top of the rod that the finger touches
   double top_plate_thickness_m = 0.003;
-  double fingertip_length_m = 0.025;   // capsule length, tip to tip
-  double fingertip_mass_kg = 0.05;     // moving mass of the end-effector as seen by the tip
+  double fingertip_length_m = 0.025;           // capsule length, tip to tip
+  double fingertip_mass_kg = 0.05;             // moving mass of the end-effector as seen by the tip
   double drive_stiffness_lateral_npm = 300.0;  // end-effector position servo, x and y
   double drive_stiffness_normal_npm = 100.0;   // end-effector position servo, z
   double drive_damping_ratio = 1.0;            // of each servo axis with the fingertip mass
   double contact_friction = 1.0;               // Coulomb coefficient, skin on plate
   double gravity_mps2 = 9.81;
-  double max_tilt_rad = 0.5;       // joint stop of the platform, each axis
+  double max_tilt_rad = 0.5;        // joint stop of the platform, each axis
   double workspace_half_m = 0.025;  // desired x and y are clamped to [-w, w]
-  int solver_iterations = 10;      // Bullet's sequential-impulse iterations per substep
+  int solver_iterations = 10;       // Bullet's sequential-impulse iterations per substep
 
   /// One message per problem ("preload_n = -1: must be >= 0"); empty when valid.
   std::vector<std::string> Validate() const;

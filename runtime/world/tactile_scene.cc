@@ -4,7 +4,6 @@
 
 #include <Eigen/Geometry>
 #include <Eigen/LU>
-
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -183,8 +182,7 @@ void Scene::BuildFinger(const SceneState& start) {
   const TactileConfig& c = config_;
   btRigidBody::btRigidBodyConstructionInfo info(c.fingertip_mass_kg, nullptr, &finger_shape_,
                                                 btVector3(1, 1, 1));
-  const btVector3 centre =
-      ToBullet(start.finger_position) + btVector3(0, 0, TipToCapsuleCentre(c));
+  const btVector3 centre = ToBullet(start.finger_position) + btVector3(0, 0, TipToCapsuleCentre(c));
   info.m_startWorldTransform = btTransform(btQuaternion::getIdentity(), centre);
   info.m_friction = 1.0;  // combined friction is the product: contact_friction
   info.m_restitution = 0.0;
@@ -254,7 +252,8 @@ void Scene::Step(const btVector3& target, double dt_s, Eigen::Vector3d& force_n,
                                 pt.m_lateralFrictionDir2 * pt.m_appliedImpulseLateral2;
       force_n += sign * FromBullet(impulse) / dt_s;
       const double w = std::abs(pt.m_appliedImpulse);
-      const btVector3& on_finger = finger_is_a ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB();
+      const btVector3& on_finger =
+          finger_is_a ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB();
       point_m += w * (FromBullet(on_finger) - tip);
       weight += w;
     }
@@ -302,8 +301,7 @@ Eigen::Vector2d HoldingTarget(const TactileConfig& config, double alpha, double 
   const Eigen::Vector3d joint_axes[2] = {Eigen::Vector3d::UnitX(),
                                          Eigen::Vector3d(0, std::cos(alpha), std::sin(alpha))};
   // Vertical push of the servo on the pole (positive down) at the finger's height.
-  const double push_n =
-      c.drive_stiffness_normal_npm * (finger_position.z() - DriveTargetHeight(c));
+  const double push_n = c.drive_stiffness_normal_npm * (finger_position.z() - DriveTargetHeight(c));
   const Eigen::Vector3d fixed_torque =
       contact.cross(Eigen::Vector3d(0, 0, -push_n)) +
       com.cross(Eigen::Vector3d(0, 0, -c.pole_mass_kg * c.gravity_mps2));
@@ -355,8 +353,7 @@ WindowResult SimulateWindow(const TactileConfig& config, const SceneState& start
     text.precision(17);
     text << "non-finite physics state after a control window from (alpha, beta) = ("
          << start.angles.x() << ", " << start.angles.y() << ") rad, finger at ("
-         << start.finger_position.transpose() << ") m, target (" << target_xy.transpose()
-         << ") m";
+         << start.finger_position.transpose() << ") m, target (" << target_xy.transpose() << ") m";
     throw NumericalError(kStage, text.str());
   }
   return result;

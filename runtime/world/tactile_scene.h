@@ -12,8 +12,8 @@ namespace srl::runtime::tactile {
 
 /// The mechanical state the physics continues from (the first 10 state values).
 struct SceneState {
-  Eigen::Vector2d angles = Eigen::Vector2d::Zero();  // (alpha, beta), rad
-  Eigen::Vector2d rates = Eigen::Vector2d::Zero();   // rad/s
+  Eigen::Vector2d angles = Eigen::Vector2d::Zero();           // (alpha, beta), rad
+  Eigen::Vector2d rates = Eigen::Vector2d::Zero();            // rad/s
   Eigen::Vector3d finger_position = Eigen::Vector3d::Zero();  // tip-sphere centre, m
   Eigen::Vector3d finger_velocity = Eigen::Vector3d::Zero();  // m/s
 };

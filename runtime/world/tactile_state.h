@@ -10,14 +10,14 @@ namespace srl::runtime::tactile {
 
 // World frame: x forward-backward, y left-right, z up; the platform pivot at the origin.
 // Pole orientation R = R_x(alpha) R_y(beta): alpha is roll (about x), beta pitch (about y).
-inline constexpr int kAlpha = 0;       // rad
-inline constexpr int kBeta = 1;        // rad
-inline constexpr int kAlphaRate = 2;   // rad/s
-inline constexpr int kBetaRate = 3;    // rad/s
+inline constexpr int kAlpha = 0;           // rad
+inline constexpr int kBeta = 1;            // rad
+inline constexpr int kAlphaRate = 2;       // rad/s
+inline constexpr int kBetaRate = 3;        // rad/s
 inline constexpr int kFingerPosition = 4;  // 3 values, m: centre of the fingertip's tip sphere
 inline constexpr int kFingerVelocity = 7;  // 3 values, m/s
-inline constexpr int kTarget = 10;     // 2 values, m: desired x and y of the end-effector
-inline constexpr int kTime = 12;       // s since the roll-out started
+inline constexpr int kTarget = 10;         // 2 values, m: desired x and y of the end-effector
+inline constexpr int kTime = 12;           // s since the roll-out started
 inline constexpr int kHeaderSize = 13;
 // Then one block per contact sample of the last control window, oldest first:
 inline constexpr int kSampleForce = 0;  // 3 values, N: contact force on the fingertip
