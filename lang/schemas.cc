@@ -214,10 +214,12 @@ std::vector<FieldSchema> CameraKeys() {
           .Fraction(0.4, "40 %")
           .Min(0.0, false)
           .Max(1.0),
-      Key("supersample", "the rod is drawn at this multiple of the resolution")
+      Key("supersample", "the rod is drawn at this multiple of the resolution (opencv renderer)")
           .Integer(10)
           .Min(1)
           .Max(32),
+      Key("renderer", "analytic (closed-form blurred rod) or opencv (drawn, blurred, resized)")
+          .Enum({"analytic", "opencv"}),
   };
 }
 

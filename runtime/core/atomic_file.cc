@@ -32,11 +32,15 @@ void WriteFileAtomically(const std::string& path, std::string_view contents) {
   if (!folder.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(folder, ec);
-    if (ec) throw std::runtime_error("cannot create folder '" + folder.string() + "': " + ec.message());
+    if (ec) {
+      throw std::runtime_error("cannot create folder '" + folder.string() + "': " + ec.message());
+    }
   }
   // The temporary name carries the process id so that concurrent writers never share one.
-  const std::string temporary =
-      (folder / ("." + target.filename().string() + ".tmp." + std::to_string(::getpid()))).string();
+  std::string temporary_name = ".";
+  temporary_name.append(target.filename().string()).append(".tmp.");
+  temporary_name.append(std::to_string(::getpid()));
+  const std::string temporary = (folder / temporary_name).string();
   const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) Fail("create", temporary);
   size_t written = 0;

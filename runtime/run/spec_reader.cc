@@ -23,6 +23,9 @@ bool ParseEnumValue(std::string_view text, AngleWrap& out) {
 bool ParseEnumValue(std::string_view text, IntegrationMethod& out) {
   return ParseWith(ParseIntegrationMethod, text, out);
 }
+bool ParseEnumValue(std::string_view text, CameraRenderer& out) {
+  return ParseWith(ParseCameraRenderer, text, out);
+}
 bool ParseEnumValue(std::string_view text, learn::RepresenterSet& out) {
   return ParseWith(learn::ParseRepresenterSet, text, out);
 }

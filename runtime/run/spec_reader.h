@@ -9,6 +9,7 @@
 
 #include "lang/graph_spec.h"
 #include "runtime/learn/npreps.h"
+#include "runtime/sense/camera_config.h"
 #include "runtime/world/pendulum_config.h"
 
 namespace srl::runtime {
@@ -17,6 +18,7 @@ namespace srl::runtime {
 bool ParseEnumValue(std::string_view text, PendulumStart& out);
 bool ParseEnumValue(std::string_view text, AngleWrap& out);
 bool ParseEnumValue(std::string_view text, IntegrationMethod& out);
+bool ParseEnumValue(std::string_view text, CameraRenderer& out);
 bool ParseEnumValue(std::string_view text, learn::RepresenterSet& out);
 bool ParseEnumValue(std::string_view text, learn::HessianMode& out);
 bool ParseEnumValue(std::string_view text, learn::PolicyFitMethod& out);

@@ -185,4 +185,10 @@ Image Camera::DifferencePart(const Eigen::Ref<const Eigen::VectorXd>& observatio
   return image;
 }
 
+std::optional<CameraRenderer> ParseCameraRenderer(std::string_view text) {
+  if (text == "analytic") return CameraRenderer::kAnalytic;
+  if (text == "opencv") return CameraRenderer::kOpenCv;
+  return std::nullopt;
+}
+
 }  // namespace srl::runtime

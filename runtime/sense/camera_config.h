@@ -2,7 +2,9 @@
 // Plain values with the paper's defaults; no OpenCV types.
 #pragma once
 
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace srl::runtime {
@@ -13,6 +15,9 @@ enum class CameraRenderer {
   kAnalytic,  // closed form: Gaussian-blurred segment through the normal CDF
   kOpenCv,    // drawn anti-aliased at supersample x resolution, blurred, area-resized
 };
+
+/// "analytic", "opencv".
+std::optional<CameraRenderer> ParseCameraRenderer(std::string_view text);
 
 struct CameraConfig {
   // Language key `resolution` (`20 x 20`, rows x cols).
@@ -29,7 +34,7 @@ struct CameraConfig {
   double rod_length_fraction = 0.4;
   /// `supersample`: drawing resolution factor of the OpenCV route.
   int supersample = 10;
-  /// Not a language key: the rendering route used by Camera.
+  /// `renderer`: the rendering route used by Camera.
   CameraRenderer renderer = CameraRenderer::kAnalytic;
 
   /// One message per problem ("blur_fraction = -1: must be > 0"); empty when valid.
@@ -45,6 +50,7 @@ struct CameraConfig {
     v("pixel_noise", pixel_noise_fraction);
     v("rod_length", rod_length_fraction);
     v("supersample", supersample);
+    v("renderer", renderer);
   }
 };
 

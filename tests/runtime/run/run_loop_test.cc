@@ -1,0 +1,157 @@
+#include "runtime/run/run_loop.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "lang/frontend.h"
+#include "runtime/core/atomic_file.h"
+#include "runtime/report/manifest.h"
+
+namespace srl::runtime {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The tiny true-state experiment with `overrides`; its first run.
+class RunLoopTest : public ::testing::Test {
+ protected:
+  lang::RunSpec LoadRun(std::vector<std::string> overrides = {}) {
+    lang::DiagnosticSink sink;
+    auto experiment =
+        lang::LoadExperiment("experiments/tiny/pendulum_state.srl", overrides, sources_, sink);
+    EXPECT_TRUE(experiment) << lang::RenderAll(sink);
+    return experiment->runs.front();
+  }
+
+  std::string Folder(const std::string& name) {
+    const fs::path folder = fs::temp_directory_path() /
+                            ("srl-run-loop-" + std::to_string(::getpid()) + "-" + name);
+    fs::remove_all(folder);
+    folders_.push_back(folder);
+    return folder.string();
+  }
+
+  void TearDown() override {
+    for (const fs::path& f : folders_) fs::remove_all(f);
+  }
+
+  lang::SourceSet sources_;
+  std::vector<fs::path> folders_;
+};
+
+class NullObserver : public RunObserver {};
+
+// Stops the run after a given iteration, as a kill would (nothing after it is written).
+struct Interrupted {};
+class InterruptingObserver : public RunObserver {
+ public:
+  explicit InterruptingObserver(int after) : after_(after) {}
+  void OnIteration(const std::string&, const IterationRecord& record, int) override {
+    if (record.iteration == after_) throw Interrupted{};
+  }
+
+ private:
+  int after_;
+};
+
+RunOutcome Execute(const lang::RunSpec& run, const std::string& folder, RunObserver& observer,
+                   bool resume = true) {
+  RunOptions options;
+  options.folder = folder;
+  options.resume = resume;
+  options.experiment_file = "experiments/tiny/pendulum_state.srl";
+  return ExecuteRun(run, options, observer);
+}
+
+TEST_F(RunLoopTest, SameSeedGivesBitIdenticalCurves) {
+  const lang::RunSpec run = LoadRun({"experiment.iterations=3"});
+  NullObserver observer;
+  const std::string a = Folder("a"), b = Folder("b");
+  const RunOutcome first = Execute(run, a, observer);
+  const RunOutcome second = Execute(run, b, observer);
+  ASSERT_EQ(first.status, RunStatus::kCompleted);
+  ASSERT_EQ(first.records.size(), 4u);  // iteration 0 and three updates
+  EXPECT_EQ(ReadFile(a + "/curve.csv"), ReadFile(b + "/curve.csv"));
+  EXPECT_EQ(first.records.back().rollouts, 4 + 2 * 2);  // N0 + (it - 1) N_it
+  EXPECT_GT(first.records.back().samples, 0);
+}
+
+TEST_F(RunLoopTest, InterruptedRunResumesToTheSameRecords) {
+  const lang::RunSpec run = LoadRun({"experiment.iterations=4"});
+  NullObserver observer;
+  const std::string whole = Folder("whole"), broken = Folder("broken");
+  Execute(run, whole, observer);
+  InterruptingObserver interrupt(2);
+  EXPECT_THROW(Execute(run, broken, interrupt), Interrupted);
+  const RunOutcome resumed = Execute(run, broken, observer);
+  EXPECT_EQ(resumed.resumed_at, 2);
+  EXPECT_EQ(resumed.status, RunStatus::kCompleted);
+  EXPECT_EQ(ReadFile(whole + "/curve.csv"), ReadFile(broken + "/curve.csv"));
+}
+
+TEST_F(RunLoopTest, CheckpointOfAnotherConfigurationIsIgnored) {
+  NullObserver observer;
+  const std::string folder = Folder("other");
+  Execute(LoadRun({"experiment.iterations=2"}), folder, observer);
+  const RunOutcome changed = Execute(LoadRun({"experiment.iterations=2", "npreps.epsilon=0.3"}),
+                                     folder, observer);
+  EXPECT_EQ(changed.resumed_at, -1);
+  EXPECT_EQ(changed.status, RunStatus::kCompleted);
+}
+
+TEST_F(RunLoopTest, DamagedCheckpointStartsAfresh) {
+  const lang::RunSpec run = LoadRun({"experiment.iterations=2"});
+  NullObserver observer;
+  const std::string folder = Folder("damaged");
+  Execute(run, folder, observer);
+  std::string bytes = ReadFile(folder + "/checkpoint.bin");
+  bytes[bytes.size() / 2] ^= 0x5a;
+  WriteFileAtomically(folder + "/checkpoint.bin", bytes);
+  const RunOutcome again = Execute(run, folder, observer);
+  EXPECT_EQ(again.resumed_at, -1);
+  EXPECT_EQ(again.status, RunStatus::kCompleted);
+}
+
+TEST_F(RunLoopTest, NonFiniteRewardFailsTheRunNamingStageAndIteration) {
+  // A reward weight this large overflows to -inf for any angle away from zero.
+  const lang::RunSpec run = LoadRun({"experiment.iterations=2", "pendulum.angle_weight=1e308",
+                                     "pendulum.velocity_weight=1e308"});
+  NullObserver observer;
+  const std::string folder = Folder("nan");
+  const RunOutcome outcome = Execute(run, folder, observer);
+  ASSERT_EQ(outcome.status, RunStatus::kFailed);
+  ASSERT_TRUE(outcome.failure);
+  EXPECT_EQ(outcome.failure->iteration, 1);
+  EXPECT_EQ(outcome.failure->stage.rfind("learn.", 0), 0u) << outcome.failure->stage;
+  std::string error;
+  const auto manifest = ParseManifestJson(ReadFile(folder + "/manifest.json"), &error);
+  ASSERT_TRUE(manifest) << error;
+  EXPECT_EQ(manifest->status, RunStatus::kFailed);
+  ASSERT_TRUE(manifest->failure);
+  EXPECT_EQ(manifest->failure->stage, outcome.failure->stage);
+  EXPECT_EQ(manifest->failure->iteration, 1);
+}
+
+TEST_F(RunLoopTest, ManifestRecordsConfigurationAndLibraries) {
+  const lang::RunSpec run = LoadRun({"experiment.iterations=1"});
+  NullObserver observer;
+  const std::string folder = Folder("manifest");
+  Execute(run, folder, observer);
+  std::string error;
+  const auto manifest = ParseManifestJson(ReadFile(folder + "/manifest.json"), &error);
+  ASSERT_TRUE(manifest) << error;
+  EXPECT_EQ(manifest->status, RunStatus::kCompleted);
+  EXPECT_EQ(manifest->run_name, run.name);
+  EXPECT_EQ(manifest->seed, run.seed);
+  EXPECT_EQ(manifest->canonical_config, run.canonical_config);
+  EXPECT_EQ(manifest->iterations_completed, 1);
+  EXPECT_EQ(manifest->libraries.at("ipopt"), "3.11.9");
+  EXPECT_FALSE(manifest->libraries.at("sundials").empty());
+  ASSERT_TRUE(manifest->final_reward);
+}
+
+}  // namespace
+}  // namespace srl::runtime

@@ -1,0 +1,71 @@
+#include "runtime/run/spec_reader.h"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "lang/frontend.h"
+#include "lang/schema.h"
+
+namespace srl::runtime {
+namespace {
+
+// Every schema key of a block, except those the run wires itself (references, roll-out
+// schedule), must be read by the component's Visit list, and nothing else: the language and
+// the C++ defaults cannot drift apart.
+std::set<std::string> SchemaKeys(const lang::ComponentSpec& spec,
+                                 const std::set<std::string>& wired) {
+  std::set<std::string> keys;
+  const lang::BlockSchema* schema = lang::FindSchema(spec.keyword, spec.type);
+  EXPECT_NE(schema, nullptr) << spec.keyword << " " << spec.type;
+  if (schema == nullptr) return keys;
+  for (const lang::FieldSchema& field : schema->fields)
+    if (!wired.count(field.name)) keys.insert(field.name);
+  return keys;
+}
+
+template <typename Config>
+void ExpectVisitCoversSchema(const lang::ComponentSpec& spec, std::set<std::string> wired) {
+  Config config;
+  SpecReader reader(spec);
+  config.Visit(reader);
+  EXPECT_EQ(reader.keys_read(), SchemaKeys(spec, wired)) << spec.keyword << " " << spec.type;
+}
+
+class SpecReaderTest : public ::testing::Test {
+ protected:
+  const lang::RunSpec& Run(const std::string& path) {
+    lang::DiagnosticSink sink;
+    experiment_ = lang::LoadExperiment(path, {}, sources_, sink);
+    EXPECT_TRUE(experiment_) << lang::RenderAll(sink);
+    return experiment_->runs.front();
+  }
+  lang::SourceSet sources_;
+  std::optional<lang::CheckedExperiment> experiment_;
+};
+
+TEST_F(SpecReaderTest, PendulumCameraAndLearnerReadExactlyTheirSchemaKeys) {
+  const lang::RunSpec& run = Run("experiments/tiny/vae.srl");
+  ExpectVisitCoversSchema<PendulumConfig>(run.Only("world"), {});
+  const lang::ComponentSpec* camera = run.Find("camera");
+  ASSERT_NE(camera, nullptr);
+  ExpectVisitCoversSchema<CameraConfig>(*camera, {"sees"});
+  ExpectVisitCoversSchema<learn::NpRepsConfig>(
+      run.Only("learner"), {"features", "initial_rollouts", "rollouts", "keep"});
+}
+
+TEST_F(SpecReaderTest, ValuesArriveInSiUnits) {
+  const lang::RunSpec& run = Run("experiments/tiny/vae.srl");
+  const PendulumConfig pendulum = ReadConfig<PendulumConfig>(run.Only("world"));
+  EXPECT_DOUBLE_EQ(pendulum.dt_s, 0.05);  // written as 50 ms
+  EXPECT_DOUBLE_EQ(pendulum.length_m, 0.5);
+  EXPECT_EQ(pendulum.start, PendulumStart::kHanging);
+  const CameraConfig camera = ReadConfig<CameraConfig>(*run.Find("camera"));
+  EXPECT_EQ(camera.resolution_rows, 8);  // experiments/tiny/vae.srl: 8 x 8
+  EXPECT_EQ(camera.resolution_cols, 8);
+  EXPECT_DOUBLE_EQ(camera.blur_fraction, 0.2);  // written as 20 %
+  EXPECT_EQ(camera.renderer, CameraRenderer::kAnalytic);
+}
+
+}  // namespace
+}  // namespace srl::runtime
