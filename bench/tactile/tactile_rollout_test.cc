@@ -5,6 +5,7 @@
 #include <Eigen/Cholesky>
 #include <cmath>
 #include <numbers>
+#include <string>
 
 #include "runtime/run/rollout.h"
 #include "runtime/sense/tactile_array.h"
@@ -85,6 +86,10 @@ TEST_F(TactileRolloutTest, LinearReadoutRecoversTheHiddenAnglesButSingleElectrod
     best_single = std::max(best_single, HeldOutR2(xs, y, xts, yt).minCoeff());
   }
   EXPECT_LT(best_single, 0.5);
+  // Quiet: the values appear in --gtest_output=xml only.
+  RecordProperty("r2_alpha", std::to_string(all[0]));
+  RecordProperty("r2_beta", std::to_string(all[1]));
+  RecordProperty("r2_best_single_electrode", std::to_string(best_single));
 }
 
 TEST_F(TactileRolloutTest, TwentyRolloutsInLockstepEqualCollectingThemOneByOne) {
