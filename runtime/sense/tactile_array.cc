@@ -136,13 +136,18 @@ Eigen::VectorXd TactileArray::Observe(const Eigen::Ref<const Eigen::VectorXd>& n
   const double a = config_.saturation;
   Eigen::VectorXd out(observation_size());
   for (int k = 0; k < config_.samples; ++k) {
-    // Several recorded samples per reading: their mean contact.
+    // Several recorded samples per reading: their mean force, and the mean contact point of
+    // those with contact.
     tactile::ContactSample mean;
+    int touching = 0;
     for (int j = 0; j < group; ++j) {
       const tactile::ContactSample s = tactile::ReadSample(now, k * group + j);
       mean.force_n += s.force_n / group;
-      mean.point_m += s.point_m / group;
+      if (s.point_m.squaredNorm() == 0.0) continue;
+      mean.point_m += s.point_m;
+      ++touching;
     }
+    if (touching > 0) mean.point_m /= touching;
     const Eigen::VectorXd x = SkinResponse(mean.force_n, mean.point_m);
     for (int e = 0; e < kElectrodes; ++e) {
       out[k * kElectrodes + e] = baseline_[e] + a * std::tanh(x[e] / a) + drift[e];

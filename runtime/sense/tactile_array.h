@@ -15,7 +15,9 @@ namespace srl::runtime {
 /// fields marked "not a language key" keep their defaults when built from an experiment file.
 struct TactileArrayConfig {
   int electrodes = 19;  // electrodes: fixed by the layout
-  int samples = 12;     // samples: per observation; must divide the world's samples per window
+  /// samples: per observation; must divide the world's samples per window (12). A reading
+  /// then uses the mean force of consecutive recorded samples and their mean contact point.
+  int samples = 12;
   double noise_fraction = 0.01;         // noise: std of i.i.d. noise per reading
   double drift_fraction_per_s = 0.001;  // drift: drift rate scale per second
   // Not language keys: the skin model (docs/tactile.md).

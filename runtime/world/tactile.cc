@@ -124,9 +124,12 @@ StepResult TactilePlatform::Step(const Eigen::Ref<const Eigen::VectorXd>& state,
   }
   const Eigen::Vector2d clipped =
       action.cwiseMax(-config_.max_increment_m).cwiseMin(config_.max_increment_m);
-  const Eigen::Vector2d target = (state.segment<2>(tactile::kTarget) + clipped)
-                                     .cwiseMax(-config_.workspace_half_m)
-                                     .cwiseMin(config_.workspace_half_m);
+  // The desired position stays within the workspace disc, so the finger cannot be driven off
+  // the top plate (it slips on it first).
+  Eigen::Vector2d target = state.segment<2>(tactile::kTarget) + clipped;
+  if (target.norm() > config_.workspace_radius_m) {
+    target *= config_.workspace_radius_m / target.norm();
+  }
   const tactile::WindowResult window =
       tactile::SimulateWindow(config_, ReadScene(state), target, /*hold_pole=*/false);
   StepResult result;

@@ -17,7 +17,7 @@ namespace srl::runtime {
 /// desired (x, y), the time since the roll-out started, and the contact samples of the last
 /// control window (samples_per_window x [force on the fingertip, contact point]).
 /// Action: increments of the desired (x, y) in metres, clipped to +-max_increment per axis and
-/// held for the control window (the desired position is clamped to +-workspace_half).
+/// held for the control window (the desired position is kept within workspace_radius).
 /// Each Step builds a fresh Bullet world from the state, so the same state and action give
 /// bit-identical results in any order, on any object, in any number of roll-outs.
 class TactilePlatform : public Environment {

@@ -61,7 +61,7 @@ std::vector<std::string> TactileConfig::Validate() const {
   non_negative("gravity_mps2", gravity_mps2);
   check(std::isfinite(max_tilt_rad) && max_tilt_rad > 0.0 && max_tilt_rad < 1.2, "max_tilt_rad",
         max_tilt_rad, "must be in (0, 1.2)");
-  positive("workspace_half_m", workspace_half_m);
+  positive("workspace_radius_m", workspace_radius_m);
   check(solver_iterations >= 1, "solver_iterations", solver_iterations, "must be >= 1");
   return problems;
 }

@@ -37,9 +37,9 @@ struct TactileConfig {
   double drive_damping_ratio = 1.0;            // of each servo axis with the fingertip mass
   double contact_friction = 1.0;               // Coulomb coefficient, skin on plate
   double gravity_mps2 = 9.81;
-  double max_tilt_rad = 0.5;        // joint stop of the platform, each axis
-  double workspace_half_m = 0.025;  // desired x and y are clamped to [-w, w]
-  int solver_iterations = 10;       // Bullet's sequential-impulse iterations per substep
+  double max_tilt_rad = 0.5;         // joint stop of the platform, each axis
+  double workspace_radius_m = 0.02;  // the desired (x, y) is kept within this disc
+  int solver_iterations = 10;        // Bullet's sequential-impulse iterations per substep
 
   /// One message per problem ("preload_n = -1: must be >= 0"); empty when valid.
   std::vector<std::string> Validate() const;

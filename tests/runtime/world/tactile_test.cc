@@ -118,7 +118,7 @@ TEST(TactilePlatformTest, FingerHoldsThePoleWhereItWasLeft) {
 
 TEST(TactilePlatformTest, WithoutContactThePoleReturnsToTheCentreAndStays) {
   TactileConfig config;
-  config.workspace_half_m = 0.1;
+  config.workspace_radius_m = 0.1;
   const TactilePlatform env(config);
   Eigen::VectorXd state = env.RestingState(2.0 * kDeg, -3.0 * kDeg);
   // Move the finger and its target 6 cm away from the pole, at rest.
@@ -215,6 +215,17 @@ TEST(TactilePlatformTest, StepClipsActionsAndDrawsNoNoise) {
   EXPECT_NEAR(result.next_state[tactile::kTarget] - start[tactile::kTarget], 0.001, 1e-15);
   EXPECT_NEAR(result.next_state[tactile::kTime], 0.033, 1e-15);
   EXPECT_DOUBLE_EQ(result.reward, env.Reward(start));
+}
+
+TEST(TactilePlatformTest, DesiredPositionStaysInTheWorkspaceAndTheFingerOnThePlate) {
+  const TactileConfig config;
+  const TactilePlatform env(config);
+  const Eigen::VectorXd pushed =
+      Advance(env, env.RestingState(0.0, 0.0), Eigen::Vector2d(0.001, 0.001), 30);
+  EXPECT_NEAR(pushed.segment<2>(tactile::kTarget).norm(), config.workspace_radius_m, 1e-15);
+  // The finger slipped on the plate but still presses on it.
+  for (int k = 0; k < 12; ++k) EXPECT_GT(tactile::ReadSample(pushed, k).force_n.z(), 0.5);
+  EXPECT_LT(std::hypot(Alpha(pushed), Beta(pushed)), 12.0 * kDeg);
 }
 
 TEST(TactilePlatformTest, BadInputsThrow) {
