@@ -90,8 +90,10 @@ class Lexer {
       sink_.Error(range, "too many invalid characters; later ones are not reported");
     }
   }
-  bool LastIsNumber() const {
-    return !tokens_.empty() && tokens_.back().kind == TokenKind::kNumber;
+  // True when a number ends right at the current position, as in `20x20`.
+  bool NumberJustBefore() const {
+    return !tokens_.empty() && tokens_.back().kind == TokenKind::kNumber &&
+           tokens_.back().range.end == pos_;
   }
 
   void LexOne() {
@@ -190,8 +192,8 @@ class Lexer {
   void LexIdentifier() {
     size_t end = pos_ + 1;
     while (end < text_.size() && IsIdentifierChar(text_[end])) ++end;
-    // `20x20`: after a number, `x` followed by digits is the dimension separator.
-    if (text_[pos_] == 'x' && end > pos_ + 1 && LastIsNumber()) {
+    // `20x20`: right after a number, `x` followed by digits is the dimension separator.
+    if (text_[pos_] == 'x' && end > pos_ + 1 && NumberJustBefore()) {
       bool all_digits = true;
       for (size_t i = pos_ + 1; i < end; ++i) all_digits = all_digits && IsDigit(text_[i]);
       if (all_digits) end = pos_ + 1;

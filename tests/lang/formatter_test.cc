@@ -204,6 +204,7 @@ const std::vector<std::string>& Samples() {
       "x y { }\nworld.a = 20 x 3",
       "b { c {} a = 4 m  d e {} f = 3 s }",
       "b { x {} a = 20 x 3 }",
+      "b { a = 4\n x0  c = 20x3 d = 5 x20 }",
   };
   return samples;
 }

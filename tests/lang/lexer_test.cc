@@ -93,7 +93,8 @@ TEST(LexerTest, NumberWithUnitSuffixSplits) { EXPECT_EQ(Tokens("50ms"), "num(50)
 
 TEST(LexerTest, DimensionsWithoutSpacesSplitAtX) {
   EXPECT_EQ(Tokens("20x20"), "num(20) id(x) num(20) eof");
-  EXPECT_EQ(Tokens("20 x20"), "num(20) id(x) num(20) eof");
+  // Only when attached: with a space, `x20` is a word (and the formatter keeps the space).
+  EXPECT_EQ(Tokens("20 x20"), "num(20) id(x20) eof");
   EXPECT_EQ(Tokens("x20"), "id(x20) eof");
 }
 
