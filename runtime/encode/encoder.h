@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "runtime/core/random.h"
+#include "runtime/encode/nn_serialize.h"  // WeightFileError
 
 namespace srl::runtime::encode {
 

@@ -61,6 +61,7 @@ class Reader {
   }
   void GetDoubles(double* out, size_t count) {
     if (count > (bytes_.size() - pos_) / sizeof(double)) Fail("truncated array data");
+    if (count == 0) return;  // an empty array may have no storage (null data)
     std::memcpy(out, bytes_.data() + pos_, count * sizeof(double));
     pos_ += count * sizeof(double);
   }
@@ -89,7 +90,9 @@ std::string SerializeWeightFile(const WeightFile& file) {
     PutString(payload, name);
     Put<int64_t>(payload, array.rows());
     Put<int64_t>(payload, array.cols());
-    payload.append(reinterpret_cast<const char*>(array.data()), array.size() * sizeof(double));
+    if (array.size() > 0) {
+      payload.append(reinterpret_cast<const char*>(array.data()), array.size() * sizeof(double));
+    }
   }
   std::string out(kMagic, sizeof(kMagic));
   Put<uint32_t>(out, kWeightFileVersion);

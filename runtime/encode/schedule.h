@@ -39,7 +39,8 @@ struct ScheduleConfig {
   }
 };
 
-/// Whether to train at iteration `iteration` (0 = after the initial roll-outs).
+/// Whether to train when the latest collected batch of roll-outs is number `iteration`
+/// (0 = the initial roll-outs, i.e. before the first policy update).
 bool ShouldTrain(const ScheduleConfig& config, int iteration);
 
 /// The samples to train on and their loss weights.
@@ -50,8 +51,10 @@ struct TrainingSelection {
 
 /// Selects from samples collected at `sample_iteration[i]` (0 = initial roll-outs) when the
 /// latest collected iteration is `current_iteration`. kOnce: iteration 0 only; kEachIteration:
-/// iterations > current - window, weight 1; kAllData: every iteration <= current, weighted by
-/// recency. @throws std::invalid_argument on an empty window or bad weights.
+/// iterations > current - window, weight 1 (whole iterations: with 30 initial and 10 new
+/// roll-outs per iteration the first windows hold 30, 40, 50, then 30 roll-outs); kAllData:
+/// every iteration <= current, weighted by recency.
+/// @throws std::invalid_argument on an empty window or selection, or bad weights.
 TrainingSelection SelectTrainingSamples(const ScheduleConfig& config,
                                         std::span<const int> sample_iteration,
                                         int current_iteration);
