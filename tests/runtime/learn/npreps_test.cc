@@ -124,6 +124,18 @@ TEST(NpRepsTest, OneUpdateImprovesOnTheExplorationPolicy) {
   EXPECT_LT(mean(0, 0), mean(1, 0));
 }
 
+TEST(NpRepsTest, EvidenceOptionReachesThePolicyStage) {
+  const SampleBatch batch = LinearBatch(10, 5, 12);
+  const UpdateReport heldout = NpRepsUpdate(SmallConfig(), batch, kLimit, 2).report;
+  NpRepsConfig config = SmallConfig();
+  config.policy_fit = PolicyFitMethod::kEvidence;
+  const UpdateReport evidence = NpRepsUpdate(config, batch, kLimit, 2).report;
+  EXPECT_EQ(evidence.lambda, heldout.lambda);  // same CV and dual: the option acts later
+  EXPECT_EQ(evidence.dual_value, heldout.dual_value);
+  EXPECT_NE(evidence.policy.noise_std, heldout.policy.noise_std);
+  EXPECT_GE(evidence.policy.noise_std, 1e-3 * 2.0);
+}
+
 TEST(NpRepsTest, StatesOnlyRepresenters) {
   NpRepsConfig config = SmallConfig();
   config.representers = RepresenterSet::kStates;
