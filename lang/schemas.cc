@@ -1,5 +1,5 @@
 // THE one place where every block kind and key of the language is defined. Defaults are the
-// paper's (PAPER.md section III-A) or ALGORITHMS.md's; runtime config structs read these
+// paper's (the paper section III-A) or docs/algorithms.md's; runtime config structs read these
 // values back by key name, so names here are the contract.
 #include <numbers>
 
@@ -356,9 +356,9 @@ std::vector<BlockSchema> BuildSchemas() {
       {"experiment", "", ExperimentKeys(),
        "The experiment: its name, seeds and number of policy updates. Exactly one per file."},
       {"world", "pendulum", PendulumKeys(),
-       "Simulated pendulum swing-up (PAPER.md III-A), integrated by CVODE."},
+       "Simulated pendulum swing-up (the paper III-A), integrated by CVODE."},
       {"world", "tactile", TactileKeys(),
-       "Simulated tactile pole-balancing platform (PAPER.md III-A)."},
+       "Simulated tactile pole-balancing platform (the paper III-A)."},
       {"sensor", "camera", CameraKeys(),
        "Rendered, blurred image of the pendulum plus the difference image."},
       {"sensor",

@@ -37,7 +37,7 @@ constexpr int kSteps = 50;
 constexpr double kDt = 0.05;
 constexpr double kMaxTorque = 30.0;
 
-// thetaddot = (g l m sin(theta) + a - k thetadot) / (m l^2 / 3), ALGORITHMS 8.
+// thetaddot = (g l m sin(theta) + a - k thetadot) / (m l^2 / 3), docs/algorithms.md 8.
 Eigen::Vector2d Derivative(const Eigen::Vector2d& s, double torque) {
   const double g = 9.81, l = 0.5, m = 10.0, k = 0.25;
   return {s[1], (g * l * m * std::sin(s[0]) + torque - k * s[1]) / (m * l * l / 3.0)};

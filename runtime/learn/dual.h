@@ -1,4 +1,4 @@
-// The NP-REPS dual g(eta, alpha) (ALGORITHMS 2.7-2.11): stable evaluation with its exact
+// The NP-REPS dual g(eta, alpha) (docs/algorithms.md 2.7-2.11): stable evaluation with its exact
 // gradient and Hessian, and its solution by Ipopt with an acceptance test on the result.
 #pragma once
 
@@ -29,7 +29,7 @@ struct DualEvaluation {
   double kl = 0.0;
 };
 
-/// g, its gradient (ALGORITHMS 2.8) and optionally its Hessian (1/eta) Cov_p(h) + rho.
+/// g, its gradient (docs/algorithms.md 2.8) and optionally its Hessian (1/eta) Cov_p(h) + rho.
 /// The Hessian costs one n x (1+m) x (1+m) matrix product.
 DualEvaluation EvaluateDual(const DualProblem& problem, double eta, const Eigen::VectorXd& alpha,
                             bool with_hessian);

@@ -1,5 +1,6 @@
 // Conditional embedding of the transitions and the Bellman-error matrix of NP-REPS
-// (ALGORITHMS 2.4-2.6): B = Ksa (Ksa + lambda I)^{-1}, D = gamma B Knext + (1-gamma) 1 k0^T - Kcur.
+// (docs/algorithms.md 2.4-2.6): B = Ksa (Ksa + lambda I)^{-1},
+// D = gamma B Knext + (1-gamma) 1 k0^T - Kcur.
 #pragma once
 
 #include <Eigen/Cholesky>
@@ -22,7 +23,7 @@ struct Rollouts {
 /// another roll-out (transitions of one roll-out must be contiguous) or the list is empty.
 Rollouts SplitRollouts(const std::vector<int>& rollout_id);
 
-/// Which states carry a value-function representer (ALGORITHMS 2.4).
+/// Which states carry a value-function representer (docs/algorithms.md 2.4).
 enum class RepresenterSet {
   kAll,     ///< every x_i and the last x' of each roll-out: m = n + R (exact)
   kStates,  ///< every x_i only: m = n (cheaper)
@@ -32,7 +33,7 @@ enum class RepresenterSet {
 Eigen::MatrixXd RepresenterStates(const Eigen::MatrixXd& x, const Eigen::MatrixXd& x_next,
                                   const Rollouts& rollouts, RepresenterSet set);
 
-/// k_s blocks of ALGORITHMS 2.6: Kcur (n x m), Knext (n x m), k0 (m, mean over roll-outs of
+/// k_s blocks of docs/algorithms.md 2.6: Kcur (n x m), Knext (n x m), k0 (m, mean over roll-outs of
 /// k_s(x_0^(r), xt_j)).
 struct BellmanBlocks {
   Eigen::MatrixXd kcur;

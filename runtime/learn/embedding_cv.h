@@ -1,5 +1,5 @@
 // Two-fold cross-validation by roll-out of the k_sa bandwidths and lambda of the transition
-// embedding (ALGORITHMS 3.2), minimising E_A->T + E_T->A with Nelder-Mead in log space.
+// embedding (docs/algorithms.md 3.2), minimising E_A->T + E_T->A with Nelder-Mead in log space.
 #pragma once
 
 #include <Eigen/Core>

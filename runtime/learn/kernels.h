@@ -41,7 +41,7 @@ Eigen::MatrixXd StateActionKernel(const Eigen::MatrixXd& x, const Eigen::MatrixX
 Eigen::VectorXd ExpandGroupLengths(const FeatureLayout& layout, int dimension,
                                    const Eigen::VectorXd& group_lengths);
 
-/// Median rule (ALGORITHMS 3.1) on a seeded random subset of at most `max_points` rows:
+/// Median rule (docs/algorithms.md 3.1) on a seeded random subset of at most `max_points` rows:
 /// unblocked: l_d = scale * median_{i<j} |x_id - x_jd| (equal to scale * std_d times the
 /// median on z-scored data, since the median of absolute differences is scale-equivariant);
 /// blocked: l_b = scale * median_{i<j} ||x_ib - x_jb||_2 on the raw values.

@@ -1,4 +1,4 @@
-// One NP-REPS policy update (ALGORITHMS 2-4, 6): k_s by the median rule, k_sa and lambda by
+// One NP-REPS policy update (docs/algorithms.md 2-4, 6): k_s by the median rule, k_sa and lambda by
 // cross-validation, the embedding and Bellman-error matrix, the dual by Ipopt, and the RFF
 // policy fitted to the re-weighted samples.
 #pragma once
@@ -27,7 +27,7 @@ std::optional<RepresenterSet> ParseRepresenterSet(std::string_view text);
 std::optional<HessianMode> ParseHessianMode(std::string_view text);
 std::optional<PolicyFitMethod> ParsePolicyFitMethod(std::string_view text);
 
-/// Learner settings; comments name the language key. Defaults: ALGORITHMS 10.
+/// Learner settings; comments name the language key. Defaults: docs/algorithms.md 10.
 struct NpRepsConfig {
   double epsilon = 0.5;                                // epsilon: KL bound
   RepresenterSet representers = RepresenterSet::kAll;  // representers

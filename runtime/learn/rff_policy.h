@@ -1,4 +1,4 @@
-// The generalising policy of NP-REPS (ALGORITHMS 4): a Gaussian policy linear in random
+// The generalising policy of NP-REPS (docs/algorithms.md 4): a Gaussian policy linear in random
 // Fourier features, fitted by importance-weighted (tempered) Bayesian linear regression, and
 // the wide state-independent initial policy.
 #pragma once
@@ -53,7 +53,7 @@ BayesianLinearFit FitTemperedRegression(const Eigen::MatrixXd& phi, const Eigen:
 Eigen::MatrixXd PredictiveMean(const BayesianLinearFit& fit, const Eigen::MatrixXd& phi);
 Eigen::VectorXd PredictiveVariance(const BayesianLinearFit& fit, const Eigen::MatrixXd& phi);
 
-/// Exact log evidence of the tempered likelihood (ALGORITHMS 4.3), summed over action
+/// Exact log evidence of the tempered likelihood (docs/algorithms.md 4.3), summed over action
 /// dimensions; samples with w_i = 0 contribute exactly 0.
 double TemperedLogEvidence(const Eigen::MatrixXd& phi, const Eigen::MatrixXd& actions,
                            const Eigen::VectorXd& weights, double prior_std, double noise_std);

@@ -68,7 +68,7 @@ std::vector<Rollout> CollectRollouts(const Environment& env, const Sensor& senso
                                      const Featurizer& featurize, const Policy& policy,
                                      const RolloutOptions& options);
 
-/// Pooled average reward per step: sum of all rewards / number of steps (ALGORITHMS.md 7).
+/// Pooled average reward per step: sum of all rewards / number of steps (docs/algorithms.md 7).
 /// @throws std::invalid_argument when there are no steps.
 double RewardPerStep(const std::vector<Rollout>& rollouts);
 /// Mean over roll-outs of each roll-out's average reward per step.

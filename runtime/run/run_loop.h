@@ -1,4 +1,4 @@
-// The iteration loop of one run (ALGORITHMS.md 6): initial roll-outs, then per iteration
+// The iteration loop of one run (docs/algorithms.md 6): initial roll-outs, then per iteration
 // encoder refit, NP-REPS update, evaluation on fixed seeds, new roll-outs; a record and a
 // checkpoint after every iteration, so that a killed run resumes where it stopped.
 #pragma once

@@ -36,7 +36,7 @@ std::unique_ptr<Sensor> MakeSensor(const lang::ComponentSpec& spec, learn::Featu
     const CameraConfig config = ReadConfig<CameraConfig>(spec);
     ThrowIfInvalid(spec, config.Validate());
     const int pixels = config.resolution_rows * config.resolution_cols;
-    // Raw images: one shared bandwidth per 400-pixel block (ALGORITHMS.md 2.3).
+    // Raw images: one shared bandwidth per 400-pixel block (docs/algorithms.md 2.3).
     layout->block_sizes = config.difference ? std::vector<int>{pixels, pixels}
                                             : std::vector<int>{pixels};
     return std::make_unique<Camera>(config);
@@ -58,7 +58,9 @@ EncoderSetup MakeEncoderSetup(const lang::ComponentSpec& spec, int input_size, i
     c.latent = static_cast<int>(spec.Integer("latent"));
     c.dynamics = *encode::ParseLatentDynamics(spec.Symbol("dynamics"));
     if (spec.type == "dae") c.corruption = spec.Number("corruption");
-    if (spec.type == "vae") c.decoder_sigma = *encode::ParseDecoderSigma(spec.Symbol("decoder_sigma"));
+    if (spec.type == "vae") {
+      c.decoder_sigma = *encode::ParseDecoderSigma(spec.Symbol("decoder_sigma"));
+    }
     c.training.learning_rate = spec.Number("learning_rate");
     c.training.epochs = static_cast<int>(spec.Integer("epochs"));
     c.training.batch_size = static_cast<int>(spec.Integer("batch_size"));

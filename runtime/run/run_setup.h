@@ -15,7 +15,7 @@
 
 namespace srl::runtime {
 
-/// The iteration loop of ALGORITHMS.md 6 and the evaluation of 7.
+/// The iteration loop of docs/algorithms.md 6 and the evaluation of 7.
 struct LoopSettings {
   int iterations = 20;
   int initial_rollouts = 30;

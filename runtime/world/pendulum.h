@@ -13,7 +13,7 @@
 namespace srl::runtime {
 
 /// State (theta, thetadot): theta = 0 upright, pi hanging, positive torque accelerates theta
-/// positively. Equation of motion (ALGORITHMS.md 8, with g l m as printed):
+/// positively. Equation of motion (docs/algorithms.md 8, with g l m as printed):
 ///   thetaddot = (g l m sin(theta) + a_exec - k thetadot) / (m l^2 / 3).
 /// The returned theta is continuous (never wrapped), so trajectories have no jumps; only the
 /// reward wraps it.

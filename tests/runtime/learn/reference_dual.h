@@ -1,5 +1,6 @@
-// Test-only reference solver of the NP-REPS dual (ALGORITHMS 2.10): alternate a bisection on
-// log eta for KL(p) = epsilon with damped Newton steps on alpha; and random test problems.
+// Test-only reference solver of the NP-REPS dual (docs/algorithms.md 2.10): alternate a
+// bisection on log eta for KL(p) = epsilon with damped Newton steps on alpha; and random test
+// problems.
 #pragma once
 
 #include <Eigen/Cholesky>
