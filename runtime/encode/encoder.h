@@ -42,7 +42,7 @@ struct TrainOptions {
   int epochs = 100;
   int batch_size = 100;
   double validation_fraction = 0.1;  // held out for early stopping and the summary's errors
-  int patience = 10;                 // epochs without a better validation loss before stopping
+  int patience = 10;  // epochs without a better held-out loss before stopping; 0 = never
 };
 
 struct TrainSummary {
