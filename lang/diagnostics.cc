@@ -27,12 +27,13 @@ constexpr size_t kContextBeforeBytes = 80;
 
 // `file:line:col: severity: message`, the quoted line and the caret line.
 void RenderLocated(const SourceRange& range, Severity severity, const std::string& message,
-                   std::string* out) {
+                   std::string* out, bool quote = true) {
   const SourceFile& file = *range.file;
   std::string_view text = file.text();
   SourceFile::Position position = file.PositionOf(range.begin);
   *out += file.name() + ":" + std::to_string(position.line) + ":" +
           std::to_string(position.column) + ": " + SeverityName(severity) + ": " + message + "\n";
+  if (!quote) return;
   std::string_view line = file.Line(position.line);
   size_t line_begin = static_cast<size_t>(line.data() - text.data());
   size_t line_end = line_begin + line.size();
@@ -108,7 +109,11 @@ std::string Render(const Diagnostic& diagnostic) {
   }
   for (const Note& note : diagnostic.notes) {
     if (note.range.valid()) {
-      RenderLocated(note.range, Severity::kNote, note.message, &out);
+      // A note at the diagnostic's own range ("did you mean ...") does not quote it twice.
+      const bool same = note.range.file == diagnostic.range.file &&
+                        note.range.begin == diagnostic.range.begin &&
+                        note.range.end == diagnostic.range.end;
+      RenderLocated(note.range, Severity::kNote, note.message, &out, !same);
     } else {
       out += "note: " + note.message + "\n";
     }

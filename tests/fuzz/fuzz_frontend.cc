@@ -1,7 +1,7 @@
 // libFuzzer target over the language front end. Every phase must survive any input without
 // crashing, and on inputs that parse the formatter must reach a fixed point at once:
-// Format(Parse(Format(x))) == Format(x). Each phase is one function call below, so a new
-// phase (e.g. the checker) is one more call.
+// Format(Parse(Format(x))) == Format(x); the checker must give a result or a diagnostic.
+// Each phase is one function call below.
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "lang/checker.h"
 #include "lang/diagnostics.h"
 #include "lang/formatter.h"
 #include "lang/lexer.h"
@@ -59,6 +60,17 @@ void FormatPhase(const ast::File& tree) {
   if (twice != once) Die("format is not idempotent", once + "\n----\n" + twice);
 }
 
+// The checker must survive any tree: it either gives a checked experiment or says why.
+void CheckPhase(const ast::File& tree) {
+  DiagnosticSink sink;
+  CheckInput input;
+  input.files.push_back(&tree);
+  std::optional<CheckedExperiment> checked = Check(input, sink);
+  if (!checked && !sink.has_errors()) Die("check failed without a diagnostic", "");
+  if (checked && sink.has_errors()) Die("check succeeded despite errors", RenderAll(sink));
+  RenderPhase(sink);
+}
+
 }  // namespace
 }  // namespace srl::lang
 
@@ -70,6 +82,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::vector<Token> tokens = LexPhase(file, sink);
   std::optional<ast::File> tree = ParsePhase(file, tokens, sink);
   RenderPhase(sink);
-  if (tree) FormatPhase(*tree);
+  if (tree) {
+    FormatPhase(*tree);
+    CheckPhase(*tree);
+  }
   return 0;
 }

@@ -37,6 +37,19 @@ TEST(DiagnosticsTest, NotesWithRangeQuoteTheirLine) {
             "         ^~~~\n");
 }
 
+TEST(DiagnosticsTest, NoteAtTheDiagnosticsOwnRangeIsNotQuotedTwice) {
+  SourceFile file =
+      SourceFile::FromString("experiments/pendulum.srl", "sensor cam : camra { fps = 30 }\n");
+  DiagnosticSink sink;
+  sink.Error(Find(file, "camra"), "unknown sensor kind 'camra'")
+      .notes.push_back({Find(file, "camra"), "did you mean 'camera'?"});
+  EXPECT_EQ(RenderAll(sink),
+            "experiments/pendulum.srl:1:14: error: unknown sensor kind 'camra'\n"
+            "  sensor cam : camra { fps = 30 }\n"
+            "               ^~~~~\n"
+            "experiments/pendulum.srl:1:14: note: did you mean 'camera'?\n");
+}
+
 TEST(DiagnosticsTest, NoteWithoutRangeIsOneLine) {
   SourceFile file = SourceFile::FromString("f.srl", "a = b\n");
   DiagnosticSink sink;
