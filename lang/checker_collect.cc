@@ -88,6 +88,14 @@ std::optional<Instance> Classify(const ast::Block& block, Context& context) {
     return instance;
   }
   instance.schema = FindSchema(keyword, "", context.schemas());
+  if (!instance.schema) {
+    // Top-level blocks are screened before; blocks nested in a variant arrive here.
+    const std::vector<std::string> keywords = BlockKeywords(context.schemas());
+    Diagnostic* d =
+        context.Error(block.keyword.range, StrCat("unknown block keyword '", keyword, "'"));
+    SuggestNote(d, block.keyword.range, keyword, keywords);
+    return std::nullopt;
+  }
   if (block.type) {
     context.Error(block.type->range, StrCat(keyword, " blocks have no kind"));
   }
