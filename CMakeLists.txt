@@ -17,7 +17,10 @@ option(SRL_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(SRL_BUILD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 option(SRL_NATIVE "Optimise for the build machine (-march=native); off keeps results portable" OFF)
 
-add_compile_options(-Wall -Wextra -Wpedantic -Wshadow=local -Wno-unused-parameter)
+add_compile_options(-Wall -Wextra -Wpedantic -Wno-unused-parameter)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wshadow=local)  # clang has no such level
+endif()
 if(SRL_WERROR)
   add_compile_options(-Werror)
 endif()
