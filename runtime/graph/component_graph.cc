@@ -13,7 +13,8 @@ struct WorldPorts {
 
 std::optional<WorldPorts> WorldPortsOf(const std::string& type) {
   if (type == "pendulum") return WorldPorts{2, 1};       // (theta, thetadot); torque
-  if (type == "tactile") return WorldPorts{4, 2};        // (roll, pitch, rates); 2 increments
+  // Angles, rates, fingertip, targets, time and 12 contact samples; 2 position increments.
+  if (type == "tactile") return WorldPorts{85, 2};
   return std::nullopt;
 }
 

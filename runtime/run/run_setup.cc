@@ -6,7 +6,9 @@
 #include "runtime/run/spec_reader.h"
 #include "runtime/sense/camera.h"
 #include "runtime/sense/state_sensor.h"
+#include "runtime/sense/tactile_array.h"
 #include "runtime/world/pendulum.h"
+#include "runtime/world/tactile.h"
 
 namespace srl::runtime {
 namespace {
@@ -23,6 +25,11 @@ void ThrowIfInvalid(const lang::ComponentSpec& spec, const std::vector<std::stri
 }
 
 std::unique_ptr<Environment> MakeWorld(const lang::ComponentSpec& spec) {
+  if (spec.type == "tactile") {
+    const TactileConfig config = ReadConfig<TactileConfig>(spec);
+    ThrowIfInvalid(spec, config.Validate());
+    return std::make_unique<TactilePlatform>(config);
+  }
   if (spec.type != "pendulum") {
     Unsupported(spec, "world type '" + spec.type + "' has no simulator in this build yet");
   }
@@ -42,6 +49,12 @@ std::unique_ptr<Sensor> MakeSensor(const lang::ComponentSpec& spec, learn::Featu
     return std::make_unique<Camera>(config);
   }
   if (spec.type == "state") return std::make_unique<StateSensor>();
+  if (spec.type == "tactile_array") {
+    const TactileArrayConfig config = ReadConfig<TactileArrayConfig>(spec);
+    ThrowIfInvalid(spec, config.Validate());
+    layout->block_sizes = {config.samples * config.electrodes};  // one bandwidth for all
+    return std::make_unique<TactileArray>(config);
+  }
   Unsupported(spec, "sensor type '" + spec.type + "' has no implementation in this build yet");
 }
 

@@ -214,6 +214,14 @@ TEST_F(CliTest, KilledRunResumesToTheSameRecords) {
   EXPECT_EQ(Slurp(fs::path(whole) / "tiny_pendulum_state/seed-0/curve.csv"), Slurp(curve));
 }
 
+TEST_F(CliTest, TactileTaskRunsEndToEnd) {
+  const std::string out = (scratch_ / "tactile").string();
+  const Result r = Srl("run experiments/tiny/tactile.srl --quiet --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string curve = Slurp(out + "/tiny_tactile/seed-0/curve.csv");
+  EXPECT_EQ(std::count(curve.begin(), curve.end(), '\n'), 4) << curve;  // header + 3 rows
+}
+
 TEST_F(CliTest, RunOfAMissingFileIsBadInput) {
   const Result r = Srl("run no/such/file.srl");
   EXPECT_EQ(r.exit_code, 2);

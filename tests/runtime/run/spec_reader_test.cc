@@ -6,6 +6,8 @@
 
 #include "lang/frontend.h"
 #include "lang/schema.h"
+#include "runtime/sense/tactile_array.h"
+#include "runtime/world/tactile_config.h"
 
 namespace srl::runtime {
 namespace {
@@ -52,6 +54,16 @@ TEST_F(SpecReaderTest, PendulumCameraAndLearnerReadExactlyTheirSchemaKeys) {
   ExpectVisitCoversSchema<CameraConfig>(*camera, {"sees"});
   ExpectVisitCoversSchema<learn::NpRepsConfig>(
       run.Only("learner"), {"features", "initial_rollouts", "rollouts", "keep"});
+}
+
+TEST_F(SpecReaderTest, TactileWorldAndSensorReadExactlyTheirSchemaKeys) {
+  const lang::RunSpec& run = Run("experiments/tiny/tactile.srl");
+  ExpectVisitCoversSchema<TactileConfig>(run.Only("world"), {});
+  const lang::ComponentSpec* sensor = nullptr;
+  for (const lang::ComponentSpec& c : run.components)
+    if (c.type == "tactile_array") sensor = &c;
+  ASSERT_NE(sensor, nullptr);
+  ExpectVisitCoversSchema<TactileArrayConfig>(*sensor, {"sees"});
 }
 
 TEST_F(SpecReaderTest, ValuesArriveInSiUnits) {
