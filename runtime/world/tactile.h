@@ -1,4 +1,4 @@
-// The simulated tactile task (PAPER.md III-A, Fig. 3): a fingertip on a position-controlled
+// The simulated tactile task (the paper, III-A, Fig. 3): a fingertip on a position-controlled
 // end-effector rests on a pole that tilts in roll and pitch; simulated with Bullet.
 #pragma once
 
@@ -57,7 +57,7 @@ class TactilePlatform : public Environment {
   TactileConfig config_;
 };
 
-/// The reward of PAPER.md III-A for angles in radians: 60 (exp(-(a^2 + b^2) / 60) - 1), a and b
+/// The reward of the paper, III-A for angles in radians: 60 (exp(-(a^2 + b^2) / 60) - 1), a and b
 /// in degrees.
 double TactileReward(double alpha_rad, double beta_rad);
 

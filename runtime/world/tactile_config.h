@@ -7,7 +7,7 @@
 
 namespace srl::runtime {
 
-/// SI units throughout; defaults follow PAPER.md III-A where it gives a value, otherwise they
+/// SI units throughout; defaults follow the paper, III-A where it gives a value, otherwise they
 /// are the simulation's own choices (docs/tactile.md). Comments name the language key; fields
 /// marked "not a language key" keep their defaults when built from an experiment file.
 struct TactileConfig {
