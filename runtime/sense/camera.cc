@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "runtime/core/config_problems.h"
+
 namespace srl::runtime {
 namespace {
 
@@ -33,25 +35,20 @@ cv::Point ToDrawPoint(double x, double y) {
 }  // namespace
 
 std::vector<std::string> CameraConfig::Validate() const {
-  std::vector<std::string> problems;
-  auto check = [&problems](bool ok, const char* field, double value, const char* constraint) {
-    if (ok) return;
-    std::ostringstream text;
-    text << field << " = " << value << ": " << constraint;
-    problems.push_back(text.str());
-  };
-  check(resolution_rows >= 1 && resolution_rows <= 4096, "resolution_rows", resolution_rows,
-        "must be in [1, 4096]");
-  check(resolution_cols >= 1 && resolution_cols <= 4096, "resolution_cols", resolution_cols,
-        "must be in [1, 4096]");
-  check(std::isfinite(blur_fraction) && blur_fraction > 0.0, "blur_fraction", blur_fraction,
-        "must be > 0");
-  check(std::isfinite(pixel_noise_fraction) && pixel_noise_fraction >= 0.0, "pixel_noise_fraction",
-        pixel_noise_fraction, "must be >= 0");
-  check(std::isfinite(rod_length_fraction) && rod_length_fraction > 0.0, "rod_length_fraction",
-        rod_length_fraction, "must be > 0");
-  check(supersample >= 1 && supersample <= 64, "supersample", supersample, "must be in [1, 64]");
-  return problems;
+  ConfigProblems found;
+  found.Check(resolution_rows >= 1 && resolution_rows <= 4096, "resolution_rows", resolution_rows,
+              "must be in [1, 4096]");
+  found.Check(resolution_cols >= 1 && resolution_cols <= 4096, "resolution_cols", resolution_cols,
+              "must be in [1, 4096]");
+  found.Check(std::isfinite(blur_fraction) && blur_fraction > 0.0, "blur_fraction", blur_fraction,
+              "must be > 0");
+  found.Check(std::isfinite(pixel_noise_fraction) && pixel_noise_fraction >= 0.0,
+              "pixel_noise_fraction", pixel_noise_fraction, "must be >= 0");
+  found.Check(std::isfinite(rod_length_fraction) && rod_length_fraction > 0.0,
+              "rod_length_fraction", rod_length_fraction, "must be > 0");
+  found.Check(supersample >= 1 && supersample <= 64, "supersample", supersample,
+              "must be in [1, 64]");
+  return found.messages();
 }
 
 double PendulumImageScale(const CameraConfig& config) {

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "runtime/core/config_problems.h"
 #include "runtime/world/tactile_state.h"
 
 namespace srl::runtime {
@@ -37,27 +38,19 @@ Eigen::VectorXd DriftPattern() {
 }  // namespace
 
 std::vector<std::string> TactileArrayConfig::Validate() const {
-  std::vector<std::string> problems;
-  auto check = [&problems](bool ok, const char* field, double value, const char* constraint) {
-    if (ok) return;
-    std::ostringstream text;
-    text << field << " = " << value << ": " << constraint;
-    problems.push_back(text.str());
-  };
-  auto non_negative = [&check](const char* field, double value) {
-    check(std::isfinite(value) && value >= 0.0, field, value, "must be >= 0");
-  };
-  check(electrodes == kElectrodes, "electrodes", electrodes, "must be 19 (the fixed layout)");
-  check(samples >= 1, "samples", samples, "must be >= 1");
-  non_negative("noise_fraction", noise_fraction);
-  non_negative("drift_fraction_per_s", drift_fraction_per_s);
-  check(std::isfinite(kernel_width_rad) && kernel_width_rad > 0.0, "kernel_width_rad",
-        kernel_width_rad, "must be > 0");
-  non_negative("normal_gain_per_n", normal_gain_per_n);
-  non_negative("shear_gain_per_n", shear_gain_per_n);
-  non_negative("bulk_shear_gain_per_n", bulk_shear_gain_per_n);
-  check(std::isfinite(saturation) && saturation > 0.0, "saturation", saturation, "must be > 0");
-  return problems;
+  ConfigProblems found;
+  found.Check(electrodes == kElectrodes, "electrodes", electrodes, "must be 19 (the fixed layout)");
+  found.Check(samples >= 1, "samples", samples, "must be >= 1");
+  found.NonNegative("noise_fraction", noise_fraction);
+  found.NonNegative("drift_fraction_per_s", drift_fraction_per_s);
+  found.Check(std::isfinite(kernel_width_rad) && kernel_width_rad > 0.0, "kernel_width_rad",
+              kernel_width_rad, "must be > 0");
+  found.NonNegative("normal_gain_per_n", normal_gain_per_n);
+  found.NonNegative("shear_gain_per_n", shear_gain_per_n);
+  found.NonNegative("bulk_shear_gain_per_n", bulk_shear_gain_per_n);
+  found.Check(std::isfinite(saturation) && saturation > 0.0, "saturation", saturation,
+              "must be > 0");
+  return found.messages();
 }
 
 Eigen::Matrix<double, Eigen::Dynamic, 3> TactileElectrodeDirections() {

@@ -4,6 +4,8 @@
 #include <numbers>
 #include <sstream>
 
+#include "runtime/core/config_problems.h"
+
 namespace srl::runtime {
 
 std::string_view ToString(PendulumStart start) {
@@ -49,38 +51,26 @@ std::optional<IntegrationMethod> ParseIntegrationMethod(std::string_view text) {
 }
 
 std::vector<std::string> PendulumConfig::Validate() const {
-  std::vector<std::string> problems;
-  auto check = [&problems](bool ok, const char* field, double value, const char* constraint) {
-    if (ok) return;
-    std::ostringstream text;
-    text << field << " = " << value << ": " << constraint;
-    problems.push_back(text.str());
-  };
-  auto positive = [&check](const char* field, double value) {
-    check(std::isfinite(value) && value > 0.0, field, value, "must be > 0");
-  };
-  auto non_negative = [&check](const char* field, double value) {
-    check(std::isfinite(value) && value >= 0.0, field, value, "must be >= 0");
-  };
-  positive("length_m", length_m);
-  positive("mass_kg", mass_kg);
-  non_negative("friction_nms", friction_nms);
-  non_negative("gravity_mps2", gravity_mps2);
-  non_negative("max_torque_nm", max_torque_nm);
-  positive("dt_s", dt_s);
-  non_negative("control_noise_nm", control_noise_nm);
-  check(reset_probability >= 0.0 && reset_probability <= 1.0, "reset_probability",
-        reset_probability, "must be in [0, 1]");
-  check(max_steps >= 1, "max_steps", max_steps, "must be >= 1");
-  non_negative("start_angle_std_rad", start_angle_std_rad);
-  non_negative("angle_weight", angle_weight);
-  non_negative("velocity_weight", velocity_weight);
-  non_negative("action_weight", action_weight);
-  check(std::isfinite(rtol) && rtol > 0.0 && rtol < 1.0, "rtol", rtol, "must be in (0, 1)");
-  positive("atol", atol);
-  check(max_solver_steps >= 1, "max_solver_steps", static_cast<double>(max_solver_steps),
-        "must be >= 1");
-  return problems;
+  ConfigProblems found;
+  found.Positive("length_m", length_m);
+  found.Positive("mass_kg", mass_kg);
+  found.NonNegative("friction_nms", friction_nms);
+  found.NonNegative("gravity_mps2", gravity_mps2);
+  found.NonNegative("max_torque_nm", max_torque_nm);
+  found.Positive("dt_s", dt_s);
+  found.NonNegative("control_noise_nm", control_noise_nm);
+  found.Check(reset_probability >= 0.0 && reset_probability <= 1.0, "reset_probability",
+              reset_probability, "must be in [0, 1]");
+  found.Check(max_steps >= 1, "max_steps", max_steps, "must be >= 1");
+  found.NonNegative("start_angle_std_rad", start_angle_std_rad);
+  found.NonNegative("angle_weight", angle_weight);
+  found.NonNegative("velocity_weight", velocity_weight);
+  found.NonNegative("action_weight", action_weight);
+  found.Check(std::isfinite(rtol) && rtol > 0.0 && rtol < 1.0, "rtol", rtol, "must be in (0, 1)");
+  found.Positive("atol", atol);
+  found.Check(max_solver_steps >= 1, "max_solver_steps", static_cast<double>(max_solver_steps),
+              "must be >= 1");
+  return found.messages();
 }
 
 double WrapAngle(double theta, AngleWrap wrap) {

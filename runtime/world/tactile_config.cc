@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "runtime/core/config_problems.h"
+
 namespace srl::runtime {
 
 int TactileConfig::substeps_per_window() const {
@@ -12,58 +14,46 @@ int TactileConfig::substeps_per_window() const {
 }
 
 std::vector<std::string> TactileConfig::Validate() const {
-  std::vector<std::string> problems;
-  auto check = [&problems](bool ok, const char* field, double value, const char* constraint) {
-    if (ok) return;
-    std::ostringstream text;
-    text << field << " = " << value << ": " << constraint;
-    problems.push_back(text.str());
-  };
-  auto positive = [&check](const char* field, double value) {
-    check(std::isfinite(value) && value > 0.0, field, value, "must be > 0");
-  };
-  auto non_negative = [&check](const char* field, double value) {
-    check(std::isfinite(value) && value >= 0.0, field, value, "must be >= 0");
-  };
-  check(reset_probability >= 0.0 && reset_probability <= 1.0, "reset_probability",
-        reset_probability, "must be in [0, 1]");
-  positive("control_window_s", control_window_s);
-  positive("substep_rate_hz", substep_rate_hz);
-  check(std::isfinite(control_window_s * substep_rate_hz) &&
-            control_window_s * substep_rate_hz <= 1e6,
-        "substep_rate_hz", substep_rate_hz, "must give at most 1e6 substeps per window");
-  positive("max_increment_m", max_increment_m);
-  non_negative("initial_tilt_rad", initial_tilt_rad);
-  check(initial_tilt_rad < max_tilt_rad, "initial_tilt_rad", initial_tilt_rad,
-        "must be below max_tilt_rad");
-  positive("fingertip_diameter_m", fingertip_diameter_m);
-  non_negative("preload_n", preload_n);
-  positive("pole_height_m", pole_height_m);
-  non_negative("spring_nm_per_rad", spring_nm_per_rad);
-  non_negative("damping_nms", damping_nms);
-  non_negative("joint_friction_nm", joint_friction_nm);
-  check(max_steps >= 1, "max_steps", max_steps, "must be >= 1");
-  check(samples_per_window >= 1, "samples_per_window", samples_per_window, "must be >= 1");
-  positive("pole_mass_kg", pole_mass_kg);
-  positive("pole_radius_m", pole_radius_m);
-  check(top_plate_radius_m >= pole_radius_m, "top_plate_radius_m", top_plate_radius_m,
-        "must be >= pole_radius_m");
-  check(std::isfinite(top_plate_thickness_m) && top_plate_thickness_m > 0.0 &&
-            top_plate_thickness_m < pole_height_m,
-        "top_plate_thickness_m", top_plate_thickness_m, "must be in (0, pole_height_m)");
-  check(fingertip_length_m >= fingertip_diameter_m, "fingertip_length_m", fingertip_length_m,
-        "must be >= fingertip_diameter_m");
-  positive("fingertip_mass_kg", fingertip_mass_kg);
-  positive("drive_stiffness_lateral_npm", drive_stiffness_lateral_npm);
-  positive("drive_stiffness_normal_npm", drive_stiffness_normal_npm);
-  non_negative("drive_damping_ratio", drive_damping_ratio);
-  non_negative("contact_friction", contact_friction);
-  non_negative("gravity_mps2", gravity_mps2);
-  check(std::isfinite(max_tilt_rad) && max_tilt_rad > 0.0 && max_tilt_rad < 1.2, "max_tilt_rad",
-        max_tilt_rad, "must be in (0, 1.2)");
-  positive("workspace_radius_m", workspace_radius_m);
-  check(solver_iterations >= 1, "solver_iterations", solver_iterations, "must be >= 1");
-  return problems;
+  ConfigProblems found;
+  found.Check(reset_probability >= 0.0 && reset_probability <= 1.0, "reset_probability",
+              reset_probability, "must be in [0, 1]");
+  found.Positive("control_window_s", control_window_s);
+  found.Positive("substep_rate_hz", substep_rate_hz);
+  found.Check(std::isfinite(control_window_s * substep_rate_hz) &&
+                  control_window_s * substep_rate_hz <= 1e6,
+              "substep_rate_hz", substep_rate_hz, "must give at most 1e6 substeps per window");
+  found.Positive("max_increment_m", max_increment_m);
+  found.NonNegative("initial_tilt_rad", initial_tilt_rad);
+  found.Check(initial_tilt_rad < max_tilt_rad, "initial_tilt_rad", initial_tilt_rad,
+              "must be below max_tilt_rad");
+  found.Positive("fingertip_diameter_m", fingertip_diameter_m);
+  found.NonNegative("preload_n", preload_n);
+  found.Positive("pole_height_m", pole_height_m);
+  found.NonNegative("spring_nm_per_rad", spring_nm_per_rad);
+  found.NonNegative("damping_nms", damping_nms);
+  found.NonNegative("joint_friction_nm", joint_friction_nm);
+  found.Check(max_steps >= 1, "max_steps", max_steps, "must be >= 1");
+  found.Check(samples_per_window >= 1, "samples_per_window", samples_per_window, "must be >= 1");
+  found.Positive("pole_mass_kg", pole_mass_kg);
+  found.Positive("pole_radius_m", pole_radius_m);
+  found.Check(top_plate_radius_m >= pole_radius_m, "top_plate_radius_m", top_plate_radius_m,
+              "must be >= pole_radius_m");
+  found.Check(std::isfinite(top_plate_thickness_m) && top_plate_thickness_m > 0.0 &&
+                  top_plate_thickness_m < pole_height_m,
+              "top_plate_thickness_m", top_plate_thickness_m, "must be in (0, pole_height_m)");
+  found.Check(fingertip_length_m >= fingertip_diameter_m, "fingertip_length_m", fingertip_length_m,
+              "must be >= fingertip_diameter_m");
+  found.Positive("fingertip_mass_kg", fingertip_mass_kg);
+  found.Positive("drive_stiffness_lateral_npm", drive_stiffness_lateral_npm);
+  found.Positive("drive_stiffness_normal_npm", drive_stiffness_normal_npm);
+  found.NonNegative("drive_damping_ratio", drive_damping_ratio);
+  found.NonNegative("contact_friction", contact_friction);
+  found.NonNegative("gravity_mps2", gravity_mps2);
+  found.Check(std::isfinite(max_tilt_rad) && max_tilt_rad > 0.0 && max_tilt_rad < 1.2,
+              "max_tilt_rad", max_tilt_rad, "must be in (0, 1.2)");
+  found.Positive("workspace_radius_m", workspace_radius_m);
+  found.Check(solver_iterations >= 1, "solver_iterations", solver_iterations, "must be >= 1");
+  return found.messages();
 }
 
 }  // namespace srl::runtime
