@@ -29,7 +29,8 @@ constexpr const char* kSimulateHelp =
     "usage: srl simulate FILE [--policy zero|constant|random|sine] [--steps N] [--out DIR]\n\n"
     "Runs the experiment's world and camera under a simple policy, starting a new roll-out\n"
     "after each reset, and writes trajectory.csv (time, state, action, reward, end reason),\n"
-    "frames/frame-NNNN.png (upscaled), contact_sheet.png and difference_sheet.png.\n\n"
+    "frames/frame-NNNN.png (upscaled), frames-native/ (sensor resolution), contact_sheet.png\n"
+    "and difference_sheet.png.\n\n"
     "examples:\n"
     "  srl simulate experiments/pendulum.srl --policy random --steps 200\n"
     "  srl simulate experiments/pendulum.srl --policy sine --amplitude 30 --frequency 0.6\n\n";
@@ -123,8 +124,9 @@ int RunSimulate(const Invocation& in) {
            << " roll-out(s) (" << summary.resets << " reset(s)), reward per step "
            << summary.reward_per_step << "\n";
     for (const std::string& file : summary.files)
-      if (file.find("/frames/") == std::string::npos) in.out << file << "\n";
-    in.out << options.output_dir << "/frames/ (" << summary.steps << " frames)\n";
+      if (file.find("/frames") == std::string::npos) in.out << file << "\n";
+    in.out << options.output_dir << "/frames/ and frames-native/ (" << summary.steps
+           << " frames each)\n";
   } catch (const runtime::NumericalError& e) {
     in.err << "srl simulate: error: " << e.what() << "\n";
     return kExitRunFailed;

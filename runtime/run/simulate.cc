@@ -137,11 +137,14 @@ SimulateSummary Simulate(const PendulumConfig& world, const CameraConfig& camera
       const Eigen::VectorXd observation = r.observations.row(t).transpose();
       images.push_back(camera.ImagePart(observation));
       if (camera_config.difference) differences.push_back(camera.DifferencePart(observation));
-      const std::string path =
-          (folder / "frames" / FrameName(static_cast<long>(images.size()) - 1, summary.steps))
-              .string();
+      const std::string name = FrameName(static_cast<long>(images.size()) - 1, summary.steps);
+      const std::string path = (folder / "frames" / name).string();
       WritePng(images.back(), path, frame_options);
       summary.files.push_back(path);
+      // The same frame at the sensor's own resolution: what the encoder is given.
+      const std::string native = (folder / "frames-native" / name).string();
+      WritePng(images.back(), native);
+      summary.files.push_back(native);
     }
   }
 

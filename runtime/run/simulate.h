@@ -49,7 +49,8 @@ struct SimulateSummary {
 /// the last one is cut at the remaining steps. Writes into options.output_dir:
 ///   trajectory.csv     step,time_s,rollout,theta,thetadot,action,reward,end_reason: one row
 ///                      per step with the state at its start and the clipped action;
-///   frames/frame-NNNN.png  the image part of the observation at the start of each step;
+///   frames/frame-NNNN.png  the image part of the observation at the start of each step,
+///                      upscaled; frames-native/frame-NNNN.png the same at sensor resolution;
 ///   contact_sheet.png  all those frames in a grid;
 ///   difference_sheet.png  their difference images, 0 at mid-grey (only with `difference`).
 /// @throws std::invalid_argument for invalid configurations or options, std::runtime_error

@@ -49,7 +49,7 @@ TEST_F(SimulateTest, WritesTrajectoryFramesAndSheets) {
   const SimulateOptions options = Options("run");
   const SimulateSummary summary = Simulate(world, CameraConfig{}, options);
   EXPECT_EQ(summary.steps, 30);
-  EXPECT_EQ(summary.files.size(), 1u + 30u + 2u);
+  EXPECT_EQ(summary.files.size(), 1u + 2 * 30u + 2u);  // csv, frames twice, two sheets
   EXPECT_GT(summary.rollouts, 1);
   EXPECT_GE(summary.resets, summary.rollouts - 1);
 
@@ -68,6 +68,11 @@ TEST_F(SimulateTest, WritesTrajectoryFramesAndSheets) {
       (fs::path(options.output_dir) / "frames" / "frame-0029.png").string(), cv::IMREAD_UNCHANGED);
   EXPECT_EQ(frame.rows, 40);
   EXPECT_EQ(frame.cols, 40);
+  const cv::Mat native =
+      cv::imread((fs::path(options.output_dir) / "frames-native" / "frame-0029.png").string(),
+                 cv::IMREAD_UNCHANGED);
+  EXPECT_EQ(native.rows, 20);  // the sensor's own resolution
+  EXPECT_EQ(native.cols, 20);
   const cv::Mat sheet = cv::imread((fs::path(options.output_dir) / "contact_sheet.png").string(),
                                    cv::IMREAD_UNCHANGED);
   EXPECT_EQ(sheet.cols, 10 * 80 + 9);  // 10 columns of 20 px x 4, 9 separators
