@@ -41,6 +41,7 @@ std::string ManifestJson(const Manifest& m) {
                     {"message", m.failure->message},
                     {"iteration", m.failure->iteration}};
   }
+  j["algorithm_version"] = m.algorithm_version;
   j["srl_version"] = m.srl_version;
   j["git_revision"] = m.git_revision;
   j["compiler"] = m.compiler;
@@ -79,6 +80,7 @@ std::optional<Manifest> ParseManifestJson(const std::string& text, std::string* 
       m.failure = RunFailure{f.at("stage").get<std::string>(), f.at("message").get<std::string>(),
                              f.at("iteration").get<int>()};
     }
+    m.algorithm_version = j.value("algorithm_version", std::string());
     m.srl_version = j.at("srl_version").get<std::string>();
     m.git_revision = j.at("git_revision").get<std::string>();
     m.compiler = j.at("compiler").get<std::string>();

@@ -30,6 +30,7 @@ struct Manifest {
   int iterations_completed = 0;
   RunStatus status = RunStatus::kRunning;
   std::optional<RunFailure> failure;
+  std::string algorithm_version;  // runtime/run/run_key.h; empty in older manifests
   std::string srl_version, git_revision, compiler, cxx_flags, build_type;
   std::map<std::string, std::string> libraries;  // name -> version
   std::string host;

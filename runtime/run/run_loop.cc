@@ -9,6 +9,7 @@
 #include "runtime/learn/library_versions.h"
 #include "runtime/learn/npreps.h"
 #include "runtime/run/feature_stage.h"
+#include "runtime/run/run_key.h"
 #include "runtime/run/run_state.h"
 #include "runtime/sense/library_versions.h"
 #include "runtime/world/library_versions.h"
@@ -31,7 +32,7 @@ class RunLoop {
         observer_(observer),
         setup_(BuildRunSetup(spec)),
         features_(setup_),
-        config_hash_(Fnv1a64(spec.canonical_config + "\nseed = " + std::to_string(spec.seed))) {}
+        config_hash_(RunConfigHash(spec)) {}
 
   RunOutcome Run();
 
@@ -71,6 +72,7 @@ void RunLoop::StartManifest() {
   manifest_.canonical_config = spec_.canonical_config;
   manifest_.iterations_planned = setup_.loop.iterations;
   FillBuildInfo(manifest_);
+  manifest_.algorithm_version = kAlgorithmVersion;
   manifest_.libraries = {{"eigen", EigenVersion()},     {"ipopt", IpoptVersion()},
                          {"sundials", SundialsVersion()}, {"opencv", OpenCvVersion()},
                          {"bullet", BulletVersion()}};
