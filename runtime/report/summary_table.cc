@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <stdexcept>
 
 namespace srl::runtime {
 namespace {
@@ -88,6 +89,19 @@ std::string SummaryMarkdown(const std::vector<SummaryRow>& rows) {
            auc_cell + " |\n";
   }
   return out;
+}
+
+std::optional<SummaryMetric> ParseSummaryMetric(const std::string&) {
+  throw std::logic_error("ParseSummaryMetric: not implemented yet");
+}
+std::string SummaryMarkdown(const std::vector<SummaryRow>&, SummaryMetric) {
+  throw std::logic_error("SummaryMarkdown: not implemented yet");
+}
+std::string SummaryCsv(const std::vector<SummaryRow>&, SummaryMetric) {
+  throw std::logic_error("SummaryCsv: not implemented yet");
+}
+std::string SummaryLatex(const std::vector<SummaryRow>&, const std::string&, SummaryMetric) {
+  throw std::logic_error("SummaryLatex: not implemented yet");
 }
 
 }  // namespace srl::runtime

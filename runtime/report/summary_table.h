@@ -2,6 +2,7 @@
 // learning curve, mean ± sample standard deviation, with failed runs counted.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,9 +32,29 @@ double AreaUnderCurve(const std::vector<IterationRecord>& records);
 /// statistics and counted.
 std::vector<SummaryRow> Summarize(const std::vector<RunResult>& runs);
 
+/// Which statistics a table shows (the experiment language's `table { metric = ... }`).
+enum class SummaryMetric { kBoth, kFinal, kAuc };
+/// "both", "final", "auc" -> the metric; nullopt for anything else.
+std::optional<SummaryMetric> ParseSummaryMetric(const std::string& text);
+
 /// Markdown table: variant | runs | final reward | area under curve ("n/a (k of n runs
 /// failed)" where runs failed).
 std::string SummaryMarkdown(const std::vector<SummaryRow>& rows);
+/// The same with only the chosen statistics' columns.
+std::string SummaryMarkdown(const std::vector<SummaryRow>& rows, SummaryMetric metric);
+
+/// CSV readable by pandas with default arguments: header
+/// `variant,runs,failed,final_mean,final_std,auc_mean,auc_std` (only the chosen metric's
+/// columns), numbers by FormatDouble; groups with failed runs get empty numeric cells.
+/// Variant names holding ',' or '"' are quoted.
+std::string SummaryCsv(const std::vector<SummaryRow>& rows,
+                       SummaryMetric metric = SummaryMetric::kBoth);
+
+/// A LaTeX table (booktabs: \toprule, \midrule, \bottomrule) in a table environment with
+/// `caption` (empty: none); mean $\pm$ std with two decimals, "n/a (k of n runs failed)"
+/// where runs failed; _ % & # $ { } in text are escaped.
+std::string SummaryLatex(const std::vector<SummaryRow>& rows, const std::string& caption,
+                         SummaryMetric metric = SummaryMetric::kBoth);
 
 /// Group name of a run: its name without the trailing "/seed-<k>".
 std::string RunGroup(const std::string& run_name);

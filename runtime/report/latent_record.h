@@ -1,0 +1,31 @@
+// latent.csv: the encoder's latent codes of a run's samples beside the true world states they
+// came from, written at the end of a run, read back for latent-space figures.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "runtime/report/figures.h"
+
+namespace srl::runtime {
+
+struct LatentRecord {
+  std::vector<std::string> state_names;  // e.g. {"theta", "theta_dot"}
+  Eigen::MatrixXd latent;                // N x d
+  Eigen::MatrixXd states;                // N x state_names.size()
+};
+
+/// Header `z1,...,zd,<state names>`, then one row per sample, numbers by FormatDouble
+/// (read back bit-exactly). @throws std::invalid_argument when row counts or the number of
+/// state names disagree, or a state name is empty or holds ',' or a newline.
+std::string LatentCsv(const LatentRecord& record);
+/// Parses LatentCsv output; nullopt with *error ("line K: ...") on any malformed line.
+std::optional<LatentRecord> ParseLatentCsv(const std::string& text, std::string* error);
+/// The scatter of a record coloured by each state column (angles wrapped for display
+/// where the name says theta: to (-pi, pi]).
+LatentScatter ScatterFromLatent(const std::string& title, const LatentRecord& record);
+
+}  // namespace srl::runtime
