@@ -20,12 +20,12 @@ void WriteLatentScatter(const LatentScatter&, const std::string&) {
 void WriteLatentScatters(const std::vector<LatentScatter>&, const std::string&) {
   throw std::logic_error("WriteLatentScatters: not implemented yet");
 }
-void WriteReconstructionGrid(const std::vector<Image>&, const std::vector<Image>&, int,
-                             const std::string&) {
+void WriteReconstructionGrid(const std::vector<Image>&, const std::vector<Image>&,
+                             const std::string&, const ReconstructionGridOptions&) {
   throw std::logic_error("WriteReconstructionGrid: not implemented yet");
 }
-void WriteReconstructionGrid(const Eigen::MatrixXd&, const Eigen::MatrixXd&, int, int, int,
-                             const std::string&) {
+void WriteReconstructionGrid(const Eigen::MatrixXd&, const Eigen::MatrixXd&, int, int,
+                             const std::string&, const ReconstructionGridOptions&) {
   throw std::logic_error("WriteReconstructionGrid: not implemented yet");
 }
 

@@ -55,17 +55,26 @@ void WriteLatentScatter(const LatentScatter& scatter, const std::string& stem);
 /// dynamics, Fig. 5).
 void WriteLatentScatters(const std::vector<LatentScatter>& scatters, const std::string& stem);
 
-/// Input images in the top row, their reconstructions in the row below (same order), each
-/// upscaled by `upscale` with nearest neighbour, grey levels [0, 1] -> black..white (values
-/// clamped), one PNG at `png_path`.
-/// @throws std::invalid_argument for unequal counts, mixed sizes, no images or upscale < 1,
-///         std::runtime_error on I/O failure.
+/// How reconstruction grids map intensities to grey levels (the semantics of PngOptions in
+/// runtime/sense/image_io.h).
+struct ReconstructionGridOptions {
+  int upscale = 4;         // each pixel becomes upscale x upscale pixels (nearest neighbour)
+  bool is_signed = false;  // true: [-range, range] -> black..white, 0 at mid-grey
+  double range = 1.0;      // false: [0, range] -> black..white; values outside are clamped
+};
+
+/// Input images in the top row, their reconstructions in the row below (same order), with
+/// light separators between cells; one grey-level PNG at `png_path`.
+/// @throws std::invalid_argument for unequal counts, mixed sizes, no images, upscale < 1 or
+///         range <= 0; std::runtime_error on I/O failure.
 void WriteReconstructionGrid(const std::vector<Image>& inputs,
-                             const std::vector<Image>& reconstructions, int upscale,
-                             const std::string& png_path);
-/// Same from flattened images, one per row (row-major width x height, the layout of camera
-/// observations and of decoder outputs).
+                             const std::vector<Image>& reconstructions,
+                             const std::string& png_path,
+                             const ReconstructionGridOptions& options = {});
+/// Same from flattened images, one per row (row-major, `height` rows of `width` pixels: the
+/// layout of camera observations and of decoder outputs).
 void WriteReconstructionGrid(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& reconstructions,
-                             int width, int height, int upscale, const std::string& png_path);
+                             int width, int height, const std::string& png_path,
+                             const ReconstructionGridOptions& options = {});
 
 }  // namespace srl::runtime
