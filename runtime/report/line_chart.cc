@@ -1,0 +1,201 @@
+#include "runtime/report/line_chart.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+
+namespace srl::runtime {
+namespace {
+
+constexpr Rgb kInk{34, 34, 34};
+constexpr Rgb kGrid{228, 228, 228};
+constexpr double kTitleSize = 13, kLabelSize = 11, kTickSize = 10, kLegendSize = 10;
+constexpr double kTickLength = 4;
+// Series are shifted sideways by this much each (logical units) so that the error bars of
+// variants evaluated at the same roll-out count do not hide one another.
+constexpr double kDodge = 2.0;
+
+struct Frame {
+  double left, top, right, bottom;  // the plot area in canvas units
+  AxisRange x, y;
+  double MapX(double v) const { return left + (v - x.low) / (x.high - x.low) * (right - left); }
+  double MapY(double v) const { return bottom - (v - y.low) / (y.high - y.low) * (bottom - top); }
+};
+
+void CheckSeries(const CurveSeries& series) {
+  if (series.x.size() != series.mean.size() || series.x.size() != series.std.size()) {
+    throw std::invalid_argument("line chart series '" + series.label + "': x has " +
+                                std::to_string(series.x.size()) + " values, mean " +
+                                std::to_string(series.mean.size()) + ", std " +
+                                std::to_string(series.std.size()));
+  }
+}
+
+// Data extent over all finite points; error bars count towards y.
+void DataExtent(const LineChart& chart, AxisRange& x, AxisRange& y) {
+  double x_min = std::numeric_limits<double>::infinity(), x_max = -x_min;
+  double y_min = x_min, y_max = -x_min;
+  for (const CurveSeries& series : chart.series) {
+    for (size_t i = 0; i < series.x.size(); ++i) {
+      if (!std::isfinite(series.x[i]) || !std::isfinite(series.mean[i])) continue;
+      const double spread = std::isfinite(series.std[i]) ? std::abs(series.std[i]) : 0.0;
+      x_min = std::min(x_min, series.x[i]);
+      x_max = std::max(x_max, series.x[i]);
+      y_min = std::min(y_min, series.mean[i] - spread);
+      y_max = std::max(y_max, series.mean[i] + spread);
+    }
+  }
+  x = PaddedRange(x_min, x_max, 0.03);
+  y = PaddedRange(y_min, y_max, 0.06);
+}
+
+double LegendWidth(const LineChart& chart) {
+  double widest = 0;
+  for (const CurveSeries& series : chart.series) {
+    widest = std::max(widest, TextWidth(series.label, kLegendSize));
+  }
+  return chart.series.empty() ? 0 : 28 + widest;
+}
+
+void DrawAxes(const LineChart& chart, const Frame& f, const AxisTicks& x_ticks,
+              const AxisTicks& y_ticks, Canvas& canvas) {
+  for (double v : x_ticks.values) canvas.Line({f.MapX(v), f.top}, {f.MapX(v), f.bottom}, kGrid, 0.8);
+  for (double v : y_ticks.values) canvas.Line({f.left, f.MapY(v)}, {f.right, f.MapY(v)}, kGrid, 0.8);
+  canvas.StrokeRect(f.left, f.top, f.right - f.left, f.bottom - f.top, kInk, 0.9);
+  TextStyle tick{kTickSize, kInk, TextAnchor::kMiddle};
+  for (double v : x_ticks.values) {
+    const double px = f.MapX(v);
+    canvas.Line({px, f.bottom}, {px, f.bottom + kTickLength}, kInk, 0.9);
+    canvas.Text({px, f.bottom + kTickLength + 3 + kTickSize * 0.75},
+                TickLabel(v, x_ticks.decimals), tick);
+  }
+  tick.anchor = TextAnchor::kEnd;
+  for (double v : y_ticks.values) {
+    const double py = f.MapY(v);
+    canvas.Line({f.left - kTickLength, py}, {f.left, py}, kInk, 0.9);
+    canvas.Text({f.left - kTickLength - 3, py + kTickSize * 0.35},
+                TickLabel(v, y_ticks.decimals), tick);
+  }
+  const double mid_x = (f.left + f.right) / 2, mid_y = (f.top + f.bottom) / 2;
+  canvas.Text({mid_x, f.bottom + kTickLength + 3 + kTickSize + 6 + kLabelSize * 0.75},
+              chart.x_label, {kLabelSize, kInk, TextAnchor::kMiddle});
+  canvas.Text({10 + kLabelSize * 0.75, mid_y}, chart.y_label,
+              {kLabelSize, kInk, TextAnchor::kMiddle, false, true});
+  if (!chart.title.empty()) {
+    canvas.Text({mid_x, f.top - 12}, chart.title, {kTitleSize, kInk, TextAnchor::kMiddle, true});
+  }
+}
+
+void DrawSeries(const CurveSeries& series, double dodge, Rgb colour, const Frame& f,
+                Canvas& canvas) {
+  std::vector<Point> run;  // the current unbroken stretch of the line
+  auto flush = [&] {
+    canvas.Polyline(run, colour, 1.6);
+    run.clear();
+  };
+  for (size_t i = 0; i < series.x.size(); ++i) {
+    if (!std::isfinite(series.x[i]) || !std::isfinite(series.mean[i])) {
+      flush();
+      continue;
+    }
+    const double px = f.MapX(series.x[i]) + dodge;
+    const double py = f.MapY(series.mean[i]);
+    if (std::isfinite(series.std[i]) && series.std[i] > 0) {
+      const double lo = f.MapY(series.mean[i] - series.std[i]);
+      const double hi = f.MapY(series.mean[i] + series.std[i]);
+      canvas.Line({px, lo}, {px, hi}, colour, 1.0);
+      canvas.Line({px - 3, lo}, {px + 3, lo}, colour, 1.0);
+      canvas.Line({px - 3, hi}, {px + 3, hi}, colour, 1.0);
+    }
+    run.push_back({px, py});
+  }
+  flush();
+  for (size_t i = 0; i < series.x.size(); ++i) {
+    if (!std::isfinite(series.x[i]) || !std::isfinite(series.mean[i])) continue;
+    canvas.FillCircle({f.MapX(series.x[i]) + dodge, f.MapY(series.mean[i])}, 2.6, colour);
+  }
+}
+
+void DrawLegend(const LineChart& chart, double left, double top, Canvas& canvas) {
+  const std::vector<Rgb>& palette = SeriesPalette();
+  for (size_t i = 0; i < chart.series.size(); ++i) {
+    const Rgb colour = palette[i % palette.size()];
+    const double y = top + 8 + 17 * static_cast<double>(i);
+    canvas.Line({left, y}, {left + 20, y}, colour, 1.6);
+    canvas.FillCircle({left + 10, y}, 2.6, colour);
+    canvas.Text({left + 26, y + kLegendSize * 0.35}, chart.series[i].label,
+                {kLegendSize, kInk, TextAnchor::kStart});
+  }
+}
+
+}  // namespace
+
+AxisTicks NiceTicks(double low, double high, int target_count) {
+  AxisTicks ticks;
+  if (!(std::isfinite(low) && std::isfinite(high) && high > low)) {
+    ticks.values = {low};
+    return ticks;
+  }
+  const double raw = (high - low) / std::max(1, target_count);
+  const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
+  const double normalised = raw / magnitude;
+  const double factor = normalised < 1.5 ? 1 : normalised < 3 ? 2 : normalised < 7 ? 5 : 10;
+  ticks.step = factor * magnitude;
+  const double tolerance = 1e-9 * ticks.step;
+  const long long first = static_cast<long long>(std::ceil((low - tolerance) / ticks.step));
+  for (long long k = first; k * ticks.step <= high + tolerance; ++k) {
+    ticks.values.push_back(k == 0 ? 0.0 : k * ticks.step);
+  }
+  if (ticks.values.size() < 2) return NiceTicks(low, high, target_count * 2);
+  ticks.decimals = std::max(0, static_cast<int>(-std::floor(std::log10(ticks.step) + 1e-9)));
+  return ticks;
+}
+
+std::string TickLabel(double value, int decimals) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "%.*f", decimals, value);
+  std::string text = buffer;
+  const bool all_zero = text.find_first_not_of("-0.") == std::string::npos;
+  if (all_zero && text.front() == '-') text.erase(0, 1);
+  return text;
+}
+
+AxisRange PaddedRange(double min_value, double max_value, double margin_fraction) {
+  if (!(std::isfinite(min_value) && std::isfinite(max_value))) return {0, 1};
+  if (max_value <= min_value) {
+    const double half = std::max(0.5, 0.1 * std::abs(min_value));
+    return {min_value - half, min_value + half};
+  }
+  const double margin = margin_fraction * (max_value - min_value);
+  return {min_value - margin, max_value + margin};
+}
+
+void DrawLineChart(const LineChart& chart, double width, double height, Canvas& canvas) {
+  for (const CurveSeries& series : chart.series) CheckSeries(series);
+  Frame f{};
+  DataExtent(chart, f.x, f.y);
+  const AxisTicks x_ticks = NiceTicks(f.x.low, f.x.high);
+  const AxisTicks y_ticks = NiceTicks(f.y.low, f.y.high);
+  double widest_y_tick = 0;
+  for (double v : y_ticks.values) {
+    widest_y_tick = std::max(widest_y_tick, TextWidth(TickLabel(v, y_ticks.decimals), kTickSize));
+  }
+  const double legend_width = LegendWidth(chart);
+  f.left = 10 + kLabelSize + 8 + widest_y_tick + kTickLength + 3;
+  f.top = chart.title.empty() ? 14 : 38;
+  f.right = width - 16 - (legend_width > 0 ? legend_width + 14 : 0);
+  f.bottom = height - (kTickLength + 3 + kTickSize + 6 + kLabelSize + 12);
+  if (f.right - f.left < 80) f.right = f.left + 80;  // very long labels: the legend spills
+  DrawAxes(chart, f, x_ticks, y_ticks, canvas);
+  const std::vector<Rgb>& palette = SeriesPalette();
+  const double n = static_cast<double>(chart.series.size());
+  for (size_t i = 0; i < chart.series.size(); ++i) {
+    const double dodge = (static_cast<double>(i) - (n - 1) / 2) * kDodge;
+    DrawSeries(chart.series[i], dodge, palette[i % palette.size()], f, canvas);
+  }
+  if (legend_width > 0) DrawLegend(chart, f.right + 14, f.top, canvas);
+}
+
+}  // namespace srl::runtime
