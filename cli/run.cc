@@ -1,4 +1,5 @@
 // `srl run FILE`: train and evaluate every run of an experiment, then print a summary.
+#include <algorithm>
 #include <filesystem>
 #include <ostream>
 
@@ -8,6 +9,7 @@
 #include "cli/progress.h"
 #include "runtime/core/atomic_file.h"
 #include "runtime/report/summary_table.h"
+#include "runtime/run/run_key.h"
 #include "runtime/run/run_loop.h"
 
 namespace srl::cli {
@@ -18,6 +20,7 @@ const std::vector<FlagSpec>& RunFlags() {
       {"set", "KEY=VALUE", "override a value, checked like the file's own (repeatable)"},
       {"out", "DIR", "output folder (default: runs)"},
       {"only", "TEXT", "run only the runs whose name contains TEXT (repeatable)"},
+      {"run", "NAME", "run only the run named exactly NAME (repeatable)"},
       {"fresh", "", "ignore checkpoints and start every run from the beginning"},
       {"quiet", "", "print only the summary table and failures"},
   };
@@ -25,7 +28,8 @@ const std::vector<FlagSpec>& RunFlags() {
 }
 
 constexpr const char* kRunHelp =
-    "usage: srl run FILE [--set KEY=VALUE]... [--out DIR] [--only TEXT]... [--fresh] [--quiet]\n\n"
+    "usage: srl run FILE [--set KEY=VALUE]... [--out DIR] [--only TEXT]... [--run NAME]...\n"
+    "               [--fresh] [--quiet]\n\n"
     "Trains and evaluates every run of the experiment (variants x sweep points x seeds), one\n"
     "after another, writing DIR/<run name>/ with curve.csv, timings.csv, manifest.json and a\n"
     "checkpoint; a run started again resumes from its checkpoint. Ends with a summary table\n"
@@ -36,11 +40,38 @@ constexpr const char* kRunHelp =
     "  srl run experiments/pendulum.srl --set experiment.seeds=1 --set experiment.iterations=5\n"
     "  srl run experiments/fig4_encoders.srl --only /pca5/ --out /tmp/fig4\n\n";
 
-bool Selected(const std::string& name, const std::vector<std::string>& only) {
+bool Selected(const std::string& name, const std::vector<std::string>& only,
+              const std::vector<std::string>& exact) {
+  if (!exact.empty() && std::find(exact.begin(), exact.end(), name) == exact.end()) return false;
   if (only.empty()) return true;
   for (const std::string& text : only)
     if (name.find(text) != std::string::npos) return true;
   return false;
+}
+
+// A run that cannot be set up still leaves a manifest saying so, so that `srl batch` records
+// the failure instead of retrying the run every time.
+void WriteSetupFailure(const lang::RunSpec& run, const runtime::RunOptions& options,
+                       const runtime::RunFailure& failure) {
+  runtime::Manifest manifest;
+  manifest.run_name = run.name;
+  manifest.experiment = run.experiment;
+  manifest.experiment_file = options.experiment_file;
+  manifest.variant = run.variant;
+  manifest.seed_index = run.seed_index;
+  manifest.seed = run.seed;
+  manifest.config_hash = lang::HashHex(runtime::RunConfigHash(run));
+  manifest.canonical_config = run.canonical_config;
+  manifest.iterations_planned = run.iterations;
+  runtime::FillBuildInfo(manifest);
+  manifest.algorithm_version = std::string(runtime::kAlgorithmVersion);
+  manifest.host = runtime::HostName();
+  manifest.started_at = runtime::UtcNowIso8601();
+  manifest.finished_at = manifest.started_at;
+  manifest.status = runtime::RunStatus::kFailed;
+  manifest.failure = failure;
+  runtime::WriteFileAtomically((std::filesystem::path(options.folder) / "manifest.json").string(),
+                               runtime::ManifestJson(manifest));
 }
 
 }  // namespace
@@ -66,11 +97,12 @@ int RunRun(const Invocation& in) {
   if (!loaded.experiment) return kExitBadInput;
   const std::string out = flags->Value("out").value_or("runs");
   const std::vector<std::string> only = flags->Values("only");
+  const std::vector<std::string> exact = flags->Values("run");
   std::vector<const lang::RunSpec*> runs;
   for (const lang::RunSpec& run : loaded.experiment->runs)
-    if (Selected(run.name, only)) runs.push_back(&run);
+    if (Selected(run.name, only, exact)) runs.push_back(&run);
   if (runs.empty()) {
-    in.err << "srl run: error: no run matches --only (see srl check --list)\n";
+    in.err << "srl run: error: no run matches --only or --run (see srl check --list)\n";
     return kExitBadInput;
   }
   const ProgressPrinter::Mode mode = flags->Has("quiet")  ? ProgressPrinter::Mode::kQuiet
@@ -94,6 +126,7 @@ int RunRun(const Invocation& in) {
       // the others go on.
       outcome.status = runtime::RunStatus::kFailed;
       outcome.failure = runtime::RunFailure{"setup", e.what(), -1};
+      WriteSetupFailure(run, options, *outcome.failure);
     }
     progress.EndRun();
     const bool failed = outcome.status != runtime::RunStatus::kCompleted;
@@ -111,8 +144,11 @@ int RunRun(const Invocation& in) {
   }
   const std::string table = runtime::SummaryMarkdown(runtime::Summarize(results));
   in.out << "\n" << table;
-  runtime::WriteFileAtomically(
-      (std::filesystem::path(out) / loaded.experiment->name / "summary.md").string(), table);
+  // Workers of `srl batch` (--run) each hold one run: their summary would only be partial.
+  if (exact.empty()) {
+    runtime::WriteFileAtomically(
+        (std::filesystem::path(out) / loaded.experiment->name / "summary.md").string(), table);
+  }
   return failures > 0 ? kExitRunFailed : kExitOk;
 }
 

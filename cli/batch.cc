@@ -1,0 +1,348 @@
+// `srl batch DIR|FILE...`: regenerate every result of a set of experiments, executing only
+// the jobs whose inputs changed (docs/batch.md).
+#include <signal.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <ostream>
+#include <sstream>
+
+#include "cli/command.h"
+#include "cli/flags.h"
+#include "cli/load.h"
+#include "cli/progress.h"
+#include "lang/frontend.h"
+#include "lang/parser.h"
+#include "runtime/batch/dry_run.h"
+#include "runtime/batch/runner.h"
+#include "runtime/batch/shard.h"
+
+namespace srl::cli {
+namespace {
+
+namespace fs = std::filesystem;
+namespace batch = runtime::batch;
+
+const std::vector<FlagSpec>& BatchFlags() {
+  static const std::vector<FlagSpec> flags = {
+      {"out", "DIR", "results folder (default: results)"},
+      {"jobs", "N", "run N worker processes at a time (default 1)", 'j'},
+      {"dry-run", "", "list every job as fresh, stale (why) or missing, with a cost estimate"},
+      {"shard", "K/N|auto", "execute only shard K of N of the runs; no tables or figures"},
+      {"emit", "slurm", "print a Slurm job-array script for the batch instead of running it"},
+      {"only", "TEXT", "execute only the runs whose name contains TEXT (repeatable)"},
+      {"retry-failed", "", "run again the runs whose manifest records a failure"},
+      {"quiet", "", "print only failures"},
+  };
+  return flags;
+}
+
+constexpr const char* kBatchHelp =
+    "usage: srl batch DIR|FILE... [--out DIR] [-j N] [--dry-run] [--shard K/N|auto]\n"
+    "                 [--emit slurm] [--only TEXT]... [--retry-failed] [--quiet]\n\n"
+    "Regenerates every result of the experiments in DIR (its *.srl files that declare an\n"
+    "experiment) or in the files given: each run into OUT/runs/<run name>/ as a separate\n"
+    "worker process, then each experiment's tables and figures into OUT/<experiment>/, then\n"
+    "OUT/README.md. Only jobs whose inputs changed are executed (configuration, seed,\n"
+    "algorithm or srl version for runs; the runs read for tables and figures); a run that\n"
+    "failed stays failed until --retry-failed. Exit code 1 if any run failed, 2 on bad\n"
+    "input (nothing runs), 130 when interrupted; a shard exits 0 when its runs failed.\n\n"
+    "examples:\n"
+    "  srl batch experiments/ -j 2\n"
+    "  srl batch experiments/ --dry-run\n"
+    "  srl batch experiments/fig4_encoders.srl --shard 2/4 --out /shared/results\n"
+    "  srl batch experiments/ --emit slurm > batch.sh && bash batch.sh\n\n";
+
+// A file of a folder that declares no experiment is an include; its syntax must still be
+// sound, or a broken experiment file would be skipped silently.
+bool ParsesCleanly(const std::string& path, std::ostream& err) {
+  std::string error;
+  std::optional<lang::SourceFile> file = lang::SourceFile::Load(path, &error);
+  if (!file) {
+    err << "srl batch: error: " << error << "\n";
+    return false;
+  }
+  lang::DiagnosticSink sink;
+  const bool parsed = lang::ParseFile(*file, sink).has_value();
+  err << lang::RenderAll(sink);
+  return parsed && !sink.has_errors();
+}
+
+// The experiment files named by the arguments: folders give their *.srl files (not
+// recursive) that declare an experiment. False on a missing path or an unparsable file.
+bool ExperimentFiles(const std::vector<std::string>& arguments, std::vector<std::string>* files,
+                     std::ostream& err) {
+  bool ok = true;
+  for (const std::string& argument : arguments) {
+    std::error_code ec;
+    if (!fs::is_directory(argument, ec)) {
+      files->push_back(argument);
+      continue;
+    }
+    std::vector<std::string> found;
+    for (const fs::directory_entry& entry : fs::directory_iterator(argument, ec)) {
+      if (entry.is_regular_file() && entry.path().extension() == ".srl")
+        found.push_back(entry.path().string());
+    }
+    std::sort(found.begin(), found.end());
+    for (const std::string& path : found) {
+      if (lang::DeclaresExperiment(path)) files->push_back(path);
+      else if (!ParsesCleanly(path, err)) ok = false;
+    }
+  }
+  return ok;
+}
+
+struct LoadedExperiments {
+  std::vector<std::unique_ptr<lang::SourceSet>> sources;
+  std::vector<lang::CheckedExperiment> experiments;
+};
+
+// Loads and checks every file; false when any has an error (all are reported).
+bool LoadAll(const std::vector<std::string>& files, LoadedExperiments& loaded, std::ostream& err) {
+  bool ok = true;
+  loaded.experiments.reserve(files.size());
+  for (const std::string& path : files) {
+    loaded.sources.push_back(std::make_unique<lang::SourceSet>());
+    LoadResult result = LoadAndCompile(path, {}, *loaded.sources.back(), err);
+    if (result.experiment) loaded.experiments.push_back(std::move(*result.experiment));
+    else ok = false;
+  }
+  return ok;
+}
+
+std::string SelfPath() {
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string("srl") : self.string();
+}
+
+// Iterations a running run has completed, from its curve.csv (header and iteration 0 aside).
+int IterationsDone(const std::string& folder) {
+  std::ifstream in(fs::path(folder) / "curve.csv");
+  const long lines = std::count(std::istreambuf_iterator<char>(in), {}, '\n');
+  return static_cast<int>(std::max(0L, lines - 2));
+}
+
+// Progress on standard error: one rewritten line on a terminal (jobs done of total, the
+// running runs with their iteration, ETA), one line per finished job otherwise.
+class BatchProgress : public batch::BatchObserver {
+ public:
+  BatchProgress(const batch::BatchPlan& plan, std::ostream& err, ProgressPrinter::Mode mode,
+                int parallel)
+      : plan_(plan), err_(err), mode_(mode), parallel_(std::max(1, parallel)) {}
+
+  void OnPlan(const std::vector<int>& to_execute) override {
+    total_ = static_cast<int>(to_execute.size());
+    for (int j : to_execute)
+      if (plan_.jobs[j].kind == batch::JobKind::kRun) ++runs_left_;
+    if (mode_ == ProgressPrinter::Mode::kLines)
+      err_ << "srl batch: " << total_ << " of " << plan_.jobs.size() << " jobs to execute\n";
+  }
+  void OnJobStart(int job) override { (void)job; }
+  void OnJobEnd(int job, bool ok, const std::string& message) override;
+  void OnTick(const std::vector<batch::RunningRun>& running) override;
+  void Finish() {
+    if (line_open_) err_ << "\n";
+    line_open_ = false;
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  std::string Eta() const;
+
+  const batch::BatchPlan& plan_;
+  std::ostream& err_;
+  ProgressPrinter::Mode mode_;
+  int parallel_;
+  int total_ = 0, done_ = 0, runs_left_ = 0, runs_done_ = 0;
+  Clock::time_point started_ = Clock::now(), last_draw_;
+  bool line_open_ = false;
+};
+
+void BatchProgress::OnJobEnd(int job, bool ok, const std::string& message) {
+  ++done_;
+  const batch::Job& j = plan_.jobs[job];
+  if (j.kind == batch::JobKind::kRun) ++runs_done_, --runs_left_;
+  if (mode_ == ProgressPrinter::Mode::kQuiet) return;
+  if (mode_ == ProgressPrinter::Mode::kLines || !ok) {
+    if (line_open_) err_ << "\r\033[K";
+    line_open_ = false;
+    err_ << "[" << done_ << "/" << total_ << "] " << batch::JobKindName(j.kind) << " " << j.name
+         << (ok ? " done" : " FAILED: " + message) << "\n";
+  }
+}
+
+std::string BatchProgress::Eta() const {
+  if (runs_done_ == 0 || runs_left_ == 0) return "?";
+  const double elapsed = std::chrono::duration<double>(Clock::now() - started_).count();
+  // Wall time per finished run already reflects -j: N workers finish N runs at a time.
+  return FormatDuration(elapsed / runs_done_ * runs_left_);
+}
+
+void BatchProgress::OnTick(const std::vector<batch::RunningRun>& running) {
+  if (mode_ != ProgressPrinter::Mode::kTerminal) return;
+  const Clock::time_point now = Clock::now();
+  if (now - last_draw_ < std::chrono::milliseconds(250)) return;
+  last_draw_ = now;
+  std::ostringstream line;
+  line << "[" << done_ << "/" << total_ << "]";
+  for (const batch::RunningRun& run : running) {
+    const batch::Job& job = plan_.jobs[run.job];
+    line << "  " << job.name << " " << IterationsDone(job.outputs.front()) << "/"
+         << job.run->iterations;
+  }
+  line << "  ETA " << Eta();
+  std::string text = line.str();
+  if (text.size() > 160) text = text.substr(0, 157) + "...";
+  err_ << "\r\033[K" << text << std::flush;
+  line_open_ = true;
+}
+
+extern "C" void OnBatchSignal(int signal) { batch::RequestStop(signal); }
+
+// Signals stop the batch gracefully while it runs; the previous handlers come back after.
+class StopOnSignals {
+ public:
+  StopOnSignals() {
+    struct sigaction action = {};
+    action.sa_handler = OnBatchSignal;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, &old_int_);
+    sigaction(SIGTERM, &action, &old_term_);
+  }
+  ~StopOnSignals() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+
+ private:
+  struct sigaction old_int_ = {}, old_term_ = {};
+};
+
+// Which run jobs this invocation may execute; false with a message on a bad --shard.
+bool SelectRuns(const batch::BatchPlan& plan, const ParsedFlags& flags,
+                batch::BatchOptions& options, std::string* error) {
+  const std::vector<std::string> only = flags.Values("only");
+  if (const auto shard_text = flags.Value("shard")) {
+    std::optional<batch::Shard> shard =
+        *shard_text == "auto" ? batch::ShardFromEnvironment(std::getenv, error)
+                              : batch::ParseShard(*shard_text, error);
+    if (!shard) return false;
+    options.selected_runs = batch::ShardRunJobs(plan, shard->index, shard->count);
+  } else {
+    options.selected_runs = plan.RunJobs();
+  }
+  if (!only.empty()) {
+    std::erase_if(options.selected_runs, [&](int j) {
+      return std::none_of(only.begin(), only.end(), [&](const std::string& text) {
+        return plan.jobs[j].name.find(text) != std::string::npos;
+      });
+    });
+  }
+  options.aggregate = !flags.Has("shard") && only.empty();
+  return true;
+}
+
+std::string EmitArguments(const std::vector<std::string>& positional, const std::string& out) {
+  std::string arguments;
+  for (const std::string& argument : positional) arguments += argument + " ";
+  return arguments + "--out " + out;
+}
+
+int Execute(const batch::BatchPlan& plan, const batch::BatchOptions& options,
+            const ParsedFlags& flags, const Invocation& in) {
+  const ProgressPrinter::Mode mode = flags.Has("quiet")  ? ProgressPrinter::Mode::kQuiet
+                                     : in.err_is_terminal ? ProgressPrinter::Mode::kTerminal
+                                                          : ProgressPrinter::Mode::kLines;
+  BatchProgress progress(plan, in.err, mode, options.parallel);
+  batch::ReportRenderer renderer;
+  batch::BatchSummary summary;
+  {
+    const StopOnSignals stop_on_signals;
+    summary = batch::ExecuteBatch(plan, options, renderer, progress);
+  }
+  progress.Finish();
+  if (summary.stop_signal != 0) {
+    in.err << "srl batch: interrupted; " << summary.executed
+           << " jobs started, finished results are kept and the next batch resumes\n";
+    return kExitInterrupted;
+  }
+  if (mode != ProgressPrinter::Mode::kQuiet) {
+    in.err << "srl batch: " << summary.executed << " jobs executed, " << summary.skipped
+           << " up to date\n";
+  }
+  for (const std::string& failure : summary.failures)
+    in.err << "srl batch: error: " << failure << "\n";
+  if (!summary.failures.empty() && !flags.Has("shard")) return kExitRunFailed;
+  return kExitOk;
+}
+
+}  // namespace
+
+int RunBatch(const Invocation& in) {
+  std::string error;
+  const auto flags = ParseFlags(in.args, BatchFlags(), &error);
+  if (!flags) {
+    in.err << "srl batch: error: " << error << "\n";
+    return kExitBadInput;
+  }
+  if (flags->Has("help")) {
+    in.out << kBatchHelp << FlagsHelp(BatchFlags());
+    return kExitOk;
+  }
+  batch::BatchOptions options;
+  options.worker = SelfPath();
+  options.retry_failed = flags->Has("retry-failed");
+  const std::optional<long> parallel = ParseCount(flags->Value("jobs").value_or("1"));
+  const std::optional<std::string> emit = flags->Value("emit");
+  if (!parallel || *parallel < 1 || (emit && *emit != "slurm") || flags->positional.empty()) {
+    in.err << "srl batch: error: "
+           << (flags->positional.empty() ? "no experiment folder or file given"
+               : emit && *emit != "slurm" ? "--emit knows only 'slurm'"
+                                          : "-j expects a positive number")
+           << "\n";
+    return kExitBadInput;
+  }
+  options.parallel = static_cast<int>(*parallel);
+  std::vector<std::string> files;
+  LoadedExperiments loaded;
+  if (!ExperimentFiles(flags->positional, &files, in.err) || !LoadAll(files, loaded, in.err))
+    return kExitBadInput;
+  if (files.empty()) {
+    in.err << "srl batch: error: no experiment file found\n";
+    return kExitBadInput;
+  }
+  const std::string out = flags->Value("out").value_or("results");
+  std::vector<const lang::CheckedExperiment*> experiments;
+  for (const lang::CheckedExperiment& experiment : loaded.experiments)
+    experiments.push_back(&experiment);
+  batch::BatchPlan plan;
+  try {
+    plan = batch::MakePlan(experiments, out);
+  } catch (const std::invalid_argument& e) {
+    in.err << "srl batch: error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  if (!SelectRuns(plan, *flags, options, &error)) {
+    in.err << "srl batch: error: " << error << "\n";
+    return kExitBadInput;
+  }
+  if (emit) {
+    const int tasks = std::max<int>(1, static_cast<int>(plan.RunJobs().size()));
+    in.out << batch::SlurmScript({SelfPath(), EmitArguments(flags->positional, out), out, tasks});
+    return kExitOk;
+  }
+  if (flags->Has("dry-run")) {
+    in.out << batch::DryRunText(plan, options);
+    return kExitOk;
+  }
+  return Execute(plan, options, *flags, in);
+}
+
+}  // namespace srl::cli

@@ -1,0 +1,148 @@
+#include "runtime/batch/aggregate.h"
+
+#include <filesystem>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include "runtime/core/atomic_file.h"
+#include "runtime/report/figures.h"
+#include "runtime/report/latent_record.h"
+#include "srl/build_info.h"
+
+namespace srl::runtime::batch {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The block's path without its extension: `<out>/<experiment>/<block>`.
+std::string Stem(const BatchPlan& plan, const Job& job) {
+  return (fs::path(ExperimentFolder(plan.out, plan.experiments[job.experiment]->name)) /
+          job.block.name)
+      .string();
+}
+
+// The run results of a job's inputs; a run that is not fresh counts as failed.
+std::vector<RunResult> InputResults(const BatchPlan& plan, const Job& job,
+                                    const std::vector<JobState>& run_states) {
+  std::vector<RunResult> results;
+  for (int input : job.inputs) {
+    const Job& run = plan.jobs[input];
+    RunResult result{RunGroup(run.name), {}, run_states[input].freshness != Freshness::kFresh};
+    if (!result.failed) {
+      std::string error;
+      const std::string path = (fs::path(run.outputs.front()) / "curve.csv").string();
+      auto records = ParseCurveCsv(ReadFile(path), &error);
+      if (!records) throw std::runtime_error(path + ": " + error);
+      result.records = std::move(*records);
+    }
+    results.push_back(std::move(result));
+  }
+  return results;
+}
+
+std::string GroupLabel(const std::string& experiment, const std::string& group) {
+  const std::string prefix = experiment + "/";
+  if (group.rfind(prefix, 0) == 0) return group.substr(prefix.size());
+  return group;
+}
+
+std::vector<GroupCurves> CurvesOf(const std::string& experiment,
+                                  const std::vector<RunResult>& results) {
+  std::vector<GroupCurves> groups;
+  std::map<std::string, size_t> index;
+  for (const RunResult& result : results) {
+    auto [it, added] = index.emplace(result.group, groups.size());
+    if (added) groups.push_back({GroupLabel(experiment, result.group), {}, 0});
+    GroupCurves& group = groups[it->second];
+    if (result.failed) {
+      ++group.failed;
+    } else {
+      group.runs.push_back(result.records);
+    }
+  }
+  return groups;
+}
+
+void WriteKey(const BatchPlan& plan, const Job& job, const std::string& key) {
+  WriteFileAtomically(KeyFile(plan, job), key + "\n");
+}
+
+SummaryMetric MetricOf(const lang::ComponentSpec& table) {
+  const std::optional<SummaryMetric> metric = ParseSummaryMetric(BlockText(table, "metric"));
+  return metric.value_or(SummaryMetric::kBoth);
+}
+
+}  // namespace
+
+std::string BlockText(const lang::ComponentSpec& block, const std::string& field) {
+  const auto it = block.fields.find(field);
+  if (it == block.fields.end()) return "";
+  if (const auto* text = std::get_if<std::string>(&it->second.value)) return *text;
+  return "";
+}
+
+void ReportRenderer::Table(const lang::CheckedExperiment& experiment,
+                           const lang::ComponentSpec& table, const std::vector<SummaryRow>& rows,
+                           const std::string& stem) {
+  const SummaryMetric metric = MetricOf(table);
+  const std::string title = BlockText(table, "title");
+  std::ostringstream md;
+  if (!title.empty()) md << "# " << title << "\n\n";
+  md << "Experiment `" << experiment.name << "` (" << experiment.file << "), srl "
+     << build_info::kVersion << "; mean ± sample std over seeds.\n\n"
+     << SummaryMarkdown(rows, metric);
+  const std::string paper = BlockText(table, "paper");
+  if (!paper.empty()) md << "\nPaper: " << paper << "\n";
+  WriteFileAtomically(stem + ".md", md.str());
+  WriteFileAtomically(stem + ".csv", SummaryCsv(rows, metric));
+  WriteFileAtomically(stem + ".tex", "% " + experiment.name + " (" + experiment.file + "), srl " +
+                                         build_info::kVersion + "\n" +
+                                         SummaryLatex(rows, title, metric));
+}
+
+void ReportRenderer::Curves(const lang::ComponentSpec& figure,
+                            const std::vector<GroupCurves>& groups, const std::string& stem) {
+  LineChart chart;
+  chart.title = BlockText(figure, "title");
+  for (const GroupCurves& group : groups) {
+    const std::string runs = std::to_string(group.runs.size()) + " runs" +
+                             (group.failed ? ", " + std::to_string(group.failed) + " failed" : "");
+    chart.series.push_back(SeriesFromRuns(group.label + " (" + runs + ")", group.runs));
+  }
+  for (const GroupCurves& group : groups) {
+    chart.series.push_back(MeanPolicySeriesFromRuns(group.label + " (mean policy)", group.runs));
+  }
+  WriteLineChart(chart, stem);
+}
+
+void ReportRenderer::Latent(const lang::ComponentSpec& figure, const std::string& latent_csv,
+                            const std::string& stem) {
+  std::string error;
+  const std::optional<LatentRecord> record = ParseLatentCsv(latent_csv, &error);
+  if (!record) throw std::runtime_error("latent.csv: " + error);
+  WriteLatentScatter(ScatterFromLatent(BlockText(figure, "title"), *record), stem);
+}
+
+void ExecuteAggregate(const BatchPlan& plan, const Job& job,
+                      const std::vector<JobState>& run_states, const std::string& key,
+                      Renderer& renderer) {
+  const lang::CheckedExperiment& experiment = *plan.experiments[job.experiment];
+  const std::string stem = Stem(plan, job);
+  if (job.kind == JobKind::kTable) {
+    renderer.Table(experiment, job.block, Summarize(InputResults(plan, job, run_states)), stem);
+  } else if (job.block.Symbol("kind") == "latent") {
+    const Job& run = plan.jobs[job.inputs.front()];
+    const std::string path = (fs::path(run.outputs.front()) / "latent.csv").string();
+    if (run_states[job.inputs.front()].freshness != Freshness::kFresh || !fs::exists(path)) {
+      throw std::runtime_error("no latent.csv of a completed run " + run.name);
+    }
+    renderer.Latent(job.block, ReadFile(path), stem);
+  } else {
+    renderer.Curves(job.block, CurvesOf(experiment.name, InputResults(plan, job, run_states)),
+                    stem);
+  }
+  WriteKey(plan, job, key);
+}
+
+}  // namespace srl::runtime::batch

@@ -1,0 +1,68 @@
+// The in-process jobs of a batch: an experiment's tables and figures from its run folders,
+// and the results index. Drawing goes through a Renderer so the job graph can be tested
+// without the figure code.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "lang/graph_spec.h"
+#include "runtime/batch/freshness.h"
+#include "runtime/batch/plan.h"
+#include "runtime/report/summary_table.h"
+
+namespace srl::runtime::batch {
+
+/// The runs of one variant (a group) as a figure draws them.
+struct GroupCurves {
+  std::string label;  // the group without the experiment prefix ("pca/components=2")
+  std::vector<std::vector<IterationRecord>> runs;  // completed runs only, in plan order
+  int failed = 0;
+};
+
+/// Writes tables and figures. Every output file is written atomically.
+class Renderer {
+ public:
+  virtual ~Renderer() = default;
+  /// Writes `stem`.md, .csv and .tex for `table` (fields metric, title, paper).
+  virtual void Table(const lang::CheckedExperiment& experiment, const lang::ComponentSpec& table,
+                     const std::vector<SummaryRow>& rows, const std::string& stem) = 0;
+  /// Writes `stem`.svg and .png: learning curves of every group and their mean policies.
+  virtual void Curves(const lang::ComponentSpec& figure, const std::vector<GroupCurves>& groups,
+                      const std::string& stem) = 0;
+  /// Writes `stem`.svg and .png from the text of a run's latent.csv.
+  virtual void Latent(const lang::ComponentSpec& figure, const std::string& latent_csv,
+                      const std::string& stem) = 0;
+};
+
+/// The renderer of runtime/report (summary tables, line charts, latent scatters).
+class ReportRenderer : public Renderer {
+ public:
+  void Table(const lang::CheckedExperiment& experiment, const lang::ComponentSpec& table,
+             const std::vector<SummaryRow>& rows, const std::string& stem) override;
+  void Curves(const lang::ComponentSpec& figure, const std::vector<GroupCurves>& groups,
+              const std::string& stem) override;
+  void Latent(const lang::ComponentSpec& figure, const std::string& latent_csv,
+              const std::string& stem) override;
+};
+
+/// Runs a table or figure job: reads its input run folders (a run that is not fresh counts
+/// as failed), renders, then writes the key file (atomically, after the outputs).
+/// @throws std::exception when an input cannot be read or a renderer fails; the key file is
+///         then not written, so the job stays stale.
+void ExecuteAggregate(const BatchPlan& plan, const Job& job,
+                      const std::vector<JobState>& run_states, const std::string& key,
+                      Renderer& renderer);
+
+/// The text of `<out>/README.md`: every experiment with its tables and figures (links,
+/// titles and what the paper reported), in plan order. Deterministic: no dates.
+std::string IndexText(const BatchPlan& plan, const std::vector<JobState>& run_states);
+
+/// Writes README.md, then its key file.
+void ExecuteIndex(const BatchPlan& plan, const Job& job, const std::vector<JobState>& run_states,
+                  const std::string& key);
+
+/// A string field of a table or figure block; "" when the block has no such field.
+std::string BlockText(const lang::ComponentSpec& block, const std::string& field);
+
+}  // namespace srl::runtime::batch

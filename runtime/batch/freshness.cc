@@ -1,0 +1,155 @@
+#include "runtime/batch/freshness.h"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "runtime/core/atomic_file.h"
+#include "runtime/report/iteration_record.h"
+#include "runtime/report/manifest.h"
+#include "runtime/run/run_key.h"
+#include "srl/build_info.h"
+
+namespace srl::runtime::batch {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Incomplete(int done, int planned) {
+  return "incomplete (" + std::to_string(done) + " of " + std::to_string(planned) +
+         " iterations)";
+}
+
+// Why a manifest's key differs from the run's: the first of configuration, seed, algorithm
+// version, srl version that differs.
+std::string KeyMismatch(const Manifest& manifest, const lang::RunSpec& run) {
+  if (manifest.config_hash != lang::HashHex(RunConfigHash(run)) || manifest.seed != run.seed) {
+    return "config changed";
+  }
+  if (manifest.algorithm_version != kAlgorithmVersion) {
+    const std::string before = manifest.algorithm_version.empty() ? "none"
+                                                                   : manifest.algorithm_version;
+    return "algorithm version changed (" + before + " -> " + kAlgorithmVersion + ")";
+  }
+  return "srl version changed (" + manifest.srl_version + " -> " + build_info::kVersion + ")";
+}
+
+std::string FailureText(const Manifest& manifest) {
+  if (!manifest.failure) return "failed";
+  std::string text = "failed in " + manifest.failure->stage;
+  if (manifest.failure->iteration >= 0)
+    text += " at iteration " + std::to_string(manifest.failure->iteration);
+  return text + ": " + manifest.failure->message;
+}
+
+// Reads a file that may be missing or vanish meanwhile; false when it cannot be read.
+bool TryRead(const fs::path& path, std::string* text) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  *text = buffer.str();
+  return !in.bad();
+}
+
+// Checks curve.csv of a run whose manifest says complete; sets the state's reason if not.
+void CheckCurve(const fs::path& folder, int planned, JobState& state) {
+  std::string text, error;
+  if (!TryRead(folder / "curve.csv", &text)) {
+    state = {Freshness::kStale, "missing curve.csv", 0};
+    return;
+  }
+  const auto records = ParseCurveCsv(text, &error);
+  if (!records) {
+    state = {Freshness::kStale, "corrupt curve.csv: " + error, 0};
+    return;
+  }
+  state.iterations_done = static_cast<int>(records->size()) - 1;
+  if (static_cast<int>(records->size()) != planned + 1) {
+    state = {Freshness::kStale,
+             "corrupt curve.csv: " + std::to_string(records->size()) + " rows, expected " +
+                 std::to_string(planned + 1),
+             state.iterations_done};
+  }
+}
+
+}  // namespace
+
+const char* FreshnessName(Freshness freshness) {
+  switch (freshness) {
+    case Freshness::kFresh: return "fresh";
+    case Freshness::kFailed: return "failed";
+    case Freshness::kStale: return "stale";
+    case Freshness::kMissing: return "missing";
+  }
+  return "?";
+}
+
+JobState RunJobState(const lang::RunSpec& run, const std::string& folder) {
+  std::string text, error;
+  if (!TryRead(fs::path(folder) / "manifest.json", &text)) return {Freshness::kMissing, "", 0};
+  const std::optional<Manifest> manifest = ParseManifestJson(text, &error);
+  if (!manifest) return {Freshness::kStale, "corrupt manifest.json: " + error, 0};
+  if (RunKey(*manifest) != RunKey(run)) return {Freshness::kStale, KeyMismatch(*manifest, run), 0};
+  const int planned = manifest->iterations_planned;
+  JobState state{Freshness::kFresh, "", manifest->iterations_completed};
+  switch (manifest->status) {
+    case RunStatus::kFailed:
+      return {Freshness::kFailed, FailureText(*manifest), manifest->iterations_completed};
+    case RunStatus::kRunning:
+      return {Freshness::kStale, Incomplete(manifest->iterations_completed, planned),
+              manifest->iterations_completed};
+    case RunStatus::kCompleted:
+      break;
+  }
+  if (manifest->iterations_completed != planned || planned != run.iterations) {
+    return {Freshness::kStale, Incomplete(manifest->iterations_completed, run.iterations),
+            manifest->iterations_completed};
+  }
+  CheckCurve(folder, planned, state);
+  return state;
+}
+
+std::string RunResultStatus(const JobState& state) {
+  switch (state.freshness) {
+    case Freshness::kFresh: return "completed";
+    case Freshness::kFailed: return "failed";
+    default: return "unavailable";
+  }
+}
+
+std::string AggregateKey(const BatchPlan& plan, const Job& job,
+                         const std::vector<JobState>& run_states) {
+  std::ostringstream text;
+  text << "renderer=" << kRendererVersion << "\njob=" << JobKindName(job.kind) << " " << job.name
+       << "\n";
+  for (const auto& [key, value] : job.block.fields) text << key << "=" << value.CanonicalText() << "\n";
+  for (int input : job.inputs) {
+    const Job& in = plan.jobs[input];
+    if (in.kind == JobKind::kRun) {
+      text << "run " << in.name << " " << RunKey(*in.run) << " "
+           << RunResultStatus(run_states[input]) << "\n";
+    } else {
+      text << "input " << in.name << " " << AggregateKey(plan, in, run_states) << "\n";
+    }
+  }
+  return lang::HashHex(lang::Fnv1a64(text.str()));
+}
+
+JobState AggregateJobState(const BatchPlan& plan, const Job& job, const std::string& key) {
+  std::string stored;
+  const bool has_key = TryRead(KeyFile(plan, job), &stored);
+  bool all_outputs = true, any_output = false;
+  for (const std::string& output : job.outputs) {
+    const bool exists = fs::exists(output);
+    all_outputs = all_outputs && exists;
+    any_output = any_output || exists;
+  }
+  if (!has_key && !any_output) return {Freshness::kMissing, "", 0};
+  if (!has_key) return {Freshness::kStale, "no key file", 0};
+  if (stored != key + "\n") return {Freshness::kStale, "inputs changed", 0};
+  if (!all_outputs) return {Freshness::kStale, "output missing", 0};
+  return {Freshness::kFresh, "", 0};
+}
+
+}  // namespace srl::runtime::batch

@@ -1,0 +1,52 @@
+// Whether a job's outputs stand for the current plan, judged from the files' contents only
+// (never from times): a run folder through its manifest and curve, a table or figure through
+// the key of its inputs stored beside it.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "lang/graph_spec.h"
+#include "runtime/batch/plan.h"
+
+namespace srl::runtime::batch {
+
+enum class Freshness {
+  kFresh,    // done: completed, same key, complete and readable
+  kFailed,   // done and failed: same key, the manifest records the failure
+  kStale,    // there is something, but it does not stand for the current plan (see reason)
+  kMissing,  // nothing there
+};
+/// "fresh", "failed", "stale", "missing".
+const char* FreshnessName(Freshness freshness);
+
+struct JobState {
+  Freshness freshness = Freshness::kMissing;
+  /// Why a job is stale or failed, e.g. "config changed", "incomplete (1 of 2 iterations)",
+  /// "corrupt curve.csv: ...", "failed in learn.dual at iteration 2: ...".
+  std::string reason;
+  int iterations_done = 0;  // runs: iterations completed according to curve.csv
+};
+
+/// The state of `run`'s folder: FRESH iff manifest.json parses, its status is completed, its
+/// RunKey equals the run's, iterations_completed equals the planned count and curve.csv
+/// parses with planned + 1 rows; FAILED when the key matches and the status is failed.
+JobState RunJobState(const lang::RunSpec& run, const std::string& folder);
+
+/// The input status of a run as an aggregate sees it: "completed", "failed" or "unavailable".
+std::string RunResultStatus(const JobState& state);
+
+/// Bumped when tables, figures or the index are drawn differently for the same inputs.
+inline constexpr const char* kRendererVersion = "1";
+
+/// The key of a table, figure or index job: a hash of its block (every field), the key and
+/// status of each input run (`run_states` indexed like plan.jobs), and kRendererVersion.
+/// The index's key covers the keys of its inputs.
+std::string AggregateKey(const BatchPlan& plan, const Job& job,
+                         const std::vector<JobState>& run_states);
+
+/// The state of a table or figure job: FRESH iff its key file holds `key` and every output
+/// exists; MISSING when nothing was written; STALE otherwise.
+JobState AggregateJobState(const BatchPlan& plan, const Job& job, const std::string& key);
+
+}  // namespace srl::runtime::batch

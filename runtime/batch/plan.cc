@@ -1,0 +1,147 @@
+#include "runtime/batch/plan.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <set>
+#include <stdexcept>
+
+namespace srl::runtime::batch {
+namespace {
+
+namespace fs = std::filesystem;
+
+lang::FieldValue TextField(lang::ValueType type, const std::string& text) {
+  lang::FieldValue value;
+  value.type = type;
+  value.value = text;
+  value.defaulted = true;
+  return value;
+}
+
+// The table an experiment without `table` blocks gets: both metrics, its description as title.
+lang::ComponentSpec DefaultTable(const lang::CheckedExperiment& experiment) {
+  lang::ComponentSpec table;
+  table.keyword = "table";
+  table.name = kDefaultTableName;
+  table.fields["metric"] = TextField(lang::ValueType::kEnum, "both");
+  table.fields["title"] = TextField(lang::ValueType::kString, experiment.description);
+  table.fields["paper"] = TextField(lang::ValueType::kString, "");
+  return table;
+}
+
+std::string LatentOf(const lang::ComponentSpec& figure) {
+  const auto it = figure.fields.find("latent_of");
+  if (it == figure.fields.end()) return "";
+  if (const auto* reference = std::get_if<lang::Reference>(&it->second.value))
+    return reference->name;
+  return "";
+}
+
+// The run jobs a figure reads: every run for curves; the first run of `latent_of` (or of the
+// experiment, without variants) for a latent view.
+std::vector<int> FigureInputs(const lang::CheckedExperiment& experiment,
+                              const lang::ComponentSpec& figure, const std::vector<int>& runs) {
+  if (figure.Symbol("kind") != "latent") return runs;
+  const std::string variant = LatentOf(figure);
+  for (size_t i = 0; i < experiment.runs.size(); ++i) {
+    if (variant.empty() || experiment.runs[i].variant == variant) return {runs[i]};
+  }
+  throw std::invalid_argument("figure '" + figure.name + "' of experiment '" +
+                              experiment.name + "': no run of variant '" + variant + "'");
+}
+
+void AddExperimentJobs(BatchPlan& plan, int e, const std::vector<int>& runs) {
+  const lang::CheckedExperiment& experiment = *plan.experiments[e];
+  const std::string folder = ExperimentFolder(plan.out, experiment.name);
+  std::vector<lang::ComponentSpec> tables = experiment.tables;
+  if (tables.empty()) tables.push_back(DefaultTable(experiment));
+  for (const lang::ComponentSpec& table : tables) {
+    Job job{JobKind::kTable, experiment.name + "/" + table.name, e, nullptr, table, runs, {}};
+    for (const char* extension : {".md", ".csv", ".tex"})
+      job.outputs.push_back((fs::path(folder) / (table.name + extension)).string());
+    plan.jobs.push_back(std::move(job));
+  }
+  for (const lang::ComponentSpec& figure : experiment.figures) {
+    Job job{JobKind::kFigure, experiment.name + "/" + figure.name, e, nullptr, figure,
+            FigureInputs(experiment, figure, runs), {}};
+    for (const char* extension : {".svg", ".png"})
+      job.outputs.push_back((fs::path(folder) / (figure.name + extension)).string());
+    plan.jobs.push_back(std::move(job));
+  }
+}
+
+}  // namespace
+
+const char* JobKindName(JobKind kind) {
+  switch (kind) {
+    case JobKind::kRun: return "run";
+    case JobKind::kTable: return "table";
+    case JobKind::kFigure: return "figure";
+    case JobKind::kIndex: return "index";
+  }
+  return "?";
+}
+
+std::vector<int> BatchPlan::RunJobs() const {
+  std::vector<int> runs;
+  for (size_t i = 0; i < jobs.size(); ++i)
+    if (jobs[i].kind == JobKind::kRun) runs.push_back(static_cast<int>(i));
+  return runs;
+}
+
+std::string RunFolder(const std::string& out, const std::string& run_name) {
+  return (fs::path(out) / "runs" / run_name).string();
+}
+
+std::string ExperimentFolder(const std::string& out, const std::string& experiment) {
+  return (fs::path(out) / experiment).string();
+}
+
+std::string KeyFile(const BatchPlan& plan, const Job& job) {
+  if (job.experiment < 0) return (fs::path(plan.out) / ".keys" / (job.name + ".key")).string();
+  return (fs::path(ExperimentFolder(plan.out, plan.experiments[job.experiment]->name)) /
+          ".keys" / (job.block.name + ".key"))
+      .string();
+}
+
+BatchPlan MakePlan(std::vector<const lang::CheckedExperiment*> experiments,
+                   const std::string& out) {
+  std::stable_sort(experiments.begin(), experiments.end(),
+                   [](const auto* a, const auto* b) { return a->file < b->file; });
+  BatchPlan plan;
+  plan.out = out;
+  plan.experiments = experiments;
+  std::set<std::string> names;
+  std::vector<std::vector<int>> runs_of(experiments.size());
+  for (size_t e = 0; e < experiments.size(); ++e) {
+    const lang::CheckedExperiment& experiment = *experiments[e];
+    if (!names.insert(experiment.name).second) {
+      throw std::invalid_argument("experiment '" + experiment.name + "' is declared by two files");
+    }
+    for (const lang::RunSpec& run : experiment.runs) {
+      runs_of[e].push_back(static_cast<int>(plan.jobs.size()));
+      plan.jobs.push_back({JobKind::kRun, run.name, static_cast<int>(e), &run, {}, {},
+                           {RunFolder(out, run.name)}});
+    }
+  }
+  std::vector<int> aggregates;
+  for (size_t e = 0; e < experiments.size(); ++e) {
+    const size_t first = plan.jobs.size();
+    AddExperimentJobs(plan, static_cast<int>(e), runs_of[e]);
+    for (size_t j = first; j < plan.jobs.size(); ++j) aggregates.push_back(static_cast<int>(j));
+  }
+  Job index{JobKind::kIndex, "README.md", -1, nullptr, {}, aggregates,
+            {(fs::path(out) / "README.md").string()}};
+  plan.jobs.push_back(std::move(index));
+  return plan;
+}
+
+std::vector<int> ShardRunJobs(const BatchPlan& plan, int k, int n) {
+  std::vector<int> selected;
+  const std::vector<int> runs = plan.RunJobs();
+  for (size_t p = 0; p < runs.size(); ++p)
+    if (static_cast<int>(p % n) == k - 1) selected.push_back(runs[p]);
+  return selected;
+}
+
+}  // namespace srl::runtime::batch

@@ -1,0 +1,63 @@
+// The plan of `srl batch`: every job that regenerates the results of a set of experiments
+// (one per run, one per table, one per figure, and the results index), in a fixed order.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "lang/graph_spec.h"
+
+namespace srl::runtime::batch {
+
+enum class JobKind { kRun, kTable, kFigure, kIndex };
+/// "run", "table", "figure", "index".
+const char* JobKindName(JobKind kind);
+
+struct Job {
+  JobKind kind = JobKind::kRun;
+  /// The run name for runs, `<experiment>/<block>` for tables and figures, "README.md".
+  std::string name;
+  int experiment = -1;               // index into BatchPlan::experiments; -1 for the index
+  const lang::RunSpec* run = nullptr;  // runs only; points into the plan's experiments
+  /// The table or figure block (a default table when the experiment declares none).
+  lang::ComponentSpec block;
+  /// Indices of the jobs this one reads, in plan order: runs for tables and figures, the
+  /// tables and figures for the index.
+  std::vector<int> inputs;
+  /// The files the job writes (runs: the run folder).
+  std::vector<std::string> outputs;
+};
+
+struct BatchPlan {
+  std::string out;  // the results folder
+  /// The experiments, sorted by file name; they must outlive the plan.
+  std::vector<const lang::CheckedExperiment*> experiments;
+  /// Every run of every experiment first (files sorted, runs in each experiment's order),
+  /// then each experiment's tables and figures, then the index.
+  std::vector<Job> jobs;
+
+  /// Indices of the run jobs, in plan order (the order sharding counts in).
+  std::vector<int> RunJobs() const;
+};
+
+/// The name of the table an experiment gets when it declares none.
+inline constexpr const char* kDefaultTableName = "results";
+
+/// Builds the plan of `experiments` (sorted here by file name) writing under `out`.
+/// @throws std::invalid_argument when two experiments share a name or a figure's
+///         `latent_of` names no variant with runs.
+BatchPlan MakePlan(std::vector<const lang::CheckedExperiment*> experiments,
+                   const std::string& out);
+
+/// `<out>/runs/<run name>`: the layout `srl run --out <out>/runs` writes.
+std::string RunFolder(const std::string& out, const std::string& run_name);
+/// `<out>/<experiment>`: where an experiment's tables and figures go.
+std::string ExperimentFolder(const std::string& out, const std::string& experiment);
+/// `<out>/<experiment>/.keys/<block>.key`: the input key of a table or figure job.
+std::string KeyFile(const BatchPlan& plan, const Job& job);
+
+/// Which run jobs shard `k` of `n` (1-based k) executes: those at position p among the
+/// run jobs with p % n == k - 1.
+std::vector<int> ShardRunJobs(const BatchPlan& plan, int k, int n);
+
+}  // namespace srl::runtime::batch

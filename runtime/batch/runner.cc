@@ -1,0 +1,266 @@
+#include "runtime/batch/runner.h"
+
+#include <fcntl.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <stdexcept>
+#include <thread>
+
+#include "runtime/report/manifest.h"
+
+namespace srl::runtime::batch {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+// Everything a forked child needs, prepared before fork so the child only calls
+// async-signal-safe functions.
+struct WorkerLaunch {
+  std::vector<std::string> args;
+  std::string log_path;
+  std::string header;
+};
+
+WorkerLaunch MakeLaunch(const BatchPlan& plan, const Job& job, const BatchOptions& options) {
+  WorkerLaunch launch;
+  const lang::CheckedExperiment& experiment = *plan.experiments[job.experiment];
+  launch.args = {options.worker, "run",   experiment.file,
+                 "--run",        job.name, "--out",
+                 (fs::path(plan.out) / "runs").string(), "--quiet"};
+  launch.log_path = (fs::path(job.outputs.front()) / "log.txt").string();
+  launch.header = "== " + UtcNowIso8601() + " srl batch started:";
+  for (const std::string& arg : launch.args) launch.header += " " + arg;
+  launch.header += "\n";
+  return launch;
+}
+
+[[noreturn]] void ExecWorker(const WorkerLaunch& launch, const std::vector<char*>& argv,
+                             pid_t parent) {
+  // A worker must not outlive a batch killed with -9: it would race the next batch.
+  prctl(PR_SET_PDEATHSIG, SIGTERM);
+  if (getppid() != parent) _exit(127);
+  const int log = open(launch.log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  const int null = open("/dev/null", O_RDONLY | O_CLOEXEC);
+  if (log < 0 || null < 0) _exit(127);
+  if (write(log, launch.header.data(), launch.header.size()) < 0) _exit(127);
+  dup2(null, STDIN_FILENO);
+  dup2(log, STDOUT_FILENO);
+  dup2(log, STDERR_FILENO);
+  execv(argv[0], argv.data());
+  _exit(127);
+}
+
+pid_t StartWorker(const BatchPlan& plan, const Job& job, const BatchOptions& options) {
+  fs::create_directories(job.outputs.front());
+  const WorkerLaunch launch = MakeLaunch(plan, job, options);
+  std::vector<char*> argv;
+  for (const std::string& arg : launch.args) argv.push_back(const_cast<char*>(arg.c_str()));
+  argv.push_back(nullptr);
+  const pid_t parent = getpid();
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error(std::string("cannot start a worker: ") + strerror(errno));
+  if (pid == 0) ExecWorker(launch, argv, parent);
+  return pid;
+}
+
+std::string ExitText(int status) {
+  if (WIFEXITED(status)) return "exit code " + std::to_string(WEXITSTATUS(status));
+  if (WIFSIGNALED(status)) return "signal " + std::to_string(WTERMSIG(status));
+  return "status " + std::to_string(status);
+}
+
+// The result of a finished worker, judged from its folder (not from its exit code alone).
+std::string RunFailure(const Job& job, const JobState& state, int status) {
+  if (state.freshness == Freshness::kFailed) return state.reason;
+  std::string reason = "worker ended with " + ExitText(status) + ", see " +
+                       (fs::path(job.outputs.front()) / "log.txt").string();
+  if (!state.reason.empty()) reason += " (" + state.reason + ")";
+  return reason;
+}
+
+class Executor {
+ public:
+  Executor(const BatchPlan& plan, const BatchOptions& options, BatchObserver& observer,
+           std::vector<JobState>& states, BatchSummary& summary)
+      : plan_(plan), options_(options), observer_(observer), states_(states), summary_(summary) {}
+
+  void RunAll(std::vector<int> queue);
+  /// Why each executed run that did not complete failed, by job.
+  const std::map<int, std::string>& failures() const { return failures_; }
+
+ private:
+  void Reap(bool block);
+  void Forward(int signal);
+
+  const BatchPlan& plan_;
+  const BatchOptions& options_;
+  BatchObserver& observer_;
+  std::vector<JobState>& states_;
+  BatchSummary& summary_;
+  std::map<pid_t, RunningRun> running_;
+  std::map<int, std::string> failures_;
+};
+
+void Executor::RunAll(std::vector<int> queue) {
+  std::reverse(queue.begin(), queue.end());
+  int forwarded = 0;
+  while (!queue.empty() || !running_.empty()) {
+    const int stop = StopSignal();
+    if (stop != 0 && forwarded == 0) {
+      queue.clear();
+      Forward(stop);
+      forwarded = stop;
+    }
+    while (!queue.empty() && static_cast<int>(running_.size()) < std::max(1, options_.parallel)) {
+      const int job = queue.back();
+      queue.pop_back();
+      observer_.OnJobStart(job);
+      running_[StartWorker(plan_, plan_.jobs[job], options_)] = {job, Clock::now()};
+      ++summary_.executed;
+    }
+    std::vector<RunningRun> running;
+    for (const auto& [pid, run] : running_) running.push_back(run);
+    observer_.OnTick(running);
+    Reap(false);
+    if (!running_.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+}
+
+void Executor::Reap(bool block) {
+  while (!running_.empty()) {
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, block ? 0 : WNOHANG);
+    if (pid == 0) return;
+    if (pid < 0) {
+      if (errno == EINTR) continue;
+      return;
+    }
+    const auto it = running_.find(pid);
+    if (it == running_.end()) continue;
+    const int job = it->second.job;
+    running_.erase(it);
+    const Job& run = plan_.jobs[job];
+    states_[job] = RunJobState(*run.run, run.outputs.front());
+    const bool ok = states_[job].freshness == Freshness::kFresh;
+    if (!ok) failures_[job] = RunFailure(run, states_[job], status);
+    observer_.OnJobEnd(job, ok, ok ? "" : failures_[job]);
+  }
+}
+
+void Executor::Forward(int signal) {
+  for (const auto& [pid, run] : running_) kill(pid, signal);
+}
+
+std::vector<JobState> InitialStates(const BatchPlan& plan) {
+  std::vector<JobState> states(plan.jobs.size());
+  for (size_t j = 0; j < plan.jobs.size(); ++j) {
+    const Job& job = plan.jobs[j];
+    if (job.kind == JobKind::kRun) states[j] = RunJobState(*job.run, job.outputs.front());
+  }
+  return states;
+}
+
+// Runs one table, figure or the index; a failure is recorded, the batch goes on.
+void RunAggregate(const BatchPlan& plan, int j, const std::vector<JobState>& states,
+                  Renderer& renderer, BatchObserver& observer, BatchSummary& summary) {
+  const Job& job = plan.jobs[j];
+  const std::string key = AggregateKey(plan, job, states);
+  if (AggregateJobState(plan, job, key).freshness == Freshness::kFresh) {
+    ++summary.skipped;
+    return;
+  }
+  observer.OnJobStart(j);
+  ++summary.executed;
+  try {
+    if (job.kind == JobKind::kIndex) {
+      ExecuteIndex(plan, job, states, key);
+    } else {
+      ExecuteAggregate(plan, job, states, key, renderer);
+    }
+    observer.OnJobEnd(j, true, "");
+  } catch (const std::exception& e) {
+    // A table or figure that cannot be drawn must not cost the other results.
+    summary.failures.push_back(job.name + ": " + e.what());
+    observer.OnJobEnd(j, false, e.what());
+  }
+}
+
+}  // namespace
+
+void RequestStop(int signal) { g_stop_signal = signal; }
+int StopSignal() { return g_stop_signal; }
+void ResetStop() { g_stop_signal = 0; }
+
+bool WillExecute(const BatchPlan& plan, int job, const JobState& state,
+                 const BatchOptions& options) {
+  if (plan.jobs[job].kind != JobKind::kRun) {
+    return options.aggregate && state.freshness != Freshness::kFresh;
+  }
+  const auto& selected = options.selected_runs;
+  if (std::find(selected.begin(), selected.end(), job) == selected.end()) return false;
+  if (state.freshness == Freshness::kFailed) return options.retry_failed;
+  return state.freshness != Freshness::kFresh;
+}
+
+std::vector<JobState> PredictStates(const BatchPlan& plan, const BatchOptions& options) {
+  std::vector<JobState> states = InitialStates(plan);
+  std::vector<JobState> after = states;
+  for (size_t j = 0; j < plan.jobs.size(); ++j) {
+    if (plan.jobs[j].kind == JobKind::kRun && WillExecute(plan, j, states[j], options))
+      after[j] = {Freshness::kFresh, "", plan.jobs[j].run->iterations};
+  }
+  for (size_t j = 0; j < plan.jobs.size(); ++j) {
+    const Job& job = plan.jobs[j];
+    if (job.kind != JobKind::kRun)
+      states[j] = AggregateJobState(plan, job, AggregateKey(plan, job, after));
+  }
+  return states;
+}
+
+BatchSummary ExecuteBatch(const BatchPlan& plan, const BatchOptions& options, Renderer& renderer,
+                          BatchObserver& observer) {
+  BatchSummary summary;
+  std::vector<JobState> states = PredictStates(plan, options);
+  std::vector<int> to_execute, queue;
+  for (size_t j = 0; j < plan.jobs.size(); ++j) {
+    const bool run = plan.jobs[j].kind == JobKind::kRun;
+    if (WillExecute(plan, j, states[j], options)) {
+      to_execute.push_back(j);
+      if (run) queue.push_back(j);
+    } else if (run) {
+      ++summary.skipped;
+    }
+  }
+  observer.OnPlan(to_execute);
+  Executor executor(plan, options, observer, states, summary);
+  executor.RunAll(queue);
+  summary.stop_signal = StopSignal();
+  const std::set<int> selected(options.selected_runs.begin(), options.selected_runs.end());
+  for (int j : selected) {
+    const auto failure = executor.failures().find(j);
+    if (failure != executor.failures().end()) {
+      summary.failures.push_back(plan.jobs[j].name + ": " + failure->second);
+    } else if (states[j].freshness == Freshness::kFailed) {
+      summary.failures.push_back(plan.jobs[j].name + ": " + states[j].reason);
+    }
+  }
+  if (summary.stop_signal != 0 || !options.aggregate) return summary;
+  for (size_t j = 0; j < plan.jobs.size(); ++j) {
+    if (plan.jobs[j].kind != JobKind::kRun)
+      RunAggregate(plan, j, states, renderer, observer, summary);
+  }
+  return summary;
+}
+
+}  // namespace srl::runtime::batch

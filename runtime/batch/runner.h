@@ -1,0 +1,78 @@
+// Executing a batch plan like a build tool: stale runs as separate worker processes (at most
+// N at a time), then the stale tables, figures and the index in-process.
+#pragma once
+
+#include <chrono>
+#include <csignal>
+#include <string>
+#include <vector>
+
+#include "runtime/batch/aggregate.h"
+#include "runtime/batch/freshness.h"
+#include "runtime/batch/plan.h"
+
+namespace srl::runtime::batch {
+
+struct BatchOptions {
+  /// The executable started for each run as `WORKER run FILE --run NAME --out <out>/runs
+  /// --quiet` (normally the srl binary itself, /proc/self/exe).
+  std::string worker;
+  int parallel = 1;  // worker processes at a time (-j)
+  /// Run jobs that may execute (plan indices): all of them, a shard's, or --only's.
+  std::vector<int> selected_runs;
+  bool retry_failed = false;  // rerun runs whose manifest records a failure
+  bool aggregate = true;      // false for shards: runs only, never tables or figures
+};
+
+/// A worker in flight, for progress displays.
+struct RunningRun {
+  int job = -1;
+  std::chrono::steady_clock::time_point started;
+};
+
+/// Told what the batch does; all calls come from the thread that runs the batch.
+class BatchObserver {
+ public:
+  virtual ~BatchObserver() = default;
+  /// Before anything starts: the jobs that will execute (plan indices, in order).
+  virtual void OnPlan(const std::vector<int>& to_execute) {}
+  virtual void OnJobStart(int job) {}
+  /// `ok` false when the job failed; `message` says why.
+  virtual void OnJobEnd(int job, bool ok, const std::string& message) {}
+  /// A few times a second while workers run.
+  virtual void OnTick(const std::vector<RunningRun>& running) {}
+};
+
+struct BatchSummary {
+  int executed = 0;  // jobs executed by this batch
+  int skipped = 0;   // jobs found done (fresh, or failed and not retried)
+  /// Every failure in the plan's selection, in plan order: "NAME: reason". Includes runs
+  /// that had failed before and were not retried.
+  std::vector<std::string> failures;
+  int stop_signal = 0;  // the signal that stopped the batch, 0 when it ran to the end
+};
+
+/// Executes the stale jobs of `plan`. Worker output goes to `<run folder>/log.txt`
+/// (appended, after a header line naming the command). A failed run or aggregate is
+/// recorded and the batch goes on. When RequestStop has been called: launches nothing
+/// more, forwards the signal to the workers, waits for them and returns.
+/// @throws std::runtime_error when a worker cannot be started.
+BatchSummary ExecuteBatch(const BatchPlan& plan, const BatchOptions& options, Renderer& renderer,
+                          BatchObserver& observer);
+
+/// Asks a running ExecuteBatch to stop (async-signal-safe: call it from a signal handler).
+void RequestStop(int signal);
+/// The signal passed to RequestStop, 0 if none; ResetStop clears it.
+int StopSignal();
+void ResetStop();
+
+/// What a batch would do to each job given the files now on disk: the state of each run,
+/// and for tables, figures and the index the state they will have once the selected runs
+/// ran (assuming they complete). Indexed like plan.jobs.
+std::vector<JobState> PredictStates(const BatchPlan& plan, const BatchOptions& options);
+
+/// True when plan.jobs[job] executes in a batch with this state and these options.
+bool WillExecute(const BatchPlan& plan, int job, const JobState& state,
+                 const BatchOptions& options);
+
+}  // namespace srl::runtime::batch
