@@ -1,0 +1,74 @@
+#include "runtime/batch/plan.h"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "tests/runtime/batch/batch_test_util.h"
+
+namespace srl::runtime::batch {
+namespace {
+
+using testing::ScratchTest;
+using testing::TwoVariantExperiment;
+
+class PlanTest : public ScratchTest {};
+
+std::vector<std::string> Names(const BatchPlan& plan) {
+  std::vector<std::string> names;
+  for (const Job& job : plan.jobs) names.push_back(std::string(JobKindName(job.kind)) + " " + job.name);
+  return names;
+}
+
+TEST_F(PlanTest, RunsOfSortedFilesThenTablesFiguresThenIndex) {
+  const auto& second = Load("b.srl", TwoVariantExperiment("second", 1, "figure curves {\n  kind = curves\n}\n"));
+  const auto& first = Load("a.srl", TwoVariantExperiment("first", 1, "table t {\n  metric = final\n}\n"));
+  const BatchPlan plan = MakePlan({&second, &first}, "out");
+  EXPECT_EQ(Names(plan), (std::vector<std::string>{
+                             "run first/a/seed-0", "run first/b/seed-0", "run second/a/seed-0",
+                             "run second/b/seed-0", "table first/t", "table second/results",
+                             "figure second/curves", "index README.md"}));
+  const Job& table = plan.jobs[4];
+  EXPECT_EQ(table.inputs, (std::vector<int>{0, 1}));
+  EXPECT_EQ(table.outputs, (std::vector<std::string>{"out/first/t.md", "out/first/t.csv",
+                                                      "out/first/t.tex"}));
+  EXPECT_EQ(KeyFile(plan, table), "out/first/.keys/t.key");
+  EXPECT_EQ(plan.jobs[6].outputs,
+            (std::vector<std::string>{"out/second/curves.svg", "out/second/curves.png"}));
+  EXPECT_EQ(plan.jobs[5].block.Symbol("metric"), "both");  // the default table
+  EXPECT_EQ(plan.jobs[7].inputs, (std::vector<int>{4, 5, 6}));
+  EXPECT_EQ(plan.jobs[0].outputs.front(), "out/runs/first/a/seed-0");
+  EXPECT_EQ(plan.jobs[0].run->name, "first/a/seed-0");
+}
+
+TEST_F(PlanTest, LatentFigureReadsTheFirstSeedOfItsVariant) {
+  const auto& e = Load("a.srl", TwoVariantExperiment("lat", 3,
+                                                     "figure z {\n  kind = latent\n"
+                                                     "  latent_of = b\n}\n"));
+  const BatchPlan plan = MakePlan({&e}, "out");
+  const Job& figure = plan.jobs[7];
+  ASSERT_EQ(figure.kind, JobKind::kFigure);
+  ASSERT_EQ(figure.inputs.size(), 1u);
+  EXPECT_EQ(plan.jobs[figure.inputs.front()].name, "lat/b/seed-0");
+}
+
+TEST_F(PlanTest, TwoFilesDeclaringOneExperimentAreRejected) {
+  const auto& a = Load("a.srl", TwoVariantExperiment("same", 1));
+  const auto& b = Load("b.srl", TwoVariantExperiment("same", 1));
+  EXPECT_THROW(MakePlan({&a, &b}, "out"), std::invalid_argument);
+}
+
+TEST_F(PlanTest, ShardsPartitionTheRunsInPlanOrder) {
+  const auto& e = Load("a.srl", TwoVariantExperiment("s", 4));  // 8 runs
+  const BatchPlan plan = MakePlan({&e}, "out");
+  std::multiset<int> all;
+  for (int k = 1; k <= 3; ++k)
+    for (int j : ShardRunJobs(plan, k, 3)) all.insert(j);
+  const std::vector<int> runs = plan.RunJobs();
+  EXPECT_EQ(std::vector<int>(all.begin(), all.end()), runs);
+  EXPECT_EQ(ShardRunJobs(plan, 2, 3), (std::vector<int>{1, 4, 7}));
+  EXPECT_EQ(ShardRunJobs(plan, 1, 1), runs);
+}
+
+}  // namespace
+}  // namespace srl::runtime::batch

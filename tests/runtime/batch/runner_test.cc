@@ -1,0 +1,173 @@
+// The job graph without workers: run folders are written by the test as finished runs leave
+// them, tables and figures go through a recording renderer.
+#include "runtime/batch/runner.h"
+
+#include <gtest/gtest.h>
+
+#include "tests/runtime/batch/batch_test_util.h"
+
+namespace srl::runtime::batch {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::ScratchTest;
+using testing::TwoVariantExperiment;
+using testing::WriteCompletedRun;
+
+// Records what it is asked to draw and writes placeholder outputs.
+class RecordingRenderer : public Renderer {
+ public:
+  void Table(const lang::CheckedExperiment&, const lang::ComponentSpec& table,
+             const std::vector<SummaryRow>& rows, const std::string& stem) override {
+    calls.push_back("table " + table.name);
+    table_rows = rows;
+    for (const char* extension : {".md", ".csv", ".tex"}) WriteFileAtomically(stem + extension, "t");
+  }
+  void Curves(const lang::ComponentSpec& figure, const std::vector<GroupCurves>& groups,
+              const std::string& stem) override {
+    if (fail_figures) throw std::runtime_error("cannot draw");
+    calls.push_back("curves " + figure.name);
+    curve_groups = groups;
+    for (const char* extension : {".svg", ".png"}) WriteFileAtomically(stem + extension, "f");
+  }
+  void Latent(const lang::ComponentSpec& figure, const std::string& latent_csv,
+              const std::string& stem) override {
+    calls.push_back("latent " + figure.name + " " + latent_csv);
+    for (const char* extension : {".svg", ".png"}) WriteFileAtomically(stem + extension, "l");
+  }
+
+  std::vector<std::string> calls;
+  std::vector<SummaryRow> table_rows;
+  std::vector<GroupCurves> curve_groups;
+  bool fail_figures = false;
+};
+
+class CountingObserver : public BatchObserver {
+ public:
+  void OnJobStart(int job) override { started.push_back(job); }
+  std::vector<int> started;
+};
+
+class RunnerTest : public ScratchTest {
+ protected:
+  BatchPlan MakeTestPlan(const std::string& extra) {
+    const auto& e = Load("a.srl", TwoVariantExperiment("r", 2, extra));
+    BatchPlan plan = MakePlan({&e}, (scratch_ / "out").string());
+    options_.worker = "/nonexistent/srl";  // no run may be started by these tests
+    options_.selected_runs = plan.RunJobs();
+    return plan;
+  }
+  void WriteAllRuns(const BatchPlan& plan) {
+    for (int j : plan.RunJobs())
+      WriteCompletedRun(*plan.jobs[j].run, plan.jobs[j].outputs.front(), 10.0 * j);
+  }
+  BatchSummary Execute(const BatchPlan& plan) {
+    observer_.started.clear();
+    return ExecuteBatch(plan, options_, renderer_, observer_);
+  }
+
+  BatchOptions options_;
+  RecordingRenderer renderer_;
+  CountingObserver observer_;
+};
+
+TEST_F(RunnerTest, FreshRunsAreAggregatedOnceThenNothingExecutes) {
+  const BatchPlan plan = MakeTestPlan("figure c {\n  kind = curves\n}\n");
+  WriteAllRuns(plan);
+  BatchSummary summary = Execute(plan);
+  EXPECT_TRUE(summary.failures.empty());
+  EXPECT_EQ(summary.executed, 3);  // table, figure, index
+  EXPECT_EQ(renderer_.calls, (std::vector<std::string>{"table results", "curves c"}));
+  ASSERT_EQ(renderer_.curve_groups.size(), 2u);
+  EXPECT_EQ(renderer_.curve_groups[0].label, "a");
+  EXPECT_EQ(renderer_.curve_groups[0].runs.size(), 2u);
+  EXPECT_EQ(renderer_.curve_groups[1].runs[1].back().eval_reward, 32.0);  // job 3, offset 30
+  EXPECT_TRUE(fs::exists(scratch_ / "out" / "README.md"));
+  renderer_.calls.clear();
+  summary = Execute(plan);
+  EXPECT_EQ(summary.executed, 0);
+  EXPECT_EQ(summary.skipped, 7);
+  EXPECT_TRUE(renderer_.calls.empty());
+}
+
+TEST_F(RunnerTest, FailedRunIsCountedInTablesAndReportedNotRerun) {
+  const BatchPlan plan = MakeTestPlan("");
+  WriteAllRuns(plan);
+  Manifest manifest = testing::CompletedManifest(*plan.jobs[1].run);
+  manifest.status = RunStatus::kFailed;
+  manifest.failure = RunFailure{"learn.dual", "diverged", 1};
+  WriteFileAtomically(plan.jobs[1].outputs.front() + "/manifest.json", ManifestJson(manifest));
+  const BatchSummary summary = Execute(plan);
+  ASSERT_EQ(summary.failures.size(), 1u);
+  EXPECT_EQ(summary.failures[0], "r/a/seed-1: failed in learn.dual at iteration 1: diverged");
+  ASSERT_EQ(renderer_.table_rows.size(), 2u);
+  EXPECT_EQ(renderer_.table_rows[0].runs, 2);
+  EXPECT_EQ(renderer_.table_rows[0].failed, 1);
+  EXPECT_EQ(renderer_.table_rows[1].failed, 0);
+  for (int j : observer_.started) EXPECT_NE(plan.jobs[j].kind, JobKind::kRun);
+}
+
+TEST_F(RunnerTest, ChangedRunInputMakesItsAggregatesStale) {
+  const BatchPlan plan = MakeTestPlan("figure c {\n  kind = curves\n}\n");
+  WriteAllRuns(plan);
+  Execute(plan);
+  // Another result for one run (as if it were rerun and failed): every aggregate reading it,
+  // and the index, execute again.
+  Manifest manifest = testing::CompletedManifest(*plan.jobs[2].run);
+  manifest.status = RunStatus::kFailed;
+  WriteFileAtomically(plan.jobs[2].outputs.front() + "/manifest.json", ManifestJson(manifest));
+  Execute(plan);
+  EXPECT_EQ(observer_.started, (std::vector<int>{4, 5, 6}));
+}
+
+TEST_F(RunnerTest, FigureThatCannotBeDrawnFailsAloneAndStaysStale) {
+  const BatchPlan plan = MakeTestPlan("figure c {\n  kind = curves\n}\n");
+  WriteAllRuns(plan);
+  renderer_.fail_figures = true;
+  BatchSummary summary = Execute(plan);
+  EXPECT_EQ(summary.failures, (std::vector<std::string>{"r/c: cannot draw"}));
+  EXPECT_FALSE(fs::exists(KeyFile(plan, plan.jobs[5])));
+  EXPECT_TRUE(fs::exists(KeyFile(plan, plan.jobs[4])));
+  renderer_.fail_figures = false;
+  summary = Execute(plan);
+  EXPECT_TRUE(summary.failures.empty());
+  EXPECT_EQ(observer_.started, (std::vector<int>{5}));
+}
+
+TEST_F(RunnerTest, LatentFigureReadsTheRunsLatentCsv) {
+  const BatchPlan plan = MakeTestPlan("figure z {\n  kind = latent\n  latent_of = b\n}\n");
+  WriteAllRuns(plan);
+  WriteFileAtomically(plan.jobs[2].outputs.front() + "/latent.csv", "z1\n0.5\n");
+  const BatchSummary summary = Execute(plan);
+  EXPECT_TRUE(summary.failures.empty());
+  EXPECT_EQ(renderer_.calls.back(), "latent z z1\n0.5\n");
+}
+
+TEST_F(RunnerTest, ShardsNeverAggregate) {
+  const BatchPlan plan = MakeTestPlan("");
+  WriteAllRuns(plan);
+  options_.aggregate = false;
+  options_.selected_runs = ShardRunJobs(plan, 1, 2);
+  const BatchSummary summary = Execute(plan);
+  EXPECT_EQ(summary.executed, 0);
+  EXPECT_TRUE(renderer_.calls.empty());
+  EXPECT_FALSE(fs::exists(scratch_ / "out" / "README.md"));
+}
+
+TEST_F(RunnerTest, PredictionMarksRunsToExecuteAndTheirAggregates) {
+  const BatchPlan plan = MakeTestPlan("");
+  WriteAllRuns(plan);
+  Execute(plan);
+  fs::remove(plan.jobs[3].outputs.front() + "/manifest.json");
+  const std::vector<JobState> states = PredictStates(plan, options_);
+  EXPECT_EQ(states[3].freshness, Freshness::kMissing);
+  EXPECT_EQ(states[0].freshness, Freshness::kFresh);
+  // The run will be completed anew with the same key: its table stands (runs are
+  // deterministic); a failure would change the key.
+  EXPECT_EQ(states[4].freshness, Freshness::kFresh);
+  EXPECT_TRUE(WillExecute(plan, 3, states[3], options_));
+  EXPECT_FALSE(WillExecute(plan, 0, states[0], options_));
+}
+
+}  // namespace
+}  // namespace srl::runtime::batch
