@@ -3,7 +3,6 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
-#include <stdexcept>
 
 namespace srl::runtime {
 namespace {
@@ -23,6 +22,45 @@ std::string PlusMinus(double mean, double std) {
   char buffer[64];
   std::snprintf(buffer, sizeof(buffer), "%.2f ± %.2f", mean, std);
   return buffer;
+}
+
+std::string LatexPlusMinus(double mean, double std) {
+  char buffer[96];
+  std::snprintf(buffer, sizeof(buffer), "$%.2f \\pm %.2f$", mean, std);
+  return buffer;
+}
+
+std::string FailedCell(const SummaryRow& row) {
+  return "n/a (" + std::to_string(row.failed) + " of " + std::to_string(row.runs) +
+         " runs failed)";
+}
+
+// RFC 4180: a field holding a comma, quote or line break is quoted, quotes doubled.
+std::string CsvField(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string LatexEscape(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '_': case '%': case '&': case '#': case '$': case '{': case '}':
+        out += '\\';
+        out += c;
+        break;
+      case '\\': out += "\\textbackslash{}"; break;
+      case '~': out += "\\textasciitilde{}"; break;
+      case '^': out += "\\textasciicircum{}"; break;
+      default: out += c;
+    }
+  }
+  return out;
 }
 
 }  // namespace
@@ -73,35 +111,74 @@ std::vector<SummaryRow> Summarize(const std::vector<RunResult>& runs) {
 }
 
 std::string SummaryMarkdown(const std::vector<SummaryRow>& rows) {
-  std::string out =
-      "| variant | runs | final reward per step | area under curve |\n"
-      "| --- | ---: | ---: | ---: |\n";
+  return SummaryMarkdown(rows, SummaryMetric::kBoth);
+}
+
+std::optional<SummaryMetric> ParseSummaryMetric(const std::string& text) {
+  if (text == "both") return SummaryMetric::kBoth;
+  if (text == "final") return SummaryMetric::kFinal;
+  if (text == "auc") return SummaryMetric::kAuc;
+  return std::nullopt;
+}
+
+std::string SummaryMarkdown(const std::vector<SummaryRow>& rows, SummaryMetric metric) {
+  const bool final = metric != SummaryMetric::kAuc, auc = metric != SummaryMetric::kFinal;
+  std::string out = std::string("| variant | runs |") + (final ? " final reward per step |" : "") +
+                    (auc ? " area under curve |" : "") + "\n| --- | ---: |" +
+                    (final ? " ---: |" : "") + (auc ? " ---: |" : "") + "\n";
   for (const SummaryRow& row : rows) {
-    std::string final_cell, auc_cell;
-    if (row.failed > 0) {
-      final_cell = auc_cell = "n/a (" + std::to_string(row.failed) + " of " +
-                              std::to_string(row.runs) + " runs failed)";
-    } else {
-      final_cell = PlusMinus(row.final_mean, row.final_std);
-      auc_cell = PlusMinus(row.auc_mean, row.auc_std);
-    }
-    out += "| " + row.group + " | " + std::to_string(row.runs) + " | " + final_cell + " | " +
-           auc_cell + " |\n";
+    out += "| " + row.group + " | " + std::to_string(row.runs) + " |";
+    auto cell = [&](double mean, double std) {
+      out += ' ';
+      out += row.failed > 0 ? FailedCell(row) : PlusMinus(mean, std);
+      out += " |";
+    };
+    if (final) cell(row.final_mean, row.final_std);
+    if (auc) cell(row.auc_mean, row.auc_std);
+    out += "\n";
   }
   return out;
 }
 
-std::optional<SummaryMetric> ParseSummaryMetric(const std::string&) {
-  throw std::logic_error("ParseSummaryMetric: not implemented yet");
+std::string SummaryCsv(const std::vector<SummaryRow>& rows, SummaryMetric metric) {
+  const bool final = metric != SummaryMetric::kAuc, auc = metric != SummaryMetric::kFinal;
+  std::string out = "variant,runs,failed";
+  if (final) out += ",final_mean,final_std";
+  if (auc) out += ",auc_mean,auc_std";
+  out += '\n';
+  for (const SummaryRow& row : rows) {
+    out += CsvField(row.group) + "," + std::to_string(row.runs) + "," + std::to_string(row.failed);
+    const bool empty = row.failed > 0;
+    auto cell = [&](double value) {
+      out += ',';
+      if (!empty) out += FormatDouble(value);
+    };
+    if (final) cell(row.final_mean), cell(row.final_std);
+    if (auc) cell(row.auc_mean), cell(row.auc_std);
+    out += '\n';
+  }
+  return out;
 }
-std::string SummaryMarkdown(const std::vector<SummaryRow>&, SummaryMetric) {
-  throw std::logic_error("SummaryMarkdown: not implemented yet");
-}
-std::string SummaryCsv(const std::vector<SummaryRow>&, SummaryMetric) {
-  throw std::logic_error("SummaryCsv: not implemented yet");
-}
-std::string SummaryLatex(const std::vector<SummaryRow>&, const std::string&, SummaryMetric) {
-  throw std::logic_error("SummaryLatex: not implemented yet");
+
+std::string SummaryLatex(const std::vector<SummaryRow>& rows, const std::string& caption,
+                         SummaryMetric metric) {
+  const bool final = metric != SummaryMetric::kAuc, auc = metric != SummaryMetric::kFinal;
+  std::string out = "\\begin{table}[ht]\n\\centering\n";
+  if (!caption.empty()) out += "\\caption{" + LatexEscape(caption) + "}\n";
+  out += std::string("\\begin{tabular}{lr") + (final ? "r" : "") + (auc ? "r" : "") + "}\n";
+  out += "\\toprule\nvariant & runs";
+  if (final) out += " & final reward per step";
+  if (auc) out += " & area under curve";
+  out += " \\\\\n\\midrule\n";
+  for (const SummaryRow& row : rows) {
+    out += LatexEscape(row.group) + " & " + std::to_string(row.runs);
+    const bool failed = row.failed > 0;
+    if (final) out += " & " + (failed ? FailedCell(row) : LatexPlusMinus(row.final_mean, row.final_std));
+    if (auc) out += " & " + (failed ? FailedCell(row) : LatexPlusMinus(row.auc_mean, row.auc_std));
+    out += " \\\\\n";
+  }
+  out += "\\bottomrule\n\\end{tabular}\n\\end{table}\n";
+  return out;
 }
 
 }  // namespace srl::runtime

@@ -52,7 +52,7 @@ std::string SummaryCsv(const std::vector<SummaryRow>& rows,
 
 /// A LaTeX table (booktabs: \toprule, \midrule, \bottomrule) in a table environment with
 /// `caption` (empty: none); mean $\pm$ std with two decimals, "n/a (k of n runs failed)"
-/// where runs failed; _ % & # $ { } in text are escaped.
+/// where runs failed; _ % & # $ { } ~ ^ and backslash in text are escaped.
 std::string SummaryLatex(const std::vector<SummaryRow>& rows, const std::string& caption,
                          SummaryMetric metric = SummaryMetric::kBoth);
 
