@@ -13,10 +13,19 @@
 
 namespace srl::runtime {
 
+/// How a curve is drawn. The defaults give each series its own colour, solid, with error
+/// bars; a variant's mean-policy curve reads best in its stochastic curve's colour, dashed.
+struct CurveStyle {
+  int colour_index = -1;   // into SeriesPalette() (canvas.h), modulo its size; -1: position
+  bool dashed = false;
+  bool error_bars = true;  // false: the mean line and markers only
+};
+
 /// One curve: y mean and sample std over seeds at each x (x = roll-outs so far).
 struct CurveSeries {
   std::string label;  // legend text, e.g. "vae5_dyn (5 runs)"
   std::vector<double> x, mean, std;
+  CurveStyle style = {};
 };
 
 struct LineChart {

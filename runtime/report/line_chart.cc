@@ -11,8 +11,10 @@ namespace {
 
 constexpr Rgb kInk{34, 34, 34};
 constexpr Rgb kGrid{228, 228, 228};
+constexpr Rgb kWhite{255, 255, 255};
 constexpr double kTitleSize = 13, kLabelSize = 11, kTickSize = 10, kLegendSize = 10;
 constexpr double kTickLength = 4;
+constexpr double kLineWidth = 1.6;
 // Series are shifted sideways by this much each (logical units) so that the error bars of
 // variants evaluated at the same roll-out count do not hide one another.
 constexpr double kDodge = 2.0;
@@ -88,11 +90,55 @@ void DrawAxes(const LineChart& chart, const Frame& f, const AxisTicks& x_ticks,
   }
 }
 
+// Draws `points` as a line, solid or dashed (dashes follow the path across its corners).
+void DrawPath(const std::vector<Point>& points, Rgb colour, bool dashed, Canvas& canvas) {
+  if (!dashed) return canvas.Polyline(points, colour, kLineWidth);
+  constexpr double kDash = 6, kGap = 3.5;
+  std::vector<Point> dash;
+  double phase = 0;  // distance into the current dash (or gap) pattern
+  bool drawing = true;
+  for (size_t i = 1; i < points.size(); ++i) {
+    const Point a = points[i - 1], b = points[i];
+    const double length = std::hypot(b.x - a.x, b.y - a.y);
+    double done = 0;
+    if (drawing && dash.empty()) dash.push_back(a);
+    while (length - done > 1e-12) {
+      const double left_in_pattern = (drawing ? kDash : kGap) - phase;
+      const double step = std::min(left_in_pattern, length - done);
+      done += step;
+      phase += step;
+      const Point at{a.x + (b.x - a.x) * done / length, a.y + (b.y - a.y) * done / length};
+      if (drawing) dash.push_back(at);
+      if (phase >= (drawing ? kDash : kGap) - 1e-12) {
+        if (drawing) canvas.Polyline(dash, colour, kLineWidth);
+        dash.clear();
+        drawing = !drawing;
+        phase = 0;
+        if (drawing) dash.push_back(at);
+      }
+    }
+  }
+  if (drawing) canvas.Polyline(dash, colour, kLineWidth);
+}
+
+// Filled for solid series, open (a ring) for dashed ones, so the two read apart in grey too.
+void DrawMarker(Point at, Rgb colour, bool open, Canvas& canvas) {
+  canvas.FillCircle(at, 2.6, colour);
+  if (open) canvas.FillCircle(at, 1.3, kWhite);
+}
+
+Rgb SeriesColour(const CurveSeries& series, size_t position) {
+  const std::vector<Rgb>& palette = SeriesPalette();
+  const size_t index =
+      series.style.colour_index >= 0 ? static_cast<size_t>(series.style.colour_index) : position;
+  return palette[index % palette.size()];
+}
+
 void DrawSeries(const CurveSeries& series, double dodge, Rgb colour, const Frame& f,
                 Canvas& canvas) {
   std::vector<Point> run;  // the current unbroken stretch of the line
   auto flush = [&] {
-    canvas.Polyline(run, colour, 1.6);
+    DrawPath(run, colour, series.style.dashed, canvas);
     run.clear();
   };
   for (size_t i = 0; i < series.x.size(); ++i) {
@@ -102,7 +148,7 @@ void DrawSeries(const CurveSeries& series, double dodge, Rgb colour, const Frame
     }
     const double px = f.MapX(series.x[i]) + dodge;
     const double py = f.MapY(series.mean[i]);
-    if (std::isfinite(series.std[i]) && series.std[i] > 0) {
+    if (series.style.error_bars && std::isfinite(series.std[i]) && series.std[i] > 0) {
       const double lo = f.MapY(series.mean[i] - series.std[i]);
       const double hi = f.MapY(series.mean[i] + series.std[i]);
       canvas.Line({px, lo}, {px, hi}, colour, 1.0);
@@ -114,17 +160,17 @@ void DrawSeries(const CurveSeries& series, double dodge, Rgb colour, const Frame
   flush();
   for (size_t i = 0; i < series.x.size(); ++i) {
     if (!std::isfinite(series.x[i]) || !std::isfinite(series.mean[i])) continue;
-    canvas.FillCircle({f.MapX(series.x[i]) + dodge, f.MapY(series.mean[i])}, 2.6, colour);
+    const Point at{f.MapX(series.x[i]) + dodge, f.MapY(series.mean[i])};
+    DrawMarker(at, colour, series.style.dashed, canvas);
   }
 }
 
 void DrawLegend(const LineChart& chart, double left, double top, Canvas& canvas) {
-  const std::vector<Rgb>& palette = SeriesPalette();
   for (size_t i = 0; i < chart.series.size(); ++i) {
-    const Rgb colour = palette[i % palette.size()];
+    const Rgb colour = SeriesColour(chart.series[i], i);
     const double y = top + 8 + 17 * static_cast<double>(i);
-    canvas.Line({left, y}, {left + 20, y}, colour, 1.6);
-    canvas.FillCircle({left + 10, y}, 2.6, colour);
+    DrawPath({{left, y}, {left + 20, y}}, colour, chart.series[i].style.dashed, canvas);
+    DrawMarker({left + 10, y}, colour, chart.series[i].style.dashed, canvas);
     canvas.Text({left + 26, y + kLegendSize * 0.35}, chart.series[i].label,
                 {kLegendSize, kInk, TextAnchor::kStart});
   }
@@ -189,11 +235,10 @@ void DrawLineChart(const LineChart& chart, double width, double height, Canvas& 
   f.bottom = height - (kTickLength + 3 + kTickSize + 6 + kLabelSize + 12);
   if (f.right - f.left < 80) f.right = f.left + 80;  // very long labels: the legend spills
   DrawAxes(chart, f, x_ticks, y_ticks, canvas);
-  const std::vector<Rgb>& palette = SeriesPalette();
   const double n = static_cast<double>(chart.series.size());
   for (size_t i = 0; i < chart.series.size(); ++i) {
     const double dodge = (static_cast<double>(i) - (n - 1) / 2) * kDodge;
-    DrawSeries(chart.series[i], dodge, palette[i % palette.size()], f, canvas);
+    DrawSeries(chart.series[i], dodge, SeriesColour(chart.series[i], i), f, canvas);
   }
   if (legend_width > 0) DrawLegend(chart, f.right + 14, f.top, canvas);
 }

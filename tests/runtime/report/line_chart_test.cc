@@ -136,6 +136,32 @@ TEST(LineChartTest, SvgIsWellFormedWithEscapedText) {
   EXPECT_NE(svg.find("stroke=\"#d55e00\""), std::string::npos);
 }
 
+size_t Count(const std::string& text, const std::string& part) {
+  size_t count = 0;
+  for (size_t at = text.find(part); at != std::string::npos; at = text.find(part, at + 1)) {
+    ++count;
+  }
+  return count;
+}
+
+TEST(LineChartTest, StyleChoosesColourDashesAndErrorBars) {
+  LineChart chart;
+  chart.series.push_back({"stochastic", {0, 100}, {-90, -40}, {5, 5}});
+  chart.series.push_back({"mean policy", {0, 100}, {-80, -30}, {5, 5}, {0, true, false}});
+  SvgCanvas canvas(kLineChartWidth, kLineChartHeight);
+  DrawLineChart(chart, kLineChartWidth, kLineChartHeight, canvas);
+  const std::string svg = canvas.Finish();
+  // Both series in the first palette colour, none in the second.
+  EXPECT_EQ(Count(svg, "#d55e00"), 0u);
+  // The solid series: one polyline in the plot and a legend swatch; the dashed one: many.
+  const size_t polylines = Count(svg, "<polyline");
+  EXPECT_GT(polylines, 20u);
+  // Error bars (a bar and two caps per point, 1 unit wide) only for the first series.
+  EXPECT_EQ(Count(svg, "stroke=\"#0072b2\" stroke-width=\"1\""), 2u * 3u);
+  // Open markers: white centres on the dashed series' two points and its legend entry.
+  EXPECT_EQ(Count(svg, "r=\"1.3\" fill=\"#ffffff\""), 3u);
+}
+
 TEST(LineChartTest, EmptyChartStillDrawsAxes) {
   SvgCanvas canvas(kLineChartWidth, kLineChartHeight);
   DrawLineChart(LineChart{}, kLineChartWidth, kLineChartHeight, canvas);
