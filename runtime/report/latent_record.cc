@@ -5,6 +5,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "runtime/core/atomic_file.h"
 #include "runtime/report/iteration_record.h"
 
 namespace srl::runtime {
@@ -111,6 +112,10 @@ std::string LatentCsv(const LatentRecord& record) {
     out += '\n';
   }
   return out;
+}
+
+void WriteLatentCsv(const LatentRecord& record, const std::string& path) {
+  WriteFileAtomically(path, LatentCsv(record));
 }
 
 std::optional<LatentRecord> ParseLatentCsv(const std::string& text, std::string* error) {

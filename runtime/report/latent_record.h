@@ -22,10 +22,14 @@ struct LatentRecord {
 /// (read back bit-exactly). @throws std::invalid_argument when row counts or the number of
 /// state names disagree, or a state name is empty or holds ',' or a newline.
 std::string LatentCsv(const LatentRecord& record);
+/// Writes LatentCsv(record) to `path` atomically (a run writes <run folder>/latent.csv).
+/// @throws std::invalid_argument as LatentCsv, std::runtime_error on I/O failure.
+void WriteLatentCsv(const LatentRecord& record, const std::string& path);
 /// Parses LatentCsv output; nullopt with *error ("line K: ...") on any malformed line.
 std::optional<LatentRecord> ParseLatentCsv(const std::string& text, std::string* error);
 /// The scatter of a record coloured by each state column (angles wrapped for display
-/// where the name says theta: to (-pi, pi]).
+/// where the name says theta, i.e. ends in "theta": to (-pi, pi]; "thetadot" is a rate and
+/// stays as it is).
 LatentScatter ScatterFromLatent(const std::string& title, const LatentRecord& record);
 
 }  // namespace srl::runtime

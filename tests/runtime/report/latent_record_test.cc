@@ -105,5 +105,18 @@ TEST(LatentRecordTest, ScatterPadsToThreeDimensionsAndWrapsTheta) {
   EXPECT_TRUE(std::isnan(speed[2]));
 }
 
+TEST(LatentRecordTest, OnlyNamesEndingInThetaAreWrapped) {
+  LatentRecord record;
+  record.state_names = {"thetadot", "pole_theta", "alpha_deg"};
+  record.latent = Eigen::MatrixXd::Zero(1, 4);
+  record.states.resize(1, 3);
+  record.states << 4.0, 4.0, 400.0;
+  const LatentScatter scatter = ScatterFromLatent("", record);
+  EXPECT_EQ(scatter.colourings[0].second[0], 4.0);
+  EXPECT_NEAR(scatter.colourings[1].second[0], 4.0 - 2 * std::numbers::pi, 1e-12);
+  EXPECT_EQ(scatter.colourings[2].second[0], 400.0);
+  EXPECT_EQ(scatter.points.row(0), Eigen::RowVector3d::Zero());  // first three of four dims
+}
+
 }  // namespace
 }  // namespace srl::runtime
