@@ -11,6 +11,7 @@ namespace {
 
 // Advance widths of Helvetica for ASCII 32..126, in 1/1000 em: the font SVG viewers most
 // often substitute for "sans-serif" has nearly the same metrics (Arial, Liberation Sans).
+// clang-format off
 constexpr std::array<int, 95> kHelveticaWidths = {
     278, 278, 355, 556, 556, 889, 667, 191, 333, 333, 389, 584, 278, 333, 278, 278,   // ' '../
     556, 556, 556, 556, 556, 556, 556, 556, 556, 556, 278, 278, 584, 584, 584, 556,   // 0..?
@@ -18,6 +19,7 @@ constexpr std::array<int, 95> kHelveticaWidths = {
     667, 778, 722, 667, 611, 722, 667, 944, 667, 667, 611, 278, 278, 278, 469, 556,   // P.._
     333, 556, 556, 500, 556, 556, 278, 556, 556, 222, 222, 500, 222, 833, 556, 556,   // `..o
     556, 556, 333, 500, 278, 556, 500, 722, 500, 500, 500, 334, 260, 334, 584};       // p..~
+// clang-format on
 
 double SansSerifWidth(const std::string& text, double size) {
   int thousandths = 0;
@@ -40,17 +42,17 @@ double TextWidth(const std::string& text, double size) {
 const std::vector<Rgb>& SeriesPalette() {
   // Okabe & Ito (2008): blue, vermillion, bluish green, reddish purple, orange, sky blue,
   // black, yellow.
-  static const std::vector<Rgb> palette = {
-      {0, 114, 178}, {213, 94, 0},  {0, 158, 115}, {204, 121, 167},
-      {230, 159, 0}, {86, 180, 233}, {0, 0, 0},    {240, 228, 66}};
+  static const std::vector<Rgb> palette = {{0, 114, 178},   {213, 94, 0},  {0, 158, 115},
+                                           {204, 121, 167}, {230, 159, 0}, {86, 180, 233},
+                                           {0, 0, 0},       {240, 228, 66}};
   return palette;
 }
 
 Rgb Viridis(double t) {
   // Viridis sampled at nine evenly spaced points, linearly interpolated between them.
   static constexpr std::array<Rgb, 9> kStops = {
-      Rgb{68, 1, 84},    Rgb{71, 45, 123},  Rgb{59, 82, 139},   Rgb{44, 114, 142}, Rgb{33, 145, 140},
-      Rgb{40, 174, 128}, Rgb{94, 201, 98},  Rgb{173, 220, 48},  Rgb{253, 231, 37}};
+      Rgb{68, 1, 84},    Rgb{71, 45, 123}, Rgb{59, 82, 139},  Rgb{44, 114, 142}, Rgb{33, 145, 140},
+      Rgb{40, 174, 128}, Rgb{94, 201, 98}, Rgb{173, 220, 48}, Rgb{253, 231, 37}};
   if (!(t > 0)) t = 0;  // NaN too
   if (t > 1) t = 1;
   const double position = t * (kStops.size() - 1);

@@ -2,10 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
-
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <stdexcept>
 
 #include "runtime/core/atomic_file.h"
 #include "runtime/report/line_chart.h"
@@ -47,8 +46,7 @@ CurveSeries SeriesOver(const std::string& label,
 }
 
 unsigned char GreyLevel(double value, const ReconstructionGridOptions& options) {
-  const double unit =
-      options.is_signed ? 0.5 + 0.5 * value / options.range : value / options.range;
+  const double unit = options.is_signed ? 0.5 + 0.5 * value / options.range : value / options.range;
   if (!(unit > 0.0)) return 0;  // also NaN
   return static_cast<unsigned char>(std::lround(std::min(unit, 1.0) * 255.0));
 }
@@ -80,8 +78,7 @@ constexpr double kPanelWidth = 380, kPanelHeight = 320, kRowTitleHeight = 24;
 constexpr double kScatterPngScale = 2.0;
 
 // Rows of panels, one row per scatter, one panel per colouring.
-void DrawLatentScatters(const std::vector<LatentScatter>& scatters, double width,
-                        Canvas& canvas) {
+void DrawLatentScatters(const std::vector<LatentScatter>& scatters, double width, Canvas& canvas) {
   for (size_t row = 0; row < scatters.size(); ++row) {
     const LatentScatter& scatter = scatters[row];
     const double top = static_cast<double>(row) * (kPanelHeight + kRowTitleHeight);
@@ -142,8 +139,7 @@ void WriteLineChart(const LineChart& chart, const std::string& stem) {
 }
 
 void WriteReconstructionGrid(const std::vector<Image>& inputs,
-                             const std::vector<Image>& reconstructions,
-                             const std::string& png_path,
+                             const std::vector<Image>& reconstructions, const std::string& png_path,
                              const ReconstructionGridOptions& options) {
   CheckGrid(inputs, reconstructions, options);
   constexpr int kSeparatorPx = 2;

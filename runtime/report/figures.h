@@ -2,11 +2,10 @@
 // reconstruction grids, each written as SVG (hand-written text) and PNG (OpenCV) files.
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "runtime/core/image.h"
 #include "runtime/report/iteration_record.h"
@@ -16,7 +15,7 @@ namespace srl::runtime {
 /// How a curve is drawn. The defaults give each series its own colour, solid, with error
 /// bars; a variant's mean-policy curve reads best in its stochastic curve's colour, dashed.
 struct CurveStyle {
-  int colour_index = -1;   // into SeriesPalette() (canvas.h), modulo its size; -1: position
+  int colour_index = -1;  // into SeriesPalette() (canvas.h), modulo its size; -1: position
   bool dashed = false;
   bool error_bars = true;  // false: the mean line and markers only
 };
@@ -77,8 +76,7 @@ struct ReconstructionGridOptions {
 /// @throws std::invalid_argument for unequal counts, mixed sizes, no images, upscale < 1 or
 ///         range <= 0; std::runtime_error on I/O failure.
 void WriteReconstructionGrid(const std::vector<Image>& inputs,
-                             const std::vector<Image>& reconstructions,
-                             const std::string& png_path,
+                             const std::vector<Image>& reconstructions, const std::string& png_path,
                              const ReconstructionGridOptions& options = {});
 /// Same from flattened images, one per row (row-major, `height` rows of `width` pixels: the
 /// layout of camera observations and of decoder outputs).

@@ -141,15 +141,15 @@ std::optional<LatentRecord> ParseLatentCsv(const std::string& text, std::string*
     const int line_number = static_cast<int>(i) + 2;
     const std::vector<std::string> cells = SplitCells(lines[i + 1]);
     if (static_cast<int>(cells.size()) != columns) {
-      Fail(error, line_number, std::to_string(cells.size()) + " cells, expected " +
-                                   std::to_string(columns));
+      Fail(error, line_number,
+           std::to_string(cells.size()) + " cells, expected " + std::to_string(columns));
       return std::nullopt;
     }
     for (int j = 0; j < columns; ++j) {
       double value = 0;
       if (!ParseNumber(cells[j], value)) {
-        Fail(error, line_number, "column " + std::to_string(j + 1) + ": '" + cells[j] +
-                                     "' is not a number");
+        Fail(error, line_number,
+             "column " + std::to_string(j + 1) + ": '" + cells[j] + "' is not a number");
         return std::nullopt;
       }
       (j < dims ? record.latent(i, j) : record.states(i, j - dims)) = value;

@@ -2,11 +2,10 @@
 // came from, written at the end of a run, read back for latent-space figures.
 #pragma once
 
+#include <Eigen/Core>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "runtime/report/figures.h"
 

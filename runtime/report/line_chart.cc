@@ -63,22 +63,24 @@ double LegendWidth(const LineChart& chart) {
 
 void DrawAxes(const LineChart& chart, const Frame& f, const AxisTicks& x_ticks,
               const AxisTicks& y_ticks, Canvas& canvas) {
-  for (double v : x_ticks.values) canvas.Line({f.MapX(v), f.top}, {f.MapX(v), f.bottom}, kGrid, 0.8);
-  for (double v : y_ticks.values) canvas.Line({f.left, f.MapY(v)}, {f.right, f.MapY(v)}, kGrid, 0.8);
+  for (double v : x_ticks.values)
+    canvas.Line({f.MapX(v), f.top}, {f.MapX(v), f.bottom}, kGrid, 0.8);
+  for (double v : y_ticks.values)
+    canvas.Line({f.left, f.MapY(v)}, {f.right, f.MapY(v)}, kGrid, 0.8);
   canvas.StrokeRect(f.left, f.top, f.right - f.left, f.bottom - f.top, kInk, 0.9);
   TextStyle tick{kTickSize, kInk, TextAnchor::kMiddle};
   for (double v : x_ticks.values) {
     const double px = f.MapX(v);
     canvas.Line({px, f.bottom}, {px, f.bottom + kTickLength}, kInk, 0.9);
-    canvas.Text({px, f.bottom + kTickLength + 3 + kTickSize * 0.75},
-                TickLabel(v, x_ticks.decimals), tick);
+    canvas.Text({px, f.bottom + kTickLength + 3 + kTickSize * 0.75}, TickLabel(v, x_ticks.decimals),
+                tick);
   }
   tick.anchor = TextAnchor::kEnd;
   for (double v : y_ticks.values) {
     const double py = f.MapY(v);
     canvas.Line({f.left - kTickLength, py}, {f.left, py}, kInk, 0.9);
-    canvas.Text({f.left - kTickLength - 3, py + kTickSize * 0.35},
-                TickLabel(v, y_ticks.decimals), tick);
+    canvas.Text({f.left - kTickLength - 3, py + kTickSize * 0.35}, TickLabel(v, y_ticks.decimals),
+                tick);
   }
   const double mid_x = (f.left + f.right) / 2, mid_y = (f.top + f.bottom) / 2;
   canvas.Text({mid_x, f.bottom + kTickLength + 3 + kTickSize + 6 + kLabelSize * 0.75},

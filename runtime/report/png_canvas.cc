@@ -2,11 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
-
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <stdexcept>
 
 namespace srl::runtime {
 namespace {
@@ -154,8 +153,8 @@ void PngCanvas::Text(Point at, const std::string& text, const TextStyle& style) 
   if (!style.vertical) {
     const cv::Point origin(static_cast<int>(std::lround(at.x * scale_ - offset)),
                            static_cast<int>(std::lround(at.y * scale_)));
-    cv::putText(raster_->image, drawable, origin, kFont, font_scale, Bgr(style.colour),
-                thickness, cv::LINE_AA);
+    cv::putText(raster_->image, drawable, origin, kFont, font_scale, Bgr(style.colour), thickness,
+                cv::LINE_AA);
     return;
   }
   // Draw horizontally on a white strip, turn it, and darken the canvas with it (the figures
@@ -174,8 +173,8 @@ void PngCanvas::Text(Point at, const std::string& text, const TextStyle& style) 
   cv::Rect target(left, top, turned.cols, turned.rows);
   const cv::Rect clipped = target & cv::Rect(0, 0, raster_->image.cols, raster_->image.rows);
   if (clipped.empty()) return;
-  cv::Mat source = turned(cv::Rect(clipped.x - left, clipped.y - top, clipped.width,
-                                   clipped.height));
+  cv::Mat source =
+      turned(cv::Rect(clipped.x - left, clipped.y - top, clipped.width, clipped.height));
   cv::Mat destination = raster_->image(clipped);
   cv::min(destination, source, destination);
 }

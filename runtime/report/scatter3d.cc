@@ -93,8 +93,8 @@ void DrawBox(const ScatterProjection& projection, Point centre, Canvas& canvas) 
                   {kTickSize, kInk, TextAnchor::kMiddle});
     }
     const double name_width = TextWidth(kNames[axis], kLabelSize);
-    const Point name = Offset(mid, outward, 8 + 2 * clearance(widest, kTickSize) +
-                                                clearance(name_width, kLabelSize));
+    const Point name = Offset(
+        mid, outward, 8 + 2 * clearance(widest, kTickSize) + clearance(name_width, kLabelSize));
     canvas.Text({name.x, name.y + kLabelSize * 0.35}, kNames[axis],
                 {kLabelSize, kInk, TextAnchor::kMiddle});
   }
@@ -221,9 +221,9 @@ void DrawScatterPanel(const Eigen::MatrixXd& points, const Eigen::VectorXd& colo
                    [&](Eigen::Index a, Eigen::Index b) { return depth[a] < depth[b]; });
   const double span = colour_high > colour_low ? colour_high - colour_low : 1.0;
   for (Eigen::Index i : order) {
-    const Rgb fill = !has_bar                      ? SeriesPalette().front()
+    const Rgb fill = !has_bar                   ? SeriesPalette().front()
                      : std::isfinite(colour[i]) ? Viridis((colour[i] - colour_low) / span)
-                                                  : kNoValue;
+                                                : kNoValue;
     canvas.FillCircle(projection.Project(points.row(i).transpose()), kPointRadius, fill);
   }
   if (has_bar) {

@@ -2,9 +2,8 @@
 // orthographic view, painted far to near, coloured by a value with a viridis colour bar.
 #pragma once
 
-#include <string>
-
 #include <Eigen/Core>
+#include <string>
 
 #include "runtime/report/canvas.h"
 #include "runtime/report/figures.h"

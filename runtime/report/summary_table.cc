@@ -31,8 +31,7 @@ std::string LatexPlusMinus(double mean, double std) {
 }
 
 std::string FailedCell(const SummaryRow& row) {
-  return "n/a (" + std::to_string(row.failed) + " of " + std::to_string(row.runs) +
-         " runs failed)";
+  return "n/a (" + std::to_string(row.failed) + " of " + std::to_string(row.runs) + " runs failed)";
 }
 
 // RFC 4180: a field holding a comma, quote or line break is quoted, quotes doubled.
@@ -50,14 +49,27 @@ std::string LatexEscape(const std::string& text) {
   std::string out;
   for (char c : text) {
     switch (c) {
-      case '_': case '%': case '&': case '#': case '$': case '{': case '}':
+      case '_':
+      case '%':
+      case '&':
+      case '#':
+      case '$':
+      case '{':
+      case '}':
         out += '\\';
         out += c;
         break;
-      case '\\': out += "\\textbackslash{}"; break;
-      case '~': out += "\\textasciitilde{}"; break;
-      case '^': out += "\\textasciicircum{}"; break;
-      default: out += c;
+      case '\\':
+        out += "\\textbackslash{}";
+        break;
+      case '~':
+        out += "\\textasciitilde{}";
+        break;
+      case '^':
+        out += "\\textasciicircum{}";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -173,7 +185,8 @@ std::string SummaryLatex(const std::vector<SummaryRow>& rows, const std::string&
   for (const SummaryRow& row : rows) {
     out += LatexEscape(row.group) + " & " + std::to_string(row.runs);
     const bool failed = row.failed > 0;
-    if (final) out += " & " + (failed ? FailedCell(row) : LatexPlusMinus(row.final_mean, row.final_std));
+    if (final)
+      out += " & " + (failed ? FailedCell(row) : LatexPlusMinus(row.final_mean, row.final_std));
     if (auc) out += " & " + (failed ? FailedCell(row) : LatexPlusMinus(row.auc_mean, row.auc_std));
     out += " \\\\\n";
   }

@@ -22,9 +22,12 @@ std::string PointList(const std::vector<Point>& points) {
 
 const char* AnchorName(TextAnchor anchor) {
   switch (anchor) {
-    case TextAnchor::kStart: return "start";
-    case TextAnchor::kMiddle: return "middle";
-    case TextAnchor::kEnd: return "end";
+    case TextAnchor::kStart:
+      return "start";
+    case TextAnchor::kMiddle:
+      return "middle";
+    case TextAnchor::kEnd:
+      return "end";
   }
   return "start";
 }
@@ -35,12 +38,23 @@ std::string XmlEscape(const std::string& text) {
   std::string out;
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -66,9 +80,8 @@ void SvgCanvas::Line(Point from, Point to, Rgb colour, double width) {
 
 void SvgCanvas::Polyline(const std::vector<Point>& points, Rgb colour, double width) {
   if (points.size() < 2) return;
-  body_ += "<polyline points=\"" + PointList(points) + "\" fill=\"none\" stroke=\"" +
-           Hex(colour) + "\" stroke-width=\"" + SvgNumber(width) +
-           "\" stroke-linejoin=\"round\"/>\n";
+  body_ += "<polyline points=\"" + PointList(points) + "\" fill=\"none\" stroke=\"" + Hex(colour) +
+           "\" stroke-width=\"" + SvgNumber(width) + "\" stroke-linejoin=\"round\"/>\n";
 }
 
 void SvgCanvas::FillRect(double x, double y, double width, double height, Rgb colour) {
@@ -91,8 +104,8 @@ void SvgCanvas::FillPolygon(const std::vector<Point>& points, Rgb colour, double
 }
 
 void SvgCanvas::FillCircle(Point centre, double radius, Rgb colour) {
-  body_ += "<circle cx=\"" + SvgNumber(centre.x) + "\" cy=\"" + SvgNumber(centre.y) +
-           "\" r=\"" + SvgNumber(radius) + "\" fill=\"" + Hex(colour) + "\"/>\n";
+  body_ += "<circle cx=\"" + SvgNumber(centre.x) + "\" cy=\"" + SvgNumber(centre.y) + "\" r=\"" +
+           SvgNumber(radius) + "\" fill=\"" + Hex(colour) + "\"/>\n";
 }
 
 void SvgCanvas::Text(Point at, const std::string& text, const TextStyle& style) {
@@ -109,11 +122,11 @@ void SvgCanvas::Text(Point at, const std::string& text, const TextStyle& style) 
 std::string SvgCanvas::Finish() const {
   const std::string w = SvgNumber(width_), h = SvgNumber(height_);
   return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-         "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" + w +
-         "\" height=\"" + h + "\" viewBox=\"0 0 " + w + " " + h +
+         "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" +
+         w + "\" height=\"" + h + "\" viewBox=\"0 0 " + w + " " + h +
          "\" font-family=\"Helvetica, Arial, sans-serif\">\n"
-         "<rect x=\"0\" y=\"0\" width=\"" + w + "\" height=\"" + h + "\" fill=\"#ffffff\"/>\n" +
-         body_ + "</svg>\n";
+         "<rect x=\"0\" y=\"0\" width=\"" +
+         w + "\" height=\"" + h + "\" fill=\"#ffffff\"/>\n" + body_ + "</svg>\n";
 }
 
 }  // namespace srl::runtime

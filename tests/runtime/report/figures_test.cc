@@ -49,7 +49,8 @@ int CountPixels(const cv::Mat& bgr, Rgb colour) {
 LineChart Chart() {
   LineChart chart;
   chart.title = "Fig. 4 & more";
-  chart.series.push_back({"vae5_dyn (5 runs)", {0, 30, 40, 50}, {-98, -75, -55, -40}, {2, 5, 7, 6}});
+  chart.series.push_back(
+      {"vae5_dyn (5 runs)", {0, 30, 40, 50}, {-98, -75, -55, -40}, {2, 5, 7, 6}});
   chart.series.push_back({"pca20 (5 runs)", {0, 30, 40, 50}, {-97, -85, -70, -66}, {1, 3, 4, 4}});
   return chart;
 }
@@ -135,19 +136,19 @@ TEST_F(FiguresTest, ReconstructionGridPutsInputsAboveReconstructions) {
   // Two rows of 4-pixel cells, three columns of 6-pixel cells... with 2-pixel separators.
   EXPECT_EQ(grid.rows, 2 * 4 + 3 * 2);
   EXPECT_EQ(grid.cols, 2 * 6 + 3 * 2);
-  EXPECT_EQ(grid.at<unsigned char>(0, 0), 200);           // separator
-  EXPECT_EQ(grid.at<unsigned char>(2, 2), 0);             // input 0, pixel (0, 0) = 0
-  EXPECT_EQ(grid.at<unsigned char>(3, 3), 0);             // same pixel, upscaled
-  EXPECT_EQ(grid.at<unsigned char>(2, 4), 51);            // pixel (0, 1) = 0.2
-  EXPECT_EQ(grid.at<unsigned char>(4, 4), 204);           // pixel (1, 1) = 0.2 * 4 = 0.8
-  EXPECT_EQ(grid.at<unsigned char>(2, 10), 255);          // input 1
-  EXPECT_EQ(grid.at<unsigned char>(8, 2), 128);           // reconstruction 0 = 0.5
-  EXPECT_EQ(grid.at<unsigned char>(8, 10), 0);            // reconstruction 1 clamped
+  EXPECT_EQ(grid.at<unsigned char>(0, 0), 200);   // separator
+  EXPECT_EQ(grid.at<unsigned char>(2, 2), 0);     // input 0, pixel (0, 0) = 0
+  EXPECT_EQ(grid.at<unsigned char>(3, 3), 0);     // same pixel, upscaled
+  EXPECT_EQ(grid.at<unsigned char>(2, 4), 51);    // pixel (0, 1) = 0.2
+  EXPECT_EQ(grid.at<unsigned char>(4, 4), 204);   // pixel (1, 1) = 0.2 * 4 = 0.8
+  EXPECT_EQ(grid.at<unsigned char>(2, 10), 255);  // input 1
+  EXPECT_EQ(grid.at<unsigned char>(8, 2), 128);   // reconstruction 0 = 0.5
+  EXPECT_EQ(grid.at<unsigned char>(8, 10), 0);    // reconstruction 1 clamped
   options.is_signed = true;
   WriteReconstructionGrid(inputs, outputs, Path("signed.png"), options);
   const cv::Mat signed_grid = Decode(ReadFile(Path("signed.png")));
-  EXPECT_EQ(signed_grid.at<unsigned char>(2, 2), 128);    // 0 -> mid-grey
-  EXPECT_EQ(signed_grid.at<unsigned char>(8, 10), 0);     // -1 -> black
+  EXPECT_EQ(signed_grid.at<unsigned char>(2, 2), 128);  // 0 -> mid-grey
+  EXPECT_EQ(signed_grid.at<unsigned char>(8, 10), 0);   // -1 -> black
 }
 
 TEST_F(FiguresTest, ReconstructionGridFromFlatRowsMatchesImages) {
@@ -163,9 +164,8 @@ TEST_F(FiguresTest, ReconstructionGridFromFlatRowsMatchesImages) {
                std::invalid_argument);
   EXPECT_THROW(WriteReconstructionGrid(std::vector<Image>{}, {}, Path("x.png")),
                std::invalid_argument);
-  EXPECT_THROW(
-      WriteReconstructionGrid({Filled(2, 3, 0, 0)}, {Filled(3, 2, 0, 0)}, Path("x.png")),
-      std::invalid_argument);
+  EXPECT_THROW(WriteReconstructionGrid({Filled(2, 3, 0, 0)}, {Filled(3, 2, 0, 0)}, Path("x.png")),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -14,8 +14,7 @@ constexpr double kTolerance = 1e-9;
 
 TEST(ScatterProjectionTest, FrontViewMapsSecondAxisRightAndThirdUp) {
   // Looking along the first axis: it collapses into depth.
-  const ScatterProjection projection({0, 0, 0}, {2, 4, 6}, {100, 50}, 40, 30,
-                                     ScatterView{0, 0});
+  const ScatterProjection projection({0, 0, 0}, {2, 4, 6}, {100, 50}, 40, 30, ScatterView{0, 0});
   EXPECT_NEAR(projection.scale(), 30, kTolerance);  // the unit cube's half-extent is 1 each way
   const Point centre = projection.Project({1, 2, 3});
   EXPECT_NEAR(centre.x, 100, kTolerance);
@@ -46,15 +45,15 @@ TEST(ScatterProjectionTest, DefaultObliqueViewMatchesTheRotationByHand) {
   EXPECT_NEAR(up.x, 200, kTolerance);
   EXPECT_NEAR(up.y, 150 - scale * std::cos(e), kTolerance);
   const Point x_end = projection.Project({1, 0, 0});
-  EXPECT_NEAR(x_end.x, 200 + scale * -std::sin(a), kTolerance);          // 0.866 scale right
+  EXPECT_NEAR(x_end.x, 200 + scale * -std::sin(a), kTolerance);               // 0.866 scale right
   EXPECT_NEAR(x_end.y, 150 + scale * std::sin(e) * std::cos(a), kTolerance);  // and lower
   const Point y_end = projection.Project({0, 1, 0});
   EXPECT_NEAR(y_end.x, 200 + scale * std::cos(a), kTolerance);
   EXPECT_NEAR(y_end.y, 150 + scale * std::sin(e) * std::sin(a), kTolerance);  // higher
   // The viewer sits on the +x, -y, +z side.
   EXPECT_GT(projection.Depth({1, -1, 1}), projection.Depth({-1, 1, -1}));
-  EXPECT_NEAR(projection.Depth({1, -1, 1}),
-              std::cos(e) * (std::cos(a) - std::sin(a)) + std::sin(e), kTolerance);
+  EXPECT_NEAR(projection.Depth({1, -1, 1}), std::cos(e) * (std::cos(a) - std::sin(a)) + std::sin(e),
+              kTolerance);
 }
 
 TEST(ScatterProjectionTest, CubeCoordinatesRoundTrip) {

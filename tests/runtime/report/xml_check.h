@@ -39,9 +39,9 @@ inline std::string XmlProblem(const std::string& xml) {
     const bool closing = tag.front() == '/';
     const bool self_closing = tag.back() == '/';
     const size_t name_end = tag.find_first_of(" /", closing ? 1 : 0);
-    const std::string name = tag.substr(closing ? 1 : 0, name_end == std::string::npos
-                                                             ? std::string::npos
-                                                             : name_end - (closing ? 1 : 0));
+    const std::string name =
+        tag.substr(closing ? 1 : 0, name_end == std::string::npos ? std::string::npos
+                                                                  : name_end - (closing ? 1 : 0));
     if (closing) {
       if (open.empty() || open.back() != name) return "unbalanced </" + name + ">";
       open.pop_back();
