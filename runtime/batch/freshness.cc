@@ -98,7 +98,7 @@ JobState RunJobState(const lang::RunSpec& run, const std::string& folder) {
       return {Freshness::kFailed, FailureText(*manifest), manifest->iterations_completed};
     case RunStatus::kRunning:
       return {Freshness::kStale, Incomplete(manifest->iterations_completed, planned),
-              manifest->iterations_completed};
+              manifest->iterations_completed, manifest->iterations_completed < planned};
     case RunStatus::kCompleted:
       break;
   }

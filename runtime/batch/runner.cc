@@ -32,12 +32,16 @@ struct WorkerLaunch {
   std::string header;
 };
 
-WorkerLaunch MakeLaunch(const BatchPlan& plan, const Job& job, const BatchOptions& options) {
+WorkerLaunch MakeLaunch(const BatchPlan& plan, const Job& job, const BatchOptions& options,
+                        bool resumable) {
   WorkerLaunch launch;
   const lang::CheckedExperiment& experiment = *plan.experiments[job.experiment];
   launch.args = {options.worker, "run",   experiment.file,
                  "--run",        job.name, "--out",
                  (fs::path(plan.out) / "runs").string(), "--quiet"};
+  // A checkpoint is only continued for an interrupted run of the same key; a damaged or
+  // outdated folder is recomputed from the start, so no stale file survives in it.
+  if (!resumable) launch.args.push_back("--fresh");
   launch.log_path = (fs::path(job.outputs.front()) / "log.txt").string();
   launch.header = "== " + UtcNowIso8601() + " srl batch started:";
   for (const std::string& arg : launch.args) launch.header += " " + arg;
@@ -61,9 +65,10 @@ WorkerLaunch MakeLaunch(const BatchPlan& plan, const Job& job, const BatchOption
   _exit(127);
 }
 
-pid_t StartWorker(const BatchPlan& plan, const Job& job, const BatchOptions& options) {
+pid_t StartWorker(const BatchPlan& plan, const Job& job, const BatchOptions& options,
+                  bool resumable) {
   fs::create_directories(job.outputs.front());
-  const WorkerLaunch launch = MakeLaunch(plan, job, options);
+  const WorkerLaunch launch = MakeLaunch(plan, job, options, resumable);
   std::vector<char*> argv;
   for (const std::string& arg : launch.args) argv.push_back(const_cast<char*>(arg.c_str()));
   argv.push_back(nullptr);
@@ -126,7 +131,8 @@ void Executor::RunAll(std::vector<int> queue) {
       const int job = queue.back();
       queue.pop_back();
       observer_.OnJobStart(job);
-      running_[StartWorker(plan_, plan_.jobs[job], options_)] = {job, Clock::now()};
+      running_[StartWorker(plan_, plan_.jobs[job], options_, states_[job].resumable)] = {
+          job, Clock::now()};
       ++summary_.executed;
     }
     std::vector<RunningRun> running;
