@@ -32,11 +32,33 @@ const char* AnchorName(TextAnchor anchor) {
   return "start";
 }
 
+// Length of the well-formed UTF-8 sequence starting at text[at] (a byte >= 0x80), or 0.
+size_t Utf8SequenceLength(const std::string& text, size_t at) {
+  const unsigned char lead = text[at];
+  const size_t length = (lead >= 0xC2 && lead <= 0xDF)   ? 2
+                        : (lead >= 0xE0 && lead <= 0xEF) ? 3
+                        : (lead >= 0xF0 && lead <= 0xF4) ? 4
+                                                         : 0;
+  if (length == 0 || at + length > text.size()) return 0;
+  for (size_t k = 1; k < length; ++k) {
+    if ((static_cast<unsigned char>(text[at + k]) & 0xC0) != 0x80) return 0;
+  }
+  return length;
+}
+
 }  // namespace
 
 std::string XmlEscape(const std::string& text) {
   std::string out;
-  for (char c : text) {
+  for (size_t i = 0; i < text.size(); ++i) {
+    const unsigned char c = text[i];
+    if (c >= 0x80) {
+      // Keep well-formed UTF-8 sequences; a stray byte would make the document invalid.
+      const size_t length = Utf8SequenceLength(text, i);
+      out += length ? text.substr(i, length) : "?";
+      i += length ? length - 1 : 0;
+      continue;
+    }
     switch (c) {
       case '&':
         out += "&amp;";
@@ -54,7 +76,7 @@ std::string XmlEscape(const std::string& text) {
         out += "&apos;";
         break;
       default:
-        out += c;
+        out += (c < 0x20 && c != '\t') ? ' ' : static_cast<char>(c);  // XML 1.0 chars
     }
   }
   return out;

@@ -27,7 +27,8 @@ class SvgCanvas : public Canvas {
   double width_, height_;
 };
 
-/// `text` with &, <, >, " and ' replaced by XML entities.
+/// `text` with &, <, >, " and ' replaced by XML entities, control characters (but tab) as
+/// spaces and bytes that are not well-formed UTF-8 as '?', so any text gives valid XML.
 std::string XmlEscape(const std::string& text);
 /// A coordinate with at most two decimals, trailing zeros dropped, never "-0".
 std::string SvgNumber(double value);

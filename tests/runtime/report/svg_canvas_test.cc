@@ -19,6 +19,14 @@ TEST(SvgCanvasTest, EscapesTheFiveXmlCharacters) {
   EXPECT_EQ(XmlEscape("a & b <c> \"d\" 'e'"), "a &amp; b &lt;c&gt; &quot;d&quot; &apos;e&apos;");
 }
 
+TEST(SvgCanvasTest, KeepsUtf8AndReplacesWhatXmlCannotHold) {
+  EXPECT_EQ(XmlEscape("\u00b1 \u03b8"), "\u00b1 \u03b8");
+  EXPECT_EQ(XmlEscape("a\x01"
+                      "b\nc\td"),
+            "a b c\td");
+  EXPECT_EQ(XmlEscape("x\xff\xc3y\xe2\x82"), "x??y??");
+}
+
 TEST(SvgCanvasTest, DocumentIsWellFormedAndGolden) {
   SvgCanvas canvas(100, 50);
   canvas.Line({0, 0}, {10.126, 5}, {0, 114, 178}, 1.5);
