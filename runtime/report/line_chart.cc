@@ -171,7 +171,12 @@ void DrawLegend(const LineChart& chart, double left, double top, Canvas& canvas)
   for (size_t i = 0; i < chart.series.size(); ++i) {
     const Rgb colour = SeriesColour(chart.series[i], i);
     const double y = top + 8 + 17 * static_cast<double>(i);
-    DrawPath({{left, y}, {left + 20, y}}, colour, chart.series[i].style.dashed, canvas);
+    if (chart.series[i].style.dashed) {  // two dashes either side of the marker
+      canvas.Line({left, y}, {left + 6.5, y}, colour, kLineWidth);
+      canvas.Line({left + 13.5, y}, {left + 20, y}, colour, kLineWidth);
+    } else {
+      canvas.Line({left, y}, {left + 20, y}, colour, kLineWidth);
+    }
     DrawMarker({left + 10, y}, colour, chart.series[i].style.dashed, canvas);
     canvas.Text({left + 26, y + kLegendSize * 0.35}, chart.series[i].label,
                 {kLegendSize, kInk, TextAnchor::kStart});
