@@ -70,8 +70,8 @@ TEST(SchemaDocsTest, KeysAreTheAgreedList) {
         "state_bandwidth", "cv_representers", "cv_evaluations", "lambda_min", "lambda_max", "ridge",
         "hessian", "rff_features", "policy_fit", "initial_std", "noise_floor"}},
       {"evaluate", {"rollouts", "seed", "policy"}},
-      {"table", {"metric", "title"}},
-      {"figure", {"kind", "title", "latent_of"}},
+      {"table", {"metric", "title", "paper"}},
+      {"figure", {"kind", "title", "latent_of", "paper"}},
       {"variant", {}},
   };
   std::map<std::string, std::vector<std::string>> actual;
