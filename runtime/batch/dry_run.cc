@@ -1,19 +1,22 @@
 #include "runtime/batch/dry_run.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 
 namespace srl::runtime::batch {
 namespace {
 
-// Cost model constants, seconds (rough figures of one core of the development machine;
-// docs/batch.md lists them).
-constexpr double kPendulumStepS = 20e-6;   // CVODE step plus policy and bookkeeping
-constexpr double kTactileStepS = 400e-6;   // Bullet control window with substeps
-constexpr double kRenderedPixelS = 4e-9;   // drawing, blurring and resizing one pixel
-constexpr double kKernelPairS = 30e-9;     // kernel entries, embedding and dual per pair
-constexpr double kEncoderMacS = 2e-9;      // one multiply-add of a training pass
+// Cost model constants (docs/batch.md, "Cost model"): rough figures of one core of the
+// development machine.
+constexpr double kPendulumStepS = 20e-6;  // CVODE step plus policy and bookkeeping
+constexpr double kTactileStepS = 400e-6;  // Bullet control window with substeps
+constexpr double kRenderedPixelS = 4e-9;  // drawing, blurring and resizing one pixel
+// One NP-REPS update on a window of 1500 samples (docs/learner.md, "Measurements"); the
+// dense linear algebra grows with the cube of the window.
+constexpr double kUpdateAt1500S = 28.0;
+constexpr double kEncoderMacS = 1e-9;  // one multiply-add of a training pass, forward + back
 
 int64_t IntegerOr(const lang::ComponentSpec& block, const char* key, int64_t fallback) {
   const auto it = block.fields.find(key);
@@ -22,29 +25,51 @@ int64_t IntegerOr(const lang::ComponentSpec& block, const char* key, int64_t fal
   return fallback;
 }
 
+double NumberOr(const lang::ComponentSpec& block, const char* key, double fallback) {
+  const auto it = block.fields.find(key);
+  if (it == block.fields.end()) return fallback;
+  if (const auto* value = std::get_if<double>(&it->second.value)) return *value;
+  return fallback;
+}
+
 // Pixels the camera draws per observation (resolution x supersample squared), 0 without one.
 double RenderedPixels(const lang::RunSpec& run) {
   double pixels = 0.0;
   for (const lang::ComponentSpec& c : run.components) {
     if (c.keyword != "sensor" || c.type != "camera") continue;
-    const std::vector<int64_t>& dims = c.Dims("resolution");
     const double supersample = static_cast<double>(IntegerOr(c, "supersample", 1));
     double size = supersample * supersample;
-    for (int64_t d : dims) size *= static_cast<double>(d);
+    for (int64_t d : c.Dims("resolution")) size *= static_cast<double>(d);
     pixels += size;
   }
   return pixels;
 }
 
-// Inputs x weights of the encoders' first layers: a stand-in for one sample's training cost.
-double EncoderMacsPerSample(const lang::RunSpec& run, double observation_size) {
+// The length of one observation, the input of an encoder.
+double ObservationSize(const lang::RunSpec& run) {
+  double size = 0.0;
+  for (const lang::ComponentSpec& c : run.components) {
+    if (c.keyword != "sensor") continue;
+    if (c.type == "camera") {
+      double pixels = c.Bool("difference") ? 2.0 : 1.0;
+      for (int64_t d : c.Dims("resolution")) pixels *= static_cast<double>(d);
+      size += pixels;
+    } else {
+      size += static_cast<double>(IntegerOr(c, "electrodes", 2) * IntegerOr(c, "samples", 1));
+    }
+  }
+  return size;
+}
+
+// Multiply-adds of training the encoders on one sample: epochs x input x hidden widths.
+double EncoderMacsPerSample(const lang::RunSpec& run) {
   double macs = 0.0;
   for (const lang::ComponentSpec& c : run.components) {
     if (c.keyword != "encoder" || c.fields.find("epochs") == c.fields.end()) continue;
     double width = 0.0;
     if (c.fields.count("hidden"))
       for (int64_t h : c.IntegerList("hidden")) width += static_cast<double>(h);
-    macs += static_cast<double>(c.Integer("epochs")) * observation_size * std::max(width, 1.0);
+    macs += static_cast<double>(c.Integer("epochs")) * ObservationSize(run) * std::max(width, 1.0);
   }
   return macs;
 }
@@ -66,29 +91,34 @@ std::string StateText(const JobState& state) {
 
 }  // namespace
 
+double ExpectedRolloutSteps(const lang::RunSpec& run) {
+  const lang::ComponentSpec& world = run.Only("world");
+  const double max_steps = static_cast<double>(world.Integer("max_steps"));
+  const double p = NumberOr(world, "reset_probability", 0.0);
+  if (p <= 0.0) return max_steps;
+  return (1.0 - std::pow(1.0 - p, max_steps)) / p;
+}
+
 double SimulatedSteps(const lang::RunSpec& run) {
   const lang::ComponentSpec& learner = run.Only("learner");
-  const double max_steps = static_cast<double>(run.Only("world").Integer("max_steps"));
   const double eval = 2.0 * static_cast<double>(run.Only("evaluate").Integer("rollouts"));
   const double initial = static_cast<double>(learner.Integer("initial_rollouts"));
   const double per_update = static_cast<double>(learner.Integer("rollouts"));
-  return max_steps * (initial + eval + run.iterations * (per_update + eval));
+  return ExpectedRolloutSteps(run) * (initial + eval + run.iterations * (per_update + eval));
 }
 
 double EstimatedSeconds(const lang::RunSpec& run) {
   const lang::ComponentSpec& learner = run.Only("learner");
   const bool tactile = run.Only("world").type == "tactile";
-  const double pixels = RenderedPixels(run);
-  const double step_s = (tactile ? kTactileStepS : kPendulumStepS) + pixels * kRenderedPixelS;
-  const double max_steps = static_cast<double>(run.Only("world").Integer("max_steps"));
-  // Samples in the data window of an update: the kept iterations' roll-outs, at most
-  // max_steps each (episodes end earlier when the world resets, so this is an upper bound).
-  const double window = max_steps * std::max<double>(
-      static_cast<double>(learner.Integer("initial_rollouts")),
-      static_cast<double>(learner.Integer("rollouts") * IntegerOr(learner, "keep", 1)));
-  const double observation = pixels > 0 ? pixels : 1.0;
-  const double update_s = window * window * kKernelPairS +
-                          window * EncoderMacsPerSample(run, observation) * kEncoderMacS;
+  const double step_s =
+      (tactile ? kTactileStepS : kPendulumStepS) + RenderedPixels(run) * kRenderedPixelS;
+  // Samples in the data window of an update: the kept iterations' roll-outs.
+  const double window =
+      ExpectedRolloutSteps(run) *
+      static_cast<double>(std::max(learner.Integer("initial_rollouts"),
+                                   learner.Integer("rollouts") * IntegerOr(learner, "keep", 1)));
+  const double update_s = kUpdateAt1500S * std::pow(window / 1500.0, 3) +
+                          window * EncoderMacsPerSample(run) * kEncoderMacS;
   return SimulatedSteps(run) * step_s + run.iterations * update_s;
 }
 

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <map>
 
 #include "runtime/batch/dry_run.h"
@@ -74,9 +75,13 @@ class CostTest : public testing::ScratchTest {};
 
 TEST_F(CostTest, SimulatedStepsCountTrainingAndEvaluationRollouts) {
   const auto& e = Load("a.srl", testing::TwoVariantExperiment("c", 1));
-  // Variant a: max_steps 20 x (4 initial + 2 x 3 evaluation + 2 updates x (2 + 2 x 3)).
-  EXPECT_EQ(SimulatedSteps(e.runs[0]), 20.0 * (4 + 6 + 2 * (2 + 6)));
-  EXPECT_EQ(SimulatedSteps(e.runs[1]), 20.0 * (4 + 6 + 2 * (3 + 6)));
+  // Roll-outs of at most 20 steps that end with probability p after each step.
+  const double p = e.runs[0].Only("world").Number("reset_probability");
+  const double length = (1.0 - std::pow(1.0 - p, 20)) / p;
+  EXPECT_NEAR(ExpectedRolloutSteps(e.runs[0]), length, 1e-12);
+  // Variant a: 4 initial + 2 x 3 evaluation + 2 updates x (2 + 2 x 3) roll-outs.
+  EXPECT_NEAR(SimulatedSteps(e.runs[0]), length * (4 + 6 + 2 * (2 + 6)), 1e-9);
+  EXPECT_NEAR(SimulatedSteps(e.runs[1]), length * (4 + 6 + 2 * (3 + 6)), 1e-9);
   EXPECT_GT(EstimatedSeconds(e.runs[1]), EstimatedSeconds(e.runs[0]));
 }
 
