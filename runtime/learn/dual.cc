@@ -6,6 +6,7 @@
 
 #include "runtime/core/errors.h"
 #include "runtime/learn/dual_ipopt.h"
+#include "runtime/learn/dual_newton.h"
 
 namespace srl::runtime::learn {
 namespace {
@@ -99,19 +100,64 @@ double SolveEtaForKl(const Eigen::VectorXd& delta, double epsilon, double eta_mi
   return std::exp(0.5 * (lo + hi));
 }
 
-double MaxFeatureViolation(const Eigen::MatrixXd& bellman, const Eigen::VectorXd& p) {
-  const Eigen::VectorXd dbar = bellman.transpose() * p;
+namespace {
+
+// max_j |v_j| / std_j(D) over the columns of D with spread.
+double MaxRelativeToSpread(const Eigen::MatrixXd& bellman, const Eigen::VectorXd& v) {
   const Eigen::RowVectorXd mean = bellman.colwise().mean();
   const double rows = static_cast<double>(std::max<Eigen::Index>(bellman.rows() - 1, 1));
   const Eigen::VectorXd std =
       ((bellman.rowwise() - mean).colwise().squaredNorm() / rows).array().sqrt().transpose();
   const double floor = 1e-12 * std::max(std.maxCoeff(), 1e-300);
   double worst = 0.0;
-  for (Eigen::Index j = 0; j < dbar.size(); ++j) {
-    if (std[j] > floor) worst = std::max(worst, std::abs(dbar[j]) / std[j]);
+  for (Eigen::Index j = 0; j < v.size(); ++j) {
+    if (std[j] > floor) worst = std::max(worst, std::abs(v[j]) / std[j]);
   }
   return worst;
 }
+
+}  // namespace
+
+double MaxFeatureViolation(const Eigen::MatrixXd& bellman, const Eigen::VectorXd& p) {
+  return MaxRelativeToSpread(bellman, bellman.transpose() * p);
+}
+
+double MaxStationarityViolation(const Eigen::MatrixXd& bellman, const Eigen::VectorXd& p,
+                                double ridge, const Eigen::VectorXd& alpha) {
+  return MaxRelativeToSpread(bellman, bellman.transpose() * p + ridge * alpha);
+}
+
+namespace {
+
+struct Candidate {
+  double eta = 0.0;  // on the scaled problem
+  Eigen::VectorXd alpha;
+};
+
+// Fills everything but the solver fields from a point of the scaled problem.
+DualSolution Describe(const DualProblem& problem, const DualProblem& scaled, double scale,
+                      double shift, const Candidate& point, double eta_min,
+                      const DualSolverOptions& options) {
+  DualSolution out;
+  const DualEvaluation at = EvaluateDual(scaled, point.eta, point.alpha, false);
+  out.eta = point.eta * scale;
+  out.alpha = point.alpha * scale;
+  out.p = at.p;
+  out.weights = at.p * static_cast<double>(at.p.size());
+  out.kl = at.kl;
+  out.ess = 1.0 / at.p.squaredNorm();
+  out.max_feature_violation = MaxFeatureViolation(problem.bellman, at.p);
+  out.max_stationarity_violation =
+      MaxStationarityViolation(problem.bellman, at.p, problem.ridge, out.alpha);
+  out.dual_value = at.value * scale + shift;
+  const bool kl_ok = std::abs(out.kl - problem.epsilon) <= options.kl_tolerance * problem.epsilon ||
+                     (out.kl < problem.epsilon && point.eta <= eta_min * (1.0 + 1e-6));
+  out.accepted = kl_ok && out.max_stationarity_violation <= options.feature_tolerance &&
+                 std::isfinite(out.dual_value);
+  return out;
+}
+
+}  // namespace
 
 DualSolution SolveDual(const DualProblem& problem, const DualSolverOptions& options) {
   CheckFinite(problem);
@@ -128,29 +174,35 @@ DualSolution SolveDual(const DualProblem& problem, const DualSolverOptions& opti
   const internal::IpoptDualOutcome run =
       internal::RunIpoptDual(scaled, start, eta_min, eta_max, options);
 
-  DualSolution out;
-  out.start_eta = start * scale;
+  DualSolution out =
+      Describe(problem, scaled, scale, shift, {run.eta, run.alpha}, eta_min, options);
   out.solver_status = run.status;
   out.solver_iterations = run.iterations;
-  const DualEvaluation at = EvaluateDual(scaled, run.eta, run.alpha, false);
-  out.eta = run.eta * scale;
-  out.alpha = run.alpha * scale;
-  out.p = at.p;
-  out.weights = at.p * static_cast<double>(at.p.size());
-  out.kl = at.kl;
-  out.ess = 1.0 / at.p.squaredNorm();
-  out.max_feature_violation = MaxFeatureViolation(problem.bellman, at.p);
-  out.dual_value = at.value * scale + shift;
-  const bool kl_ok = std::abs(out.kl - problem.epsilon) <= options.kl_tolerance * problem.epsilon ||
-                     (out.kl < problem.epsilon && run.eta <= eta_min * (1.0 + 1e-6));
-  out.accepted = kl_ok && out.max_feature_violation <= options.feature_tolerance &&
-                 std::isfinite(out.dual_value);
-  if (!out.accepted && !run.converged) {
+  bool converged = run.converged;
+  if (!out.accepted && options.fallback_iterations > 0) {
+    const bool ipopt_point_usable = std::isfinite(out.dual_value) && run.alpha.allFinite();
+    const internal::NewtonDualOutcome newton = internal::RunDampedNewtonDual(
+        scaled, ipopt_point_usable ? run.eta : start,
+        ipopt_point_usable ? run.alpha : Eigen::VectorXd::Zero(problem.bellman.cols()),
+        eta_min, eta_max, options.tolerance, options.fallback_iterations);
+    DualSolution fallback =
+        Describe(problem, scaled, scale, shift, {newton.eta, newton.alpha}, eta_min, options);
+    if (!std::isfinite(out.dual_value) || fallback.dual_value <= out.dual_value) {
+      fallback.solver_status =
+          run.status + (newton.converged ? "+newton_converged" : "+newton_stopped");
+      fallback.solver_iterations = run.iterations + newton.iterations;
+      fallback.used_fallback = true;
+      out = std::move(fallback);
+      converged = newton.converged;
+    }
+  }
+  out.start_eta = start * scale;
+  if (!out.accepted && !converged) {
     std::ostringstream message;
     message << "Ipopt returned " << run.status << " after " << run.iterations
             << " iterations and the solution fails the acceptance test (KL = " << out.kl
             << " for epsilon = " << problem.epsilon
-            << ", max feature violation = " << out.max_feature_violation << ")";
+            << ", max stationarity violation = " << out.max_stationarity_violation << ")";
     throw NumericalError("learn.dual", message.str());
   }
   return out;

@@ -53,11 +53,16 @@ struct DualSolverOptions {
   HessianMode hessian = HessianMode::kExact;
   double eta_min = 1e-8;
   double eta_max = 1e8;
-  /// Ipopt's max_iter and tol (on the reward-scaled problem).
-  int max_iterations = 1000;
+  /// Ipopt's max_iter and tol (on the reward-scaled problem). Well-posed pendulum duals take
+  /// 10-45 iterations; the bound stops Ipopt's line search from creeping along the
+  /// near-unbounded directions of a small ridge (docs/learner.md).
+  int max_iterations = 50;
   double tolerance = 1e-9;
+  /// Steps of the damped-Newton fall-back, run from Ipopt's last point when Ipopt's result
+  /// fails the acceptance test.
+  int fallback_iterations = 200;
   /// Acceptance test: |KL - eps| <= kl_tolerance * eps (or KL < eps with eta at its lower
-  /// bound) and max_j |(D^T p)_j| / std_j(D) <= feature_tolerance.
+  /// bound) and stationarity max_j |(D^T p + rho alpha)_j| / std_j(D) <= feature_tolerance.
   double kl_tolerance = 0.1;
   double feature_tolerance = 1e-3;
 };
@@ -72,12 +77,19 @@ struct DualSolution {
   double kl = 0.0;
   /// 1 / sum p^2.
   double ess = 0.0;
-  /// max_j |(D^T p)_j| / std_j(D).
+  /// max_j |(D^T p)_j| / std_j(D): how far the reweighted samples are from matching the
+  /// features; at the optimum it is rho |alpha_j| / std_j(D), not 0, because of the ridge.
   double max_feature_violation = 0.0;
+  /// max_j |(D^T p + rho alpha)_j| / std_j(D): the alpha gradient, 0 at the optimum.
+  double max_stationarity_violation = 0.0;
   double dual_value = 0.0;
-  /// Ipopt's return status by name (e.g. "Solve_Succeeded").
+  /// Ipopt's return status by name (e.g. "Solve_Succeeded"), followed by
+  /// "+newton_converged" or "+newton_stopped" when the fall-back ran.
   std::string solver_status;
+  /// Ipopt's iterations plus the fall-back's steps.
   int solver_iterations = 0;
+  /// Whether the damped-Newton fall-back ran (and its result was taken).
+  bool used_fallback = false;
   /// Start point: eta from the KL bisection at alpha = 0.
   double start_eta = 0.0;
   /// Whether the acceptance test passed.
@@ -86,16 +98,20 @@ struct DualSolution {
 
 /// max_j |(D^T p)_j| / std_j(D), std over the rows of D (columns of zero spread are skipped).
 double MaxFeatureViolation(const Eigen::MatrixXd& bellman, const Eigen::VectorXd& p);
+/// max_j |(D^T p + ridge alpha)_j| / std_j(D), skipping the same columns.
+double MaxStationarityViolation(const Eigen::MatrixXd& bellman, const Eigen::VectorXd& p,
+                                double ridge, const Eigen::VectorXd& alpha);
 
 /// Solves min g over eta in [eta_min, eta_max], alpha free, by Ipopt on the problem with
 /// rewards divided by their standard deviation (eta and alpha multiplied back), starting from
 /// alpha = 0 and the KL bisection for eta. Ipopt solves run one at a time (it is not
 /// thread-safe); callers must not solve concurrently.
-/// The acceptance test is applied whatever Ipopt's status; a solution that fails it is
-/// returned with accepted = false when Ipopt reported Solve_Succeeded or
-/// Solved_To_Acceptable_Level, and is an error otherwise.
-/// @throws NumericalError("learn.dual") on non-finite rewards or D, or when Ipopt did not
-/// converge and the result fails the acceptance test (message names the status).
+/// The acceptance test is applied whatever Ipopt's status; when Ipopt's result fails it, the
+/// damped-Newton fall-back continues from Ipopt's last point and the better of the two is
+/// kept. A result that still fails the test is returned with accepted = false when either
+/// solver converged, and is an error otherwise.
+/// @throws NumericalError("learn.dual") on non-finite rewards or D, or when neither solver
+/// converged and the result fails the acceptance test (message names Ipopt's status).
 DualSolution SolveDual(const DualProblem& problem, const DualSolverOptions& options = {});
 
 }  // namespace srl::runtime::learn

@@ -12,6 +12,7 @@ namespace srl::runtime::learn {
 namespace {
 
 using testing::RandomDual;
+using testing::ReferenceSolution;
 using testing::SolveReference;
 
 Eigen::VectorXd Point(const DualProblem& problem, uint64_t seed, double eta) {
@@ -133,6 +134,7 @@ TEST(DualTest, IpoptFailureIsNumericalErrorWithStatus) {
   const DualProblem problem = RandomDual(23, 60, 10, 3.0);
   DualSolverOptions options;
   options.max_iterations = 1;
+  options.fallback_iterations = 0;
   try {
     SolveDual(problem, options);
     FAIL() << "expected NumericalError";
@@ -140,6 +142,61 @@ TEST(DualTest, IpoptFailureIsNumericalErrorWithStatus) {
     EXPECT_EQ(error.stage(), "learn.dual");
     EXPECT_NE(std::string(error.what()).find("Maximum_Iterations_Exceeded"), std::string::npos)
         << error.what();
+  }
+}
+
+TEST(DualTest, FallbackFinishesWhatIpoptStopped) {
+  const DualProblem problem = RandomDual(23, 60, 10, 3.0);
+  DualSolverOptions options;
+  options.max_iterations = 1;
+  const DualSolution s = SolveDual(problem, options);
+  EXPECT_TRUE(s.used_fallback);
+  EXPECT_EQ(s.solver_status, "Maximum_Iterations_Exceeded+newton_converged");
+  EXPECT_TRUE(s.accepted);
+  const ReferenceSolution reference = SolveReference(problem);
+  EXPECT_NEAR(s.dual_value, reference.value, 1e-6 * std::abs(reference.value));
+}
+
+TEST(DualTest, FallbackThatDoesNotConvergeIsNumericalError) {
+  const DualProblem problem = RandomDual(23, 60, 10, 3.0);
+  DualSolverOptions options;
+  options.max_iterations = 1;
+  options.fallback_iterations = 1;
+  EXPECT_THROW(SolveDual(problem, options), NumericalError);
+}
+
+// Rows d_i that all lean one way: 0 is outside their convex hull, g falls without bound along
+// -e_0 but for the ridge, and the optimum lies far out (docs/algorithms.md 2.9). Newton's
+// steps overshoot by orders of magnitude there.
+DualProblem OneSidedDual(uint64_t seed, int n, int m) {
+  DualProblem problem = RandomDual(seed, n, m, 1.0);
+  problem.bellman.col(0).array() = problem.bellman.col(0).array().abs() + 0.05;
+  return problem;
+}
+
+TEST(DualTest, OneSidedFeaturesReachTheRidgedOptimum) {
+  const DualProblem problem = OneSidedDual(31, 200, 20);
+  const DualSolution s = SolveDual(problem);
+  const ReferenceSolution reference = SolveReference(problem);
+  EXPECT_TRUE(s.accepted) << s.solver_status;
+  EXPECT_NEAR(s.dual_value, reference.value, 1e-6 * std::abs(reference.value));
+  EXPECT_LT(s.max_stationarity_violation, 1e-3);
+  // At the optimum D^T p = -rho alpha: the features match only up to the ridge's pull.
+  EXPECT_GT(s.max_feature_violation, s.max_stationarity_violation);
+  EXPECT_GT(s.alpha.lpNorm<Eigen::Infinity>(), 1e3);
+}
+
+TEST(DualTest, DampedNewtonAloneAgreesWithIpopt) {
+  for (uint64_t seed : {41u, 42u, 43u}) {
+    const DualProblem problem = RandomDual(seed, 80, 12, 2.0);
+    const DualSolution ipopt = SolveDual(problem);
+    DualSolverOptions options;
+    options.max_iterations = 0;  // Ipopt returns its start point: the fall-back does the work
+    const DualSolution newton = SolveDual(problem, options);
+    EXPECT_TRUE(newton.used_fallback) << "seed " << seed;
+    EXPECT_NEAR(newton.dual_value, ipopt.dual_value, 1e-6 * std::abs(ipopt.dual_value))
+        << "seed " << seed;
+    EXPECT_NEAR(newton.eta, ipopt.eta, 1e-4 * ipopt.eta) << "seed " << seed;
   }
 }
 
