@@ -31,6 +31,8 @@ class FeatureStage {
   void Save(const std::string& path) const;
   void Load(const std::string& path);
   bool has_encoder() const { return encoder_ != nullptr; }
+  /// The trained encoder, or nullptr (raw features, or not trained yet).
+  const encode::Encoder* encoder() const { return encoder_.get(); }
 
  private:
   encode::TransitionData SharedExplorationData() const;

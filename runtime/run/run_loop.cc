@@ -9,6 +9,7 @@
 #include "runtime/learn/library_versions.h"
 #include "runtime/learn/npreps.h"
 #include "runtime/run/feature_stage.h"
+#include "runtime/run/latent_export.h"
 #include "runtime/run/run_key.h"
 #include "runtime/run/run_state.h"
 #include "runtime/sense/library_versions.h"
@@ -47,6 +48,8 @@ class RunLoop {
   IterationRecord Evaluate(const Policy& policy, StageTimes& times) const;
   void CollectTraining(const Policy& policy, int iteration, int count, StageTimes& times);
   learn::SampleBatch WindowBatch(int iteration) const;
+  /// The roll-outs of the learner's window after the last iteration.
+  std::vector<const Rollout*> LastWindow() const;
   void Commit(const IterationRecord& record, const StageTimes& times);
   void Finish(RunOutcome& outcome);
 
@@ -138,6 +141,14 @@ void RunLoop::CollectTraining(const Policy& policy, int iteration, int count, St
       CollectRollouts(*setup_.world, *setup_.sensor, features_.featurizer(), policy, options);
   for (Rollout& r : rollouts) state_.rollouts.push_back({std::move(r), iteration, options.seed});
   times.collect_s = SecondsSince(start);
+}
+
+std::vector<const Rollout*> RunLoop::LastWindow() const {
+  const int total = static_cast<int>(state_.rollouts.size());
+  const int window = std::min(total, setup_.loop.window_rollouts());
+  std::vector<const Rollout*> rollouts;
+  for (int i = total - window; i < total; ++i) rollouts.push_back(&state_.rollouts[i].data);
+  return rollouts;
 }
 
 learn::SampleBatch RunLoop::WindowBatch(int iteration) const {
@@ -254,6 +265,7 @@ RunOutcome RunLoop::Run() {
   try {
     if (iteration == 0) InitialIteration(), ++iteration;
     for (; iteration <= setup_.loop.iterations; ++iteration) Iteration(iteration);
+    WriteLatentOutputs(setup_, features_, LastWindow(), options_.folder);
     outcome.status = RunStatus::kCompleted;
   } catch (const NumericalError& e) {
     // A numerical fault ends this run only; the record says where.

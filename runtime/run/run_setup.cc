@@ -38,10 +38,13 @@ std::unique_ptr<Environment> MakeWorld(const lang::ComponentSpec& spec) {
   return std::make_unique<Pendulum>(config);
 }
 
-std::unique_ptr<Sensor> MakeSensor(const lang::ComponentSpec& spec, learn::FeatureLayout* layout) {
+std::unique_ptr<Sensor> MakeSensor(const lang::ComponentSpec& spec, learn::FeatureLayout* layout,
+                                   RunSetup* setup) {
   if (spec.type == "camera") {
     const CameraConfig config = ReadConfig<CameraConfig>(spec);
     ThrowIfInvalid(spec, config.Validate());
+    setup->observation_image_rows = config.resolution_rows;
+    setup->observation_image_cols = config.resolution_cols;
     const int pixels = config.resolution_rows * config.resolution_cols;
     // Raw images: one shared bandwidth per 400-pixel block (docs/algorithms.md 2.3).
     layout->block_sizes = config.difference ? std::vector<int>{pixels, pixels}
@@ -53,6 +56,8 @@ std::unique_ptr<Sensor> MakeSensor(const lang::ComponentSpec& spec, learn::Featu
     const TactileArrayConfig config = ReadConfig<TactileArrayConfig>(spec);
     ThrowIfInvalid(spec, config.Validate());
     layout->block_sizes = {config.samples * config.electrodes};  // one bandwidth for all
+    setup->observation_image_rows = config.samples;  // a window: samples x electrodes
+    setup->observation_image_cols = config.electrodes;
     return std::make_unique<TactileArray>(config);
   }
   Unsupported(spec, "sensor type '" + spec.type + "' has no implementation in this build yet");
@@ -131,7 +136,7 @@ RunSetup BuildRunSetup(const lang::RunSpec& run) {
   const lang::ComponentSpec* sensor_spec = features;
   if (features->keyword == "encoder") sensor_spec = run.Find(features->Reference("input"));
   if (sensor_spec == nullptr) Unsupported(*features, "input block not found");
-  setup.sensor = MakeSensor(*sensor_spec, &setup.layout);
+  setup.sensor = MakeSensor(*sensor_spec, &setup.layout, &setup);
   if (features->keyword == "encoder" && features->type != "raw") {
     const uint64_t shared_seed =
         Fnv1a64(ComponentCanonicalText(world_spec) + ComponentCanonicalText(*sensor_spec) +

@@ -49,6 +49,9 @@ struct RunSetup {
   learn::NpRepsConfig learner;
   /// Bandwidth groups of the learner's features (raw camera images: image and difference).
   learn::FeatureLayout layout;
+  /// The image at the start of each observation (camera: rows x cols of the current frame),
+  /// 0 x 0 when observations are not images.
+  int observation_image_rows = 0, observation_image_cols = 0;
 };
 
 /// Builds the components of `run`.
