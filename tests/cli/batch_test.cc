@@ -325,6 +325,32 @@ TEST_F(BatchCliTest, InterruptStopsWorkersAndExits130ThenTheNextBatchFinishes) {
   EXPECT_EQ(starts.size(), 8u);
 }
 
+TEST_F(BatchCliTest, FailedRunIsRecordedNotRetriedAndShownInItsTable) {
+  // rtol = 1 passes the checker's range but not the integrator's validation: the run fails
+  // in setup, the other variant completes.
+  WriteFileAtomically((scratch_ / "failing/f.srl").string(),
+                      Experiment("f", 3, "variant broken {\n  pendulum.rtol = 1\n}\n"));
+  Result r = Srl("batch failing --out res -j 2");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("srl batch: error: f/broken/seed-0: failed in setup: world 'pendulum': "
+                       "invalid configuration: rtol = 1"),
+            std::string::npos)
+      << r.err;
+  const std::string table = ReadFile((scratch_ / "res/f/results.md").string());
+  EXPECT_NE(table.find("| f/broken | 2 | n/a (2 of 2 runs failed) |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| f/a | 2 | -"), std::string::npos) << table;
+  r = Srl("batch failing --out res");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("0 jobs executed"), std::string::npos) << r.err;
+  EXPECT_EQ(Starts()["f/broken/seed-1"], 1);
+  // A shard reports the failure but exits 0: a failed run is a result.
+  EXPECT_EQ(Srl("batch failing --out res --shard 1/1 --quiet").exit_code, 0);
+  r = Srl("batch failing --out res --retry-failed --quiet");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(Starts()["f/broken/seed-1"], 2);
+  EXPECT_EQ(Starts()["f/a/seed-1"], 1);
+}
+
 TEST_F(BatchCliTest, EmitSlurmPrintsAnArrayOfOneTaskPerRun) {
   const Result r = Srl("batch exp --out res --emit slurm");
   EXPECT_EQ(r.exit_code, 0) << r.err;
