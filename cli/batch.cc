@@ -91,8 +91,10 @@ bool ExperimentFiles(const std::vector<std::string>& arguments, std::vector<std:
     }
     std::sort(found.begin(), found.end());
     for (const std::string& path : found) {
-      if (lang::DeclaresExperiment(path)) files->push_back(path);
-      else if (!ParsesCleanly(path, err)) ok = false;
+      if (lang::DeclaresExperiment(path))
+        files->push_back(path);
+      else if (!ParsesCleanly(path, err))
+        ok = false;
     }
   }
   return ok;
@@ -110,8 +112,10 @@ bool LoadAll(const std::vector<std::string>& files, LoadedExperiments& loaded, s
   for (const std::string& path : files) {
     loaded.sources.push_back(std::make_unique<lang::SourceSet>());
     LoadResult result = LoadAndCompile(path, {}, *loaded.sources.back(), err);
-    if (result.experiment) loaded.experiments.push_back(std::move(*result.experiment));
-    else ok = false;
+    if (result.experiment)
+      loaded.experiments.push_back(std::move(*result.experiment));
+    else
+      ok = false;
   }
   return ok;
 }
@@ -230,9 +234,9 @@ bool SelectRuns(const batch::BatchPlan& plan, const ParsedFlags& flags,
                 batch::BatchOptions& options, std::string* error) {
   const std::vector<std::string> only = flags.Values("only");
   if (const auto shard_text = flags.Value("shard")) {
-    std::optional<batch::Shard> shard =
-        *shard_text == "auto" ? batch::ShardFromEnvironment(std::getenv, error)
-                              : batch::ParseShard(*shard_text, error);
+    std::optional<batch::Shard> shard = *shard_text == "auto"
+                                            ? batch::ShardFromEnvironment(std::getenv, error)
+                                            : batch::ParseShard(*shard_text, error);
     if (!shard) return false;
     options.selected_runs = batch::ShardRunJobs(plan, shard->index, shard->count);
   } else {
@@ -257,7 +261,7 @@ std::string EmitArguments(const std::vector<std::string>& positional, const std:
 
 int Execute(const batch::BatchPlan& plan, const batch::BatchOptions& options,
             const ParsedFlags& flags, const Invocation& in) {
-  const ProgressPrinter::Mode mode = flags.Has("quiet")  ? ProgressPrinter::Mode::kQuiet
+  const ProgressPrinter::Mode mode = flags.Has("quiet")   ? ProgressPrinter::Mode::kQuiet
                                      : in.err_is_terminal ? ProgressPrinter::Mode::kTerminal
                                                           : ProgressPrinter::Mode::kLines;
   BatchProgress progress(plan, in.err, mode, options.parallel);
@@ -303,7 +307,7 @@ int RunBatch(const Invocation& in) {
   const std::optional<std::string> emit = flags->Value("emit");
   if (!parallel || *parallel < 1 || (emit && *emit != "slurm") || flags->positional.empty()) {
     in.err << "srl batch: error: "
-           << (flags->positional.empty() ? "no experiment folder or file given"
+           << (flags->positional.empty()  ? "no experiment folder or file given"
                : emit && *emit != "slurm" ? "--emit knows only 'slurm'"
                                           : "-j expects a positive number")
            << "\n";

@@ -77,9 +77,12 @@ double EncoderMacsPerSample(const lang::RunSpec& run) {
 std::string Approximate(double seconds) {
   char text[32];
   const long s = static_cast<long>(seconds + 0.5);
-  if (s >= 3600) std::snprintf(text, sizeof(text), "~%ldh%02ldm", s / 3600, (s % 3600) / 60);
-  else if (s >= 60) std::snprintf(text, sizeof(text), "~%ldm%02lds", s / 60, s % 60);
-  else std::snprintf(text, sizeof(text), "~%lds", std::max(s, 1L));
+  if (s >= 3600)
+    std::snprintf(text, sizeof(text), "~%ldh%02ldm", s / 3600, (s % 3600) / 60);
+  else if (s >= 60)
+    std::snprintf(text, sizeof(text), "~%ldm%02lds", s / 60, s % 60);
+  else
+    std::snprintf(text, sizeof(text), "~%lds", std::max(s, 1L));
   return text;
 }
 

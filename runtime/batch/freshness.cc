@@ -16,8 +16,7 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string Incomplete(int done, int planned) {
-  return "incomplete (" + std::to_string(done) + " of " + std::to_string(planned) +
-         " iterations)";
+  return "incomplete (" + std::to_string(done) + " of " + std::to_string(planned) + " iterations)";
 }
 
 // Why a manifest's key differs from the run's: the first of configuration, seed, algorithm
@@ -27,8 +26,8 @@ std::string KeyMismatch(const Manifest& manifest, const lang::RunSpec& run) {
     return "config changed";
   }
   if (manifest.algorithm_version != kAlgorithmVersion) {
-    const std::string before = manifest.algorithm_version.empty() ? "none"
-                                                                   : manifest.algorithm_version;
+    const std::string before =
+        manifest.algorithm_version.empty() ? "none" : manifest.algorithm_version;
     return "algorithm version changed (" + before + " -> " + kAlgorithmVersion + ")";
   }
   return "srl version changed (" + manifest.srl_version + " -> " + build_info::kVersion + ")";
@@ -77,10 +76,14 @@ void CheckCurve(const fs::path& folder, int planned, JobState& state) {
 
 const char* FreshnessName(Freshness freshness) {
   switch (freshness) {
-    case Freshness::kFresh: return "fresh";
-    case Freshness::kFailed: return "failed";
-    case Freshness::kStale: return "stale";
-    case Freshness::kMissing: return "missing";
+    case Freshness::kFresh:
+      return "fresh";
+    case Freshness::kFailed:
+      return "failed";
+    case Freshness::kStale:
+      return "stale";
+    case Freshness::kMissing:
+      return "missing";
   }
   return "?";
 }
@@ -112,9 +115,12 @@ JobState RunJobState(const lang::RunSpec& run, const std::string& folder) {
 
 std::string RunResultStatus(const JobState& state) {
   switch (state.freshness) {
-    case Freshness::kFresh: return "completed";
-    case Freshness::kFailed: return "failed";
-    default: return "unavailable";
+    case Freshness::kFresh:
+      return "completed";
+    case Freshness::kFailed:
+      return "failed";
+    default:
+      return "unavailable";
   }
 }
 
@@ -123,7 +129,8 @@ std::string AggregateKey(const BatchPlan& plan, const Job& job,
   std::ostringstream text;
   text << "renderer=" << kRendererVersion << "\njob=" << JobKindName(job.kind) << " " << job.name
        << "\n";
-  for (const auto& [key, value] : job.block.fields) text << key << "=" << value.CanonicalText() << "\n";
+  for (const auto& [key, value] : job.block.fields)
+    text << key << "=" << value.CanonicalText() << "\n";
   for (int input : job.inputs) {
     const Job& in = plan.jobs[input];
     if (in.kind == JobKind::kRun) {

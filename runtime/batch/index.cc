@@ -15,9 +15,12 @@ namespace fs = std::filesystem;
 std::string Cell(const std::string& text) {
   std::string cell;
   for (char c : text) {
-    if (c == '\n') cell += ' ';
-    else if (c == '|') cell += "\\|";
-    else cell += c;
+    if (c == '\n')
+      cell += ' ';
+    else if (c == '|')
+      cell += "\\|";
+    else
+      cell += c;
   }
   return cell.empty() ? "—" : cell;
 }

@@ -46,8 +46,8 @@ std::vector<int> FigureInputs(const lang::CheckedExperiment& experiment,
   for (size_t i = 0; i < experiment.runs.size(); ++i) {
     if (variant.empty() || experiment.runs[i].variant == variant) return {runs[i]};
   }
-  throw std::invalid_argument("figure '" + figure.name + "' of experiment '" +
-                              experiment.name + "': no run of variant '" + variant + "'");
+  throw std::invalid_argument("figure '" + figure.name + "' of experiment '" + experiment.name +
+                              "': no run of variant '" + variant + "'");
 }
 
 void AddExperimentJobs(BatchPlan& plan, int e, const std::vector<int>& runs) {
@@ -62,8 +62,8 @@ void AddExperimentJobs(BatchPlan& plan, int e, const std::vector<int>& runs) {
     plan.jobs.push_back(std::move(job));
   }
   for (const lang::ComponentSpec& figure : experiment.figures) {
-    Job job{JobKind::kFigure, experiment.name + "/" + figure.name, e, nullptr, figure,
-            FigureInputs(experiment, figure, runs), {}};
+    Job job{JobKind::kFigure, experiment.name + "/" + figure.name,    e, nullptr,
+            figure,           FigureInputs(experiment, figure, runs), {}};
     for (const char* extension : {".svg", ".png"})
       job.outputs.push_back((fs::path(folder) / (figure.name + extension)).string());
     plan.jobs.push_back(std::move(job));
@@ -74,10 +74,14 @@ void AddExperimentJobs(BatchPlan& plan, int e, const std::vector<int>& runs) {
 
 const char* JobKindName(JobKind kind) {
   switch (kind) {
-    case JobKind::kRun: return "run";
-    case JobKind::kTable: return "table";
-    case JobKind::kFigure: return "figure";
-    case JobKind::kIndex: return "index";
+    case JobKind::kRun:
+      return "run";
+    case JobKind::kTable:
+      return "table";
+    case JobKind::kFigure:
+      return "figure";
+    case JobKind::kIndex:
+      return "index";
   }
   return "?";
 }
@@ -99,8 +103,8 @@ std::string ExperimentFolder(const std::string& out, const std::string& experime
 
 std::string KeyFile(const BatchPlan& plan, const Job& job) {
   if (job.experiment < 0) return (fs::path(plan.out) / ".keys" / (job.name + ".key")).string();
-  return (fs::path(ExperimentFolder(plan.out, plan.experiments[job.experiment]->name)) /
-          ".keys" / (job.block.name + ".key"))
+  return (fs::path(ExperimentFolder(plan.out, plan.experiments[job.experiment]->name)) / ".keys" /
+          (job.block.name + ".key"))
       .string();
 }
 
@@ -120,8 +124,8 @@ BatchPlan MakePlan(std::vector<const lang::CheckedExperiment*> experiments,
     }
     for (const lang::RunSpec& run : experiment.runs) {
       runs_of[e].push_back(static_cast<int>(plan.jobs.size()));
-      plan.jobs.push_back({JobKind::kRun, run.name, static_cast<int>(e), &run, {}, {},
-                           {RunFolder(out, run.name)}});
+      plan.jobs.push_back(
+          {JobKind::kRun, run.name, static_cast<int>(e), &run, {}, {}, {RunFolder(out, run.name)}});
     }
   }
   std::vector<int> aggregates;
@@ -130,7 +134,12 @@ BatchPlan MakePlan(std::vector<const lang::CheckedExperiment*> experiments,
     AddExperimentJobs(plan, static_cast<int>(e), runs_of[e]);
     for (size_t j = first; j < plan.jobs.size(); ++j) aggregates.push_back(static_cast<int>(j));
   }
-  Job index{JobKind::kIndex, "README.md", -1, nullptr, {}, aggregates,
+  Job index{JobKind::kIndex,
+            "README.md",
+            -1,
+            nullptr,
+            {},
+            aggregates,
             {(fs::path(out) / "README.md").string()}};
   plan.jobs.push_back(std::move(index));
   return plan;

@@ -17,7 +17,7 @@ struct Job {
   JobKind kind = JobKind::kRun;
   /// The run name for runs, `<experiment>/<block>` for tables and figures, "README.md".
   std::string name;
-  int experiment = -1;               // index into BatchPlan::experiments; -1 for the index
+  int experiment = -1;                 // index into BatchPlan::experiments; -1 for the index
   const lang::RunSpec* run = nullptr;  // runs only; points into the plan's experiments
   /// The table or figure block (a default table when the experiment declares none).
   lang::ComponentSpec block;
@@ -46,8 +46,7 @@ inline constexpr const char* kDefaultTableName = "results";
 /// Builds the plan of `experiments` (sorted here by file name) writing under `out`.
 /// @throws std::invalid_argument when two experiments share a name or a figure's
 ///         `latent_of` names no variant with runs.
-BatchPlan MakePlan(std::vector<const lang::CheckedExperiment*> experiments,
-                   const std::string& out);
+BatchPlan MakePlan(std::vector<const lang::CheckedExperiment*> experiments, const std::string& out);
 
 /// `<out>/runs/<run name>`: the layout `srl run --out <out>/runs` writes.
 std::string RunFolder(const std::string& out, const std::string& run_name);

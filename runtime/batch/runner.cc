@@ -36,9 +36,14 @@ WorkerLaunch MakeLaunch(const BatchPlan& plan, const Job& job, const BatchOption
                         bool resumable) {
   WorkerLaunch launch;
   const lang::CheckedExperiment& experiment = *plan.experiments[job.experiment];
-  launch.args = {options.worker, "run",   experiment.file,
-                 "--run",        job.name, "--out",
-                 (fs::path(plan.out) / "runs").string(), "--quiet"};
+  launch.args = {options.worker,
+                 "run",
+                 experiment.file,
+                 "--run",
+                 job.name,
+                 "--out",
+                 (fs::path(plan.out) / "runs").string(),
+                 "--quiet"};
   // A checkpoint is only continued for an interrupted run of the same key; a damaged or
   // outdated folder is recomputed from the start, so no stale file survives in it.
   if (!resumable) launch.args.push_back("--fresh");

@@ -64,8 +64,9 @@ std::optional<Shard> ShardFromEnvironment(const Environment& environment, std::s
       if (max) count = *max - min + 1;
     }
     if (!count) {
-      *error = "SLURM_ARRAY_TASK_ID is set but neither SLURM_ARRAY_TASK_COUNT nor "
-               "SLURM_ARRAY_TASK_MAX";
+      *error =
+          "SLURM_ARRAY_TASK_ID is set but neither SLURM_ARRAY_TASK_COUNT nor "
+          "SLURM_ARRAY_TASK_MAX";
       return std::nullopt;
     }
     return Checked(*id - min + 1, *count, "SLURM_ARRAY_TASK_ID", error);
@@ -98,7 +99,8 @@ std::string SlurmScript(const SlurmScriptOptions& options) {
       << "  array_job=$(sbatch --parsable \"$0\")\n"
       << "  sbatch --dependency=afterany:\"${array_job}\" --job-name=srl-aggregate \\\n"
       << "    --output=" << options.out << "/slurm/aggregate-%j.log \\\n"
-      << "    --wrap \"" << "\\\"$SRL\\\" batch " << options.arguments << "\"\n"
+      << "    --wrap \""
+      << "\\\"$SRL\\\" batch " << options.arguments << "\"\n"
       << "  echo \"submitted job array ${array_job} and its aggregation\"\n"
       << "  exit 0\n"
       << "fi\n"

@@ -25,10 +25,10 @@ using Environment = std::function<const char*(const char*)>;
 std::optional<Shard> ShardFromEnvironment(const Environment& environment, std::string* error);
 
 struct SlurmScriptOptions {
-  std::string srl;         // the srl executable, absolute
-  std::string arguments;   // the experiment files or folder and --out, as typed
-  std::string out;         // the results folder (logs go to <out>/slurm/)
-  int tasks = 1;           // array size: one task per shard
+  std::string srl;        // the srl executable, absolute
+  std::string arguments;  // the experiment files or folder and --out, as typed
+  std::string out;        // the results folder (logs go to <out>/slurm/)
+  int tasks = 1;          // array size: one task per shard
 };
 
 /// A bash script that, run with `bash`, submits itself as a job array of `tasks` shards

@@ -74,8 +74,8 @@ class BatchCliTest : public ::testing::Test {
   // Runs a shell command in the scratch folder, capturing its output.
   Result Shell(const std::string& line) {
     const fs::path out = scratch_ / "stdout", err = scratch_ / "stderr";
-    const std::string command = "cd " + scratch_.string() + " && " + line + " >" +
-                                out.string() + " 2>" + err.string() + " </dev/null";
+    const std::string command = "cd " + scratch_.string() + " && " + line + " >" + out.string() +
+                                " 2>" + err.string() + " </dev/null";
     const int status = std::system(command.c_str());
     Result result;
     result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
@@ -108,7 +108,8 @@ class BatchCliTest : public ::testing::Test {
       const std::string extension = entry.path().extension().string();
       if (name == "curve.csv" || extension == ".md" || extension == ".tex" ||
           (extension == ".csv" && name != "timings.csv")) {
-        files[fs::relative(entry.path(), scratch_ / out).string()] = ReadFile(entry.path().string());
+        files[fs::relative(entry.path(), scratch_ / out).string()] =
+            ReadFile(entry.path().string());
       }
     }
     return files;
@@ -150,8 +151,8 @@ TEST_F(BatchCliTest, BadInputExitsTwoAndRunsNothing) {
   EXPECT_NE(r.err.find("bad.srl:2:"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(scratch_ / "res"));
   fs::remove(scratch_ / "exp/bad.srl");
-  for (const char* args : {"batch", "batch exp -j 0", "batch exp --shard 4/3", "batch exp --emit pbs",
-                           "batch exp --jbos 2", "batch missing.srl"}) {
+  for (const char* args : {"batch", "batch exp -j 0", "batch exp --shard 4/3",
+                           "batch exp --emit pbs", "batch exp --jbos 2", "batch missing.srl"}) {
     r = Srl(args);
     EXPECT_EQ(r.exit_code, 2) << args;
     EXPECT_NE(r.err.find("error"), std::string::npos) << args;
@@ -192,12 +193,14 @@ TEST_F(BatchCliTest, DamagedOrOutdatedRunFoldersAreDetectedAndRerun) {
   ASSERT_EQ(Srl("batch exp --out res -j 2 --quiet").exit_code, 0);
   const fs::path runs = scratch_ / "res/runs";
   const std::string curve = ReadFile((runs / "one/a/seed-0/curve.csv").string());
-  WriteFileAtomically((runs / "one/a/seed-0/curve.csv").string(), curve.substr(0, curve.size() / 2));
+  WriteFileAtomically((runs / "one/a/seed-0/curve.csv").string(),
+                      curve.substr(0, curve.size() / 2));
   const std::string manifest = ReadFile((runs / "one/b/seed-1/manifest.json").string());
   WriteFileAtomically((runs / "one/b/seed-1/manifest.json").string(),
                       manifest.substr(0, manifest.size() / 3));
   std::string error;
-  auto parsed = srl::runtime::ParseManifestJson(ReadFile((runs / "two/a/seed-1/manifest.json").string()), &error);
+  auto parsed = srl::runtime::ParseManifestJson(
+      ReadFile((runs / "two/a/seed-1/manifest.json").string()), &error);
   ASSERT_TRUE(parsed);
   parsed->algorithm_version = "0";
   WriteFileAtomically((runs / "two/a/seed-1/manifest.json").string(),

@@ -37,9 +37,7 @@ TEST_F(FreshnessTest, CompletedRunWithItsKeyIsFresh) {
   EXPECT_EQ(state.iterations_done, 2);
 }
 
-TEST_F(FreshnessTest, EmptyFolderIsMissing) {
-  EXPECT_EQ(State().freshness, Freshness::kMissing);
-}
+TEST_F(FreshnessTest, EmptyFolderIsMissing) { EXPECT_EQ(State().freshness, Freshness::kMissing); }
 
 TEST_F(FreshnessTest, HalfWrittenManifestIsCorrupt) {
   WriteCompletedRun(*run_, folder_);
@@ -97,10 +95,12 @@ TEST_F(FreshnessTest, OtherAlgorithmVersionIsStaleWithThatReason) {
   Manifest manifest = CompletedManifest(*run_);
   manifest.algorithm_version = "1";
   WriteManifest(manifest);
-  EXPECT_EQ(State().reason, std::string("algorithm version changed (1 -> ") + kAlgorithmVersion + ")");
+  EXPECT_EQ(State().reason,
+            std::string("algorithm version changed (1 -> ") + kAlgorithmVersion + ")");
   manifest.algorithm_version = "";
   WriteManifest(manifest);
-  EXPECT_EQ(State().reason, std::string("algorithm version changed (none -> ") + kAlgorithmVersion + ")");
+  EXPECT_EQ(State().reason,
+            std::string("algorithm version changed (none -> ") + kAlgorithmVersion + ")");
 }
 
 TEST_F(FreshnessTest, OtherSrlVersionIsStale) {

@@ -16,22 +16,25 @@ class PlanTest : public ScratchTest {};
 
 std::vector<std::string> Names(const BatchPlan& plan) {
   std::vector<std::string> names;
-  for (const Job& job : plan.jobs) names.push_back(std::string(JobKindName(job.kind)) + " " + job.name);
+  for (const Job& job : plan.jobs)
+    names.push_back(std::string(JobKindName(job.kind)) + " " + job.name);
   return names;
 }
 
 TEST_F(PlanTest, RunsOfSortedFilesThenTablesFiguresThenIndex) {
-  const auto& second = Load("b.srl", TwoVariantExperiment("second", 1, "figure curves {\n  kind = curves\n}\n"));
-  const auto& first = Load("a.srl", TwoVariantExperiment("first", 1, "table t {\n  metric = final\n}\n"));
+  const auto& second =
+      Load("b.srl", TwoVariantExperiment("second", 1, "figure curves {\n  kind = curves\n}\n"));
+  const auto& first =
+      Load("a.srl", TwoVariantExperiment("first", 1, "table t {\n  metric = final\n}\n"));
   const BatchPlan plan = MakePlan({&second, &first}, "out");
-  EXPECT_EQ(Names(plan), (std::vector<std::string>{
-                             "run first/a/seed-0", "run first/b/seed-0", "run second/a/seed-0",
-                             "run second/b/seed-0", "table first/t", "table second/results",
-                             "figure second/curves", "index README.md"}));
+  EXPECT_EQ(Names(plan), (std::vector<std::string>{"run first/a/seed-0", "run first/b/seed-0",
+                                                   "run second/a/seed-0", "run second/b/seed-0",
+                                                   "table first/t", "table second/results",
+                                                   "figure second/curves", "index README.md"}));
   const Job& table = plan.jobs[4];
   EXPECT_EQ(table.inputs, (std::vector<int>{0, 1}));
-  EXPECT_EQ(table.outputs, (std::vector<std::string>{"out/first/t.md", "out/first/t.csv",
-                                                      "out/first/t.tex"}));
+  EXPECT_EQ(table.outputs,
+            (std::vector<std::string>{"out/first/t.md", "out/first/t.csv", "out/first/t.tex"}));
   EXPECT_EQ(KeyFile(plan, table), "out/first/.keys/t.key");
   EXPECT_EQ(plan.jobs[6].outputs,
             (std::vector<std::string>{"out/second/curves.svg", "out/second/curves.png"}));

@@ -21,7 +21,8 @@ class RecordingRenderer : public Renderer {
              const std::vector<SummaryRow>& rows, const std::string& stem) override {
     calls.push_back("table " + table.name);
     table_rows = rows;
-    for (const char* extension : {".md", ".csv", ".tex"}) WriteFileAtomically(stem + extension, "t");
+    for (const char* extension : {".md", ".csv", ".tex"})
+      WriteFileAtomically(stem + extension, "t");
   }
   void Curves(const lang::ComponentSpec& figure, const std::vector<GroupCurves>& groups,
               const std::string& stem) override {

@@ -33,16 +33,16 @@ TEST(ShardTest, ParsesKOfN) {
 
 TEST(ShardTest, SlurmArrayTaskFromCountOrMinMax) {
   std::string error;
-  EXPECT_EQ(ShardText(ShardFromEnvironment(
-                Variables({{"SLURM_ARRAY_TASK_ID", "3"}, {"SLURM_ARRAY_TASK_COUNT", "4"},
-                           {"SLURM_ARRAY_TASK_MIN", "1"}}),
-                &error)),
+  EXPECT_EQ(ShardText(ShardFromEnvironment(Variables({{"SLURM_ARRAY_TASK_ID", "3"},
+                                                      {"SLURM_ARRAY_TASK_COUNT", "4"},
+                                                      {"SLURM_ARRAY_TASK_MIN", "1"}}),
+                                           &error)),
             "3/4");
   // --array=0-5: ids from 0.
-  EXPECT_EQ(ShardText(ShardFromEnvironment(
-                Variables({{"SLURM_ARRAY_TASK_ID", "0"}, {"SLURM_ARRAY_TASK_MIN", "0"},
-                           {"SLURM_ARRAY_TASK_MAX", "5"}}),
-                &error)),
+  EXPECT_EQ(ShardText(ShardFromEnvironment(Variables({{"SLURM_ARRAY_TASK_ID", "0"},
+                                                      {"SLURM_ARRAY_TASK_MIN", "0"},
+                                                      {"SLURM_ARRAY_TASK_MAX", "5"}}),
+                                           &error)),
             "1/6");
   EXPECT_FALSE(ShardFromEnvironment(Variables({{"SLURM_ARRAY_TASK_ID", "3"}}), &error));
 }
@@ -52,17 +52,17 @@ TEST(ShardTest, MpiRanksFromOpenMpiOrPmi) {
   EXPECT_EQ(ShardText(ShardFromEnvironment(
                 Variables({{"OMPI_COMM_WORLD_RANK", "0"}, {"OMPI_COMM_WORLD_SIZE", "2"}}), &error)),
             "1/2");
-  EXPECT_EQ(ShardText(ShardFromEnvironment(Variables({{"PMI_RANK", "4"}, {"PMI_SIZE", "5"}}),
-                                           &error)),
-            "5/5");
+  EXPECT_EQ(
+      ShardText(ShardFromEnvironment(Variables({{"PMI_RANK", "4"}, {"PMI_SIZE", "5"}}), &error)),
+      "5/5");
   EXPECT_FALSE(ShardFromEnvironment(Variables({{"PMI_RANK", "5"}, {"PMI_SIZE", "5"}}), &error));
   EXPECT_EQ(error, "PMI_RANK/PMI_SIZE gives shard 6 of 5");
   EXPECT_FALSE(ShardFromEnvironment(Variables({}), &error));
 }
 
 TEST(ShardTest, SlurmScriptSubmitsAnArrayAndADependentAggregation) {
-  const std::string script = SlurmScript({"/opt/srl/bin/srl", "experiments/ --out results",
-                                          "results", 12});
+  const std::string script =
+      SlurmScript({"/opt/srl/bin/srl", "experiments/ --out results", "results", 12});
   EXPECT_EQ(script.rfind("#!/bin/bash\n", 0), 0u);
   EXPECT_NE(script.find("#SBATCH --array=1-12\n"), std::string::npos);
   EXPECT_NE(script.find("sbatch --dependency=afterany:"), std::string::npos);
