@@ -18,7 +18,8 @@ constexpr Rgb kBox{170, 170, 170};
 constexpr Rgb kNoValue{190, 190, 190};  // points whose colour value is not finite
 constexpr double kTickSize = 8.5, kLabelSize = 10, kTitleSize = 11;
 constexpr double kPointRadius = 1.7;
-constexpr double kColourBarWidth = 70;  // room right of the cube for the bar and its labels
+constexpr double kColourBarWidth = 70;
+constexpr double kPanelTitleHeight = 22;  // room right of the cube for the bar and its labels
 
 Eigen::Vector3d CubeCorner(int index) {
   return {(index & 1) ? 1.0 : -1.0, (index & 2) ? 1.0 : -1.0, (index & 4) ? 1.0 : -1.0};
@@ -183,6 +184,21 @@ void DataBox(const Eigen::MatrixXd& points, Eigen::Vector3d& low, Eigen::Vector3
   }
 }
 
+ScatterProjection PanelProjection(const Eigen::MatrixXd& points, bool has_title,
+                                  bool has_colour_bar, double left, double top, double width,
+                                  double height) {
+  const double cube_right = left + width - (has_colour_bar ? kColourBarWidth : 10);
+  const double title_height = has_title ? kPanelTitleHeight : 0;
+  const double cube_left = left + 20;  // the third axis' labels and name sit left of the cube
+  const Point centre{(cube_left + cube_right) / 2,
+                     top + title_height + (height - title_height) / 2};
+  Eigen::Vector3d low, high;
+  DataBox(points, low, high);
+  // Room outside the cube for tick labels and axis names.
+  return ScatterProjection(low, high, centre, (cube_right - cube_left) / 2 - 34,
+                           (height - title_height) / 2 - 30);
+}
+
 void DrawScatterPanel(const Eigen::MatrixXd& points, const Eigen::VectorXd& colour,
                       const std::string& colour_name, const std::string& title, double left,
                       double top, double width, double height, Canvas& canvas) {
@@ -194,15 +210,10 @@ void DrawScatterPanel(const Eigen::MatrixXd& points, const Eigen::VectorXd& colo
   }
   const bool has_bar = !colour_name.empty();
   const double cube_right = left + width - (has_bar ? kColourBarWidth : 10);
-  const double title_height = title.empty() ? 0 : 22;
-  const double cube_left = left + 20;  // the third axis' labels and name sit left of the cube
-  const Point centre{(cube_left + cube_right) / 2,
-                     top + title_height + (height - title_height) / 2};
-  Eigen::Vector3d low, high;
-  DataBox(points, low, high);
-  // Room outside the cube for tick labels and axis names.
-  const ScatterProjection projection(low, high, centre, (cube_right - cube_left) / 2 - 34,
-                                     (height - title_height) / 2 - 30);
+  const double title_height = title.empty() ? 0 : kPanelTitleHeight;
+  const ScatterProjection projection =
+      PanelProjection(points, !title.empty(), has_bar, left, top, width, height);
+  const Point centre = projection.Project(projection.FromCube(Eigen::Vector3d::Zero()));
   if (!title.empty()) {
     canvas.Text({(left + cube_right) / 2, top + 14}, title,
                 {kTitleSize, kInk, TextAnchor::kMiddle, true});

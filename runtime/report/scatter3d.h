@@ -44,6 +44,12 @@ class ScatterProjection {
 /// ±0.5 around its value (or [-0.5, 0.5] without finite values).
 void DataBox(const Eigen::MatrixXd& points, Eigen::Vector3d& low, Eigen::Vector3d& high);
 
+/// Where DrawScatterPanel puts the data box of `points` in its rectangle (which depends on
+/// whether the panel has a title and a colour bar).
+ScatterProjection PanelProjection(const Eigen::MatrixXd& points, bool has_title,
+                                  bool has_colour_bar, double left, double top, double width,
+                                  double height);
+
 /// One panel in the rectangle (left, top, width, height): title, axes box with ticks, the
 /// points, and (unless colour_name is empty) a colour bar for `colour`.
 /// @throws std::invalid_argument when points is not N x 3 or colour is not N long.

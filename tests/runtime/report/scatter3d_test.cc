@@ -4,7 +4,10 @@
 
 #include <cmath>
 #include <numbers>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 
+#include "runtime/report/png_canvas.h"
 #include "runtime/report/svg_canvas.h"
 
 namespace srl::runtime {
@@ -86,6 +89,38 @@ TEST(ScatterPanelTest, PointsArePaintedFarToNearInTheirColours) {
   EXPECT_LT(svg.find("#440154\"/>", far), svg.find("#fde725\"/>", far));
   EXPECT_THROW(DrawScatterPanel(points, Eigen::Vector3d(0, 1, 2), "c", "", 0, 0, 400, 300, canvas),
                std::invalid_argument);
+}
+
+TEST(ScatterPanelTest, PngPointsSitAtTheirProjectedPixels) {
+  Eigen::MatrixXd points(3, 3);
+  points << 0, 0, 0, 1, 1, 1, 0.5, 0.2, 0.9;
+  const Eigen::Vector3d colour(0, 1, 0.5);  // the last point in Viridis(0.5), a colour-map stop
+  constexpr double kScale = 2;
+  PngCanvas canvas(400, 300, kScale);
+  DrawScatterPanel(points, colour, "c", "title", 0, 0, 400, 300, canvas);
+  const std::string png = canvas.EncodePng();
+  const cv::Mat image =
+      cv::imdecode(std::vector<unsigned char>(png.begin(), png.end()), cv::IMREAD_COLOR);
+  ASSERT_EQ(image.cols, 800);
+  const Rgb target = Viridis(0.5);
+  double sum_x = 0, sum_y = 0;
+  int count = 0;
+  for (int r = 0; r < image.rows; ++r) {
+    for (int c = 0; c < image.cols; ++c) {
+      const cv::Vec3b p = image.at<cv::Vec3b>(r, c);
+      if (p[0] == target.b && p[1] == target.g && p[2] == target.r) {
+        sum_x += c + 0.5;  // pixel centres
+        sum_y += r + 0.5;
+        ++count;
+      }
+    }
+  }
+  ASSERT_GT(count, 10);  // a disc of radius 1.7 units = 3.4 pixels
+  ASSERT_LT(count, 60);  // and nothing else in that colour
+  const Point expected =
+      PanelProjection(points, true, true, 0, 0, 400, 300).Project(points.row(2).transpose());
+  EXPECT_NEAR(sum_x / count, expected.x * kScale, 0.75);
+  EXPECT_NEAR(sum_y / count, expected.y * kScale, 0.75);
 }
 
 }  // namespace
