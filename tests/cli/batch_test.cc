@@ -354,6 +354,26 @@ TEST_F(BatchCliTest, FailedRunIsRecordedNotRetriedAndShownInItsTable) {
   EXPECT_EQ(Starts()["f/a/seed-1"], 1);
 }
 
+TEST_F(BatchCliTest, LatentFigureDrawsTheLatentCsvOfItsVariantsFirstSeed) {
+  std::string vae = ReadFile(std::string(SRL_SOURCE_DIR) + "/experiments/tiny/vae.srl");
+  const std::string include = "include \"../base.srl\"";
+  ASSERT_NE(vae.find(include), std::string::npos);
+  vae.replace(vae.find(include), include.size(),
+              "include \"" + std::string(SRL_SOURCE_DIR) + "/experiments/base.srl\"");
+  vae +=
+      "variant three {\n  vae.latent = 3\n}\n"
+      "figure z {\n  kind = latent\n  latent_of = three\n  title = \"VAE, 3 latent\"\n}\n";
+  WriteFileAtomically((scratch_ / "latent/vae.srl").string(), vae);
+  Result r = Srl("batch latent --out res");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(scratch_ / "res/runs/tiny_vae/three/seed-0/latent.csv"));
+  const std::string svg = ReadFile((scratch_ / "res/tiny_vae/z.svg").string());
+  EXPECT_NE(svg.find("VAE, 3 latent"), std::string::npos);
+  EXPECT_TRUE(fs::exists(scratch_ / "res/tiny_vae/z.png"));
+  r = Srl("batch latent --out res");
+  EXPECT_NE(r.err.find("0 jobs executed"), std::string::npos) << r.err;
+}
+
 TEST_F(BatchCliTest, EmitSlurmPrintsAnArrayOfOneTaskPerRun) {
   const Result r = Srl("batch exp --out res --emit slurm");
   EXPECT_EQ(r.exit_code, 0) << r.err;
