@@ -78,11 +78,13 @@ constexpr double kPanelWidth = 380, kPanelHeight = 320, kRowTitleHeight = 24;
 constexpr double kScatterPngScale = 2.0;
 
 // Rows of panels, one row per scatter, one panel per colouring.
-void DrawLatentScatters(const std::vector<LatentScatter>& scatters, double width, Canvas& canvas) {
+void DrawLatentScatters(const std::vector<LatentScatter>& scatters, Canvas& canvas) {
   for (size_t row = 0; row < scatters.size(); ++row) {
     const LatentScatter& scatter = scatters[row];
     const double top = static_cast<double>(row) * (kPanelHeight + kRowTitleHeight);
-    canvas.Text({width / 2, top + 18}, scatter.title,
+    const double row_width =
+        static_cast<double>(std::max<size_t>(1, scatter.colourings.size())) * kPanelWidth;
+    canvas.Text({row_width / 2, top + 18}, scatter.title,
                 {13, Rgb{34, 34, 34}, TextAnchor::kMiddle, true});
     if (scatter.colourings.empty()) {
       DrawScatterPanel(scatter.points, Eigen::VectorXd::Zero(scatter.points.rows()), "", "", 0,
@@ -111,9 +113,9 @@ void WriteLatentScatters(const std::vector<LatentScatter>& scatters, const std::
   const double width = static_cast<double>(columns) * kPanelWidth;
   const double height = static_cast<double>(scatters.size()) * (kPanelHeight + kRowTitleHeight);
   SvgCanvas svg(width, height);
-  DrawLatentScatters(scatters, width, svg);
+  DrawLatentScatters(scatters, svg);
   PngCanvas png(width, height, kScatterPngScale);
-  DrawLatentScatters(scatters, width, png);
+  DrawLatentScatters(scatters, png);
   WriteFileAtomically(stem + ".svg", svg.Finish());
   WriteFileAtomically(stem + ".png", png.EncodePng());
 }
