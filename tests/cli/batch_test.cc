@@ -374,12 +374,33 @@ TEST_F(BatchCliTest, LatentFigureDrawsTheLatentCsvOfItsVariantsFirstSeed) {
   EXPECT_NE(r.err.find("0 jobs executed"), std::string::npos) << r.err;
 }
 
-TEST_F(BatchCliTest, EmitSlurmPrintsAnArrayOfOneTaskPerRun) {
+TEST_F(BatchCliTest, EmitSlurmScriptSubmitsAnArrayWhoseTasksShareTheRuns) {
   const Result r = Srl("batch exp --out res --emit slurm");
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("#SBATCH --array=1-8\n"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("batch exp --out res --shard auto --quiet"), std::string::npos);
   EXPECT_FALSE(fs::exists(scratch_ / "res"));
+  WriteFileAtomically((scratch_ / "batch.sh").string(), r.out);
+  // A stand-in sbatch that records its arguments and answers with a job id.
+  WriteFileAtomically((scratch_ / "bin/sbatch").string(),
+                      "#!/bin/bash\necho \"$*\" >> sbatch.calls\necho 41\n");
+  fs::permissions(scratch_ / "bin/sbatch", fs::perms::owner_all);
+  Result submit = Shell("PATH=" + (scratch_ / "bin").string() + ":$PATH bash batch.sh");
+  EXPECT_EQ(submit.exit_code, 0) << submit.err;
+  const std::string calls = ReadFile((scratch_ / "sbatch.calls").string());
+  EXPECT_EQ(calls.rfind("--parsable batch.sh\n--dependency=afterany:41 ", 0), 0u) << calls;
+  EXPECT_NE(calls.find("--wrap \"" + std::string(SRL_BINARY) + "\" batch exp --out res\n"),
+            std::string::npos)
+      << calls;
+  // The eight array tasks as Slurm would start them, then the aggregation.
+  for (int task = 1; task <= 8; ++task) {
+    const Result t = Shell("SLURM_ARRAY_TASK_ID=" + std::to_string(task) +
+                           " SLURM_ARRAY_TASK_MIN=1 SLURM_ARRAY_TASK_COUNT=8 bash batch.sh");
+    EXPECT_EQ(t.exit_code, 0) << t.err;
+  }
+  EXPECT_EQ(Starts(), kEveryRunOnce);
+  const Result aggregate = Srl("batch exp --out res");
+  EXPECT_EQ(aggregate.exit_code, 0) << aggregate.err;
+  EXPECT_NE(aggregate.err.find("4 jobs executed, 8 up to date"), std::string::npos);
 }
 
 }  // namespace
