@@ -211,7 +211,7 @@ std::string TickLabel(double value, int decimals) {
   std::snprintf(buffer, sizeof(buffer), "%.*f", decimals, value);
   std::string text = buffer;
   const bool all_zero = text.find_first_not_of("-0.") == std::string::npos;
-  if (all_zero && text.front() == '-') text.erase(0, 1);
+  if (text.front() == '-') text.replace(0, 1, all_zero ? "" : "\u2212");
   return text;
 }
 

@@ -19,7 +19,7 @@ struct AxisTicks {
 };
 /// low < high (both finite) gives at least two ticks; otherwise the one value `low`.
 AxisTicks NiceTicks(double low, double high, int target_count = 6);
-/// `value` with `decimals` decimals, never "-0".
+/// `value` with `decimals` decimals, a minus sign (U+2212) for negatives, never "-0".
 std::string TickLabel(double value, int decimals);
 
 /// An axis interval: the data's [min, max] widened by `margin_fraction` of the span on each

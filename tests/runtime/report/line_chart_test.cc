@@ -58,7 +58,7 @@ TEST(NiceTicksTest, DegenerateRangeGivesOneTick) {
 TEST(NiceTicksTest, LabelsHaveTheStepsDecimalsAndNoNegativeZero) {
   EXPECT_EQ(TickLabel(-0.0, 1), "0.0");
   EXPECT_EQ(TickLabel(-1e-17, 2), "0.00");
-  EXPECT_EQ(TickLabel(-20, 0), "-20");
+  EXPECT_EQ(TickLabel(-20, 0), "\u221220");  // a minus sign, not a hyphen
   EXPECT_EQ(TickLabel(0.015, 3), "0.015");
   EXPECT_EQ(NiceTicks(0, 1).decimals, 1);
 }
@@ -130,7 +130,7 @@ TEST(LineChartTest, SvgIsWellFormedWithEscapedText) {
   EXPECT_NE(svg.find("Pendulum &amp; &lt;camera&gt;"), std::string::npos);
   EXPECT_NE(svg.find("pca &quot;20&quot; (5 runs)"), std::string::npos);
   EXPECT_NE(svg.find(">roll-outs</text>"), std::string::npos);
-  EXPECT_NE(svg.find(">-80</text>"), std::string::npos);  // a y tick label
+  EXPECT_NE(svg.find(">\u221280</text>"), std::string::npos);  // a y tick label
   // Both series' colours (Okabe-Ito blue and vermillion) are drawn.
   EXPECT_NE(svg.find("stroke=\"#0072b2\""), std::string::npos);
   EXPECT_NE(svg.find("stroke=\"#d55e00\""), std::string::npos);
