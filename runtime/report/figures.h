@@ -29,7 +29,7 @@ struct CurveSeries {
 
 struct LineChart {
   std::string title, x_label = "roll-outs", y_label = "average reward per step";
-  std::vector<CurveSeries> series;  // drawn with error bars (mean ± std), distinct colours
+  std::vector<CurveSeries> series;  // by default with error bars (mean ± std), own colours
 };
 
 /// Writes <stem>.svg and <stem>.png (atomically). A chart without points still gets axes.
@@ -60,7 +60,7 @@ struct LatentScatter {
 ///         std::runtime_error on I/O failure.
 void WriteLatentScatter(const LatentScatter& scatter, const std::string& stem);
 /// Several scatters side by side, one row of panels per scatter (e.g. VAE 3 with and without
-/// dynamics, Fig. 5).
+/// dynamics, Fig. 5). @throws std::invalid_argument for no scatters, and as above.
 void WriteLatentScatters(const std::vector<LatentScatter>& scatters, const std::string& stem);
 
 /// How reconstruction grids map intensities to grey levels (the semantics of PngOptions in
@@ -79,7 +79,9 @@ void WriteReconstructionGrid(const std::vector<Image>& inputs,
                              const std::vector<Image>& reconstructions, const std::string& png_path,
                              const ReconstructionGridOptions& options = {});
 /// Same from flattened images, one per row (row-major, `height` rows of `width` pixels: the
-/// layout of camera observations and of decoder outputs).
+/// layout of camera observations and of decoder outputs). A camera observation with its
+/// difference image appended (2 x 20 x 20 values) reads as one 20-wide, 40-high image: the
+/// frame above its difference.
 void WriteReconstructionGrid(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& reconstructions,
                              int width, int height, const std::string& png_path,
                              const ReconstructionGridOptions& options = {});
