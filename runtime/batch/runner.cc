@@ -268,6 +268,8 @@ BatchSummary ExecuteBatch(const BatchPlan& plan, const BatchOptions& options, Re
   }
   if (summary.stop_signal != 0 || !options.aggregate) return summary;
   for (size_t j = 0; j < plan.jobs.size(); ++j) {
+    // An interrupt between two tables stops there; each output is complete or absent.
+    if ((summary.stop_signal = StopSignal()) != 0) break;
     if (plan.jobs[j].kind != JobKind::kRun)
       RunAggregate(plan, j, states, renderer, observer, summary);
   }

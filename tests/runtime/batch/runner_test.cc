@@ -155,6 +155,18 @@ TEST_F(RunnerTest, ShardsNeverAggregate) {
   EXPECT_FALSE(fs::exists(scratch_ / "out" / "README.md"));
 }
 
+TEST_F(RunnerTest, StopRequestLaunchesNothingAndMakesNoTable) {
+  const BatchPlan plan = MakeTestPlan("");
+  WriteAllRuns(plan);
+  RequestStop(SIGTERM);
+  const BatchSummary summary = Execute(plan);
+  ResetStop();
+  EXPECT_EQ(summary.stop_signal, SIGTERM);
+  EXPECT_EQ(summary.executed, 0);
+  EXPECT_TRUE(renderer_.calls.empty());
+  EXPECT_EQ(StopSignal(), 0);
+}
+
 TEST_F(RunnerTest, PredictionMarksRunsToExecuteAndTheirAggregates) {
   const BatchPlan plan = MakeTestPlan("");
   WriteAllRuns(plan);
