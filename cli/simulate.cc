@@ -6,6 +6,7 @@
 #include "cli/load.h"
 #include "runtime/core/errors.h"
 #include "runtime/run/simulate.h"
+#include "runtime/run/simulate_tactile.h"
 #include "runtime/run/spec_reader.h"
 
 namespace srl::cli {
@@ -16,7 +17,8 @@ const std::vector<FlagSpec>& SimulateFlags() {
       {"set", "KEY=VALUE", "override a value (repeatable)"},
       {"policy", "NAME", "zero, constant, random (default) or sine"},
       {"steps", "N", "control steps in all, across resets (default 200)"},
-      {"amplitude", "NM", "torque scale of the policy in N*m (default 30)"},
+      {"amplitude", "X", "pendulum: torque scale in N*m (default 30); tactile: fraction of "
+                         "max_increment (default 1)"},
       {"frequency", "HZ", "frequency of the sine policy (default 0.5)"},
       {"seed", "N", "seed of the streams (default 0)"},
       {"out", "DIR", "output folder (default: simulate/<experiment>)"},
@@ -27,13 +29,16 @@ const std::vector<FlagSpec>& SimulateFlags() {
 
 constexpr const char* kSimulateHelp =
     "usage: srl simulate FILE [--policy zero|constant|random|sine] [--steps N] [--out DIR]\n\n"
-    "Runs the experiment's world and camera under a simple policy, starting a new roll-out\n"
-    "after each reset, and writes trajectory.csv (time, state, action, reward, end reason),\n"
-    "frames/frame-NNNN.png (upscaled), frames-native/ (sensor resolution), contact_sheet.png\n"
-    "and difference_sheet.png.\n\n"
+    "Runs the experiment's world and sensor under a simple policy, starting a new roll-out\n"
+    "after each reset, and writes trajectory.csv (time, state, action, reward, end reason)\n"
+    "and pictures. Pendulum: frames/frame-NNNN.png (upscaled camera frames), frames-native/\n"
+    "(sensor resolution), contact_sheet.png and difference_sheet.png. Tactile: frames/ (the\n"
+    "scene from the side and the front, with the contact force) and electrodes.png (the\n"
+    "readings over time; the sine policy moves the finger on a circle).\n\n"
     "examples:\n"
     "  srl simulate experiments/pendulum.srl --policy random --steps 200\n"
-    "  srl simulate experiments/pendulum.srl --policy sine --amplitude 30 --frequency 0.6\n\n";
+    "  srl simulate experiments/pendulum.srl --policy sine --amplitude 30 --frequency 0.6\n"
+    "  srl simulate experiments/tactile.srl --policy sine --steps 90\n\n";
 
 bool ParseNumberFlag(const ParsedFlags& flags, const std::string& name, double& out,
                      std::string* error) {
@@ -46,6 +51,45 @@ bool ParseNumberFlag(const ParsedFlags& flags, const std::string& name, double& 
     return false;
   }
   return true;
+}
+
+int SimulateTactileWorld(const Invocation& in, const ParsedFlags& flags,
+                         const runtime::SimulateOptions& common, const LoadResult& loaded,
+                         const lang::RunSpec& run) {
+  runtime::TactileSimulateOptions options;
+  options.policy = common.policy;
+  options.steps = flags.Value("steps") ? common.steps : options.steps;
+  options.seed = common.seed;
+  options.frequency_hz = common.frequency_hz;
+  std::string error;
+  if (!ParseNumberFlag(flags, "amplitude", options.amplitude, &error)) {
+    in.err << "srl simulate: error: " << error << "\n";
+    return kExitBadInput;
+  }
+  const lang::ComponentSpec* sensor = nullptr;
+  for (const lang::ComponentSpec& c : run.components)
+    if (c.keyword == "sensor" && c.type == "tactile_array") sensor = &c;
+  options.output_dir = flags.Value("out").value_or("simulate/" + loaded.experiment->name);
+  try {
+    const runtime::SimulateSummary summary = runtime::SimulateTactile(
+        runtime::ReadConfig<runtime::TactileConfig>(run.Only("world")),
+        sensor ? runtime::ReadConfig<runtime::TactileArrayConfig>(*sensor)
+               : runtime::TactileArrayConfig{},
+        options);
+    in.err << "simulated " << summary.steps << " steps in " << summary.rollouts
+           << " roll-out(s) (" << summary.resets << " reset(s)), reward per step "
+           << summary.reward_per_step << "\n";
+    for (const std::string& file : summary.files)
+      if (file.find("/frames") == std::string::npos) in.out << file << "\n";
+    in.out << options.output_dir << "/frames/ (" << summary.steps << " frames)\n";
+  } catch (const runtime::NumericalError& e) {
+    in.err << "srl simulate: error: " << e.what() << "\n";
+    return kExitRunFailed;
+  } catch (const std::invalid_argument& e) {
+    in.err << "srl simulate: error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  return kExitOk;
 }
 
 }  // namespace
@@ -108,6 +152,7 @@ int RunSimulate(const Invocation& in) {
   const lang::ComponentSpec* camera = nullptr;
   for (const lang::ComponentSpec& c : run.components)
     if (c.keyword == "sensor" && c.type == "camera") camera = &c;
+  if (world.type == "tactile") return SimulateTactileWorld(in, *flags, options, loaded, run);
   if (world.type != "pendulum") {
     in.err << "srl simulate: error: world type '" << world.type
            << "' cannot be simulated by this build yet\n";
