@@ -137,9 +137,8 @@ int IterationsDone(const std::string& folder) {
 // running runs with their iteration, ETA), one line per finished job otherwise.
 class BatchProgress : public batch::BatchObserver {
  public:
-  BatchProgress(const batch::BatchPlan& plan, std::ostream& err, ProgressPrinter::Mode mode,
-                int parallel)
-      : plan_(plan), err_(err), mode_(mode), parallel_(std::max(1, parallel)) {}
+  BatchProgress(const batch::BatchPlan& plan, std::ostream& err, ProgressPrinter::Mode mode)
+      : plan_(plan), err_(err), mode_(mode) {}
 
   void OnPlan(const std::vector<int>& to_execute) override {
     total_ = static_cast<int>(to_execute.size());
@@ -148,7 +147,6 @@ class BatchProgress : public batch::BatchObserver {
     if (mode_ == ProgressPrinter::Mode::kLines)
       err_ << "srl batch: " << total_ << " of " << plan_.jobs.size() << " jobs to execute\n";
   }
-  void OnJobStart(int job) override { (void)job; }
   void OnJobEnd(int job, bool ok, const std::string& message) override;
   void OnTick(const std::vector<batch::RunningRun>& running) override;
   void Finish() {
@@ -163,7 +161,6 @@ class BatchProgress : public batch::BatchObserver {
   const batch::BatchPlan& plan_;
   std::ostream& err_;
   ProgressPrinter::Mode mode_;
-  int parallel_;
   int total_ = 0, done_ = 0, runs_left_ = 0, runs_done_ = 0;
   Clock::time_point started_ = Clock::now(), last_draw_;
   bool line_open_ = false;
@@ -264,7 +261,7 @@ int Execute(const batch::BatchPlan& plan, const batch::BatchOptions& options,
   const ProgressPrinter::Mode mode = flags.Has("quiet")   ? ProgressPrinter::Mode::kQuiet
                                      : in.err_is_terminal ? ProgressPrinter::Mode::kTerminal
                                                           : ProgressPrinter::Mode::kLines;
-  BatchProgress progress(plan, in.err, mode, options.parallel);
+  BatchProgress progress(plan, in.err, mode);
   batch::ReportRenderer renderer;
   batch::BatchSummary summary;
   {
