@@ -10,8 +10,12 @@ function(srl_add_test)
   if(NOT labels)
     set(labels unit)
   endif()
+  set(timeout 900)
+  if("slow" IN_LIST labels)
+    set(timeout 7200)  # learning over several seeds
+  endif()
   gtest_discover_tests(${T_NAME} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                       PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
+                       PROPERTIES LABELS "${labels}" TIMEOUT ${timeout} DISCOVERY_TIMEOUT 60)
 endfunction()
 
 set(SRL_TEST_DIRS
@@ -25,7 +29,8 @@ set(SRL_TEST_DIRS
     runtime/graph
     runtime/run
     runtime/batch
-    cli)
+    cli
+    learning)
 foreach(dir IN LISTS SRL_TEST_DIRS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
