@@ -66,4 +66,25 @@ Rgb Viridis(double t) {
   return {mix(a.r, b.r), mix(a.g, b.g), mix(a.b, b.b)};
 }
 
+Rgb CyclicColour(double t) {
+  // Hand-made after matplotlib's "twilight" idea: a loop from dark through blue to light and
+  // back through red, RGB stops every eighth of a turn, linearly interpolated. The light
+  // stop is a grey, not white, so that points stay visible on the white panel.
+  static constexpr std::array<Rgb, 9> kStops = {
+      Rgb{47, 30, 62},    Rgb{58, 72, 140},   Rgb{70, 120, 190},
+      Rgb{130, 165, 205}, Rgb{195, 190, 200}, Rgb{215, 150, 125},
+      Rgb{195, 95, 70},   Rgb{125, 45, 62},   Rgb{47, 30, 62}};
+  if (!std::isfinite(t)) t = 0;
+  t -= std::floor(t);
+  const double position = t * (kStops.size() - 1);
+  const size_t low = std::min(static_cast<size_t>(position), kStops.size() - 2);
+  const double f = position - low;
+  auto mix = [f](uint8_t a, uint8_t b) {
+    return static_cast<uint8_t>(std::lround(a + f * (static_cast<double>(b) - a)));
+  };
+  const Rgb& a = kStops[low];
+  const Rgb& b = kStops[low + 1];
+  return {mix(a.r, b.r), mix(a.g, b.g), mix(a.b, b.b)};
+}
+
 }  // namespace srl::runtime

@@ -51,5 +51,9 @@ double TextWidth(const std::string& text, double size);
 const std::vector<Rgb>& SeriesPalette();
 /// Viridis colour map (perceptually uniform, colour-blind safe) at t in [0, 1] (clamped).
 Rgb Viridis(double t);
+/// A cyclic colour map for angles, t in [0, 1) going once round (t wraps, so 0 and 1 give
+/// the same colour): dark at 0 (-pi), blue at 0.25, light grey at 0.5 (0), red at 0.75; the
+/// two halves differ in hue (blue against red) and match in lightness.
+Rgb CyclicColour(double t);
 
 }  // namespace srl::runtime

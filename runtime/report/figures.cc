@@ -92,8 +92,9 @@ void DrawLatentScatters(const std::vector<LatentScatter>& scatters, Canvas& canv
     }
     for (size_t i = 0; i < scatter.colourings.size(); ++i) {
       const auto& [name, values] = scatter.colourings[i];
+      const bool cyclic = i < scatter.cyclic.size() && scatter.cyclic[i];
       DrawScatterPanel(scatter.points, values, name, "", static_cast<double>(i) * kPanelWidth,
-                       top + kRowTitleHeight, kPanelWidth, kPanelHeight, canvas);
+                       top + kRowTitleHeight, kPanelWidth, kPanelHeight, canvas, cyclic);
     }
   }
 }

@@ -52,6 +52,9 @@ struct LatentScatter {
   std::string title;
   Eigen::MatrixXd points;                                           // N x 3
   std::vector<std::pair<std::string, Eigen::VectorXd>> colourings;  // e.g. {"angle", theta}
+  /// Per colouring (missing entries: false): the values are angles in radians, coloured on
+  /// a cyclic map over (-pi, pi] so that -pi and pi look alike.
+  std::vector<bool> cyclic;
 };
 
 /// One panel per colouring (3-D scatter, fixed oblique orthographic view, axes box, colour

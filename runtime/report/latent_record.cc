@@ -167,10 +167,12 @@ LatentScatter ScatterFromLatent(const std::string& title, const LatentRecord& re
   scatter.points.leftCols(used) = record.latent.leftCols(used);
   for (size_t j = 0; j < record.state_names.size(); ++j) {
     Eigen::VectorXd values = record.states.col(static_cast<Eigen::Index>(j));
-    if (IsAngleName(record.state_names[j])) {
+    const bool angle = IsAngleName(record.state_names[j]);
+    if (angle) {
       for (double& v : values) v = WrapAngle(v);
     }
     scatter.colourings.emplace_back(record.state_names[j], values);
+    scatter.cyclic.push_back(angle);
   }
   return scatter;
 }

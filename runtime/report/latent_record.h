@@ -28,7 +28,7 @@ void WriteLatentCsv(const LatentRecord& record, const std::string& path);
 std::optional<LatentRecord> ParseLatentCsv(const std::string& text, std::string* error);
 /// The scatter of a record coloured by each state column (angles wrapped for display
 /// where the name says theta, i.e. ends in "theta": to (-pi, pi]; "thetadot" is a rate and
-/// stays as it is).
+/// stays as it is). Wrapped columns are marked cyclic.
 LatentScatter ScatterFromLatent(const std::string& title, const LatentRecord& record);
 
 }  // namespace srl::runtime

@@ -101,8 +101,10 @@ void DrawBox(const ScatterProjection& projection, Point centre, Canvas& canvas) 
   }
 }
 
-void DrawColourBar(const std::string& name, double low, double high, double x, double top,
-                   double bottom, Canvas& canvas) {
+using ColourMap = Rgb (*)(double);
+
+void DrawColourBar(const std::string& name, ColourMap map, double low, double high, double x,
+                   double top, double bottom, Canvas& canvas) {
   constexpr int kSteps = 64;
   constexpr double kBarWidth = 10;
   const double step_height = (bottom - top) / kSteps;
@@ -111,7 +113,7 @@ void DrawColourBar(const std::string& name, double low, double high, double x, d
     // Each step overlaps the one above by half a unit so antialiased edges leave no seams.
     const double overlap = i + 1 < kSteps ? 0.5 : 0.0;
     canvas.FillRect(x, bottom - (i + 1) * step_height - overlap, kBarWidth, step_height + overlap,
-                    Viridis(t));
+                    map(t));
   }
   canvas.StrokeRect(x, top, kBarWidth, bottom - top, kInk, 0.7);
   canvas.Text({x + kBarWidth / 2, top - 8}, name, {kLabelSize, kInk, TextAnchor::kMiddle});
@@ -201,7 +203,7 @@ ScatterProjection PanelProjection(const Eigen::MatrixXd& points, bool has_title,
 
 void DrawScatterPanel(const Eigen::MatrixXd& points, const Eigen::VectorXd& colour,
                       const std::string& colour_name, const std::string& title, double left,
-                      double top, double width, double height, Canvas& canvas) {
+                      double top, double width, double height, Canvas& canvas, bool cyclic) {
   if (points.cols() != 3 || colour.size() != points.rows()) {
     throw std::invalid_argument("scatter panel '" + title + "': points are " +
                                 std::to_string(points.rows()) + " x " +
@@ -219,8 +221,9 @@ void DrawScatterPanel(const Eigen::MatrixXd& points, const Eigen::VectorXd& colo
                 {kTitleSize, kInk, TextAnchor::kMiddle, true});
   }
   DrawBox(projection, centre, canvas);
-  double colour_low, colour_high;
-  FiniteRange(colour, colour_low, colour_high);
+  double colour_low = -std::numbers::pi, colour_high = std::numbers::pi;
+  if (!cyclic) FiniteRange(colour, colour_low, colour_high);
+  const ColourMap map = cyclic ? CyclicColour : Viridis;
   std::vector<Eigen::Index> order;
   std::vector<double> depth(points.rows());
   for (Eigen::Index i = 0; i < points.rows(); ++i) {
@@ -233,13 +236,13 @@ void DrawScatterPanel(const Eigen::MatrixXd& points, const Eigen::VectorXd& colo
   const double span = colour_high > colour_low ? colour_high - colour_low : 1.0;
   for (Eigen::Index i : order) {
     const Rgb fill = !has_bar                   ? SeriesPalette().front()
-                     : std::isfinite(colour[i]) ? Viridis((colour[i] - colour_low) / span)
+                     : std::isfinite(colour[i]) ? map((colour[i] - colour_low) / span)
                                                 : kNoValue;
     canvas.FillCircle(projection.Project(points.row(i).transpose()), kPointRadius, fill);
   }
   if (has_bar) {
-    DrawColourBar(colour_name, colour_low, colour_high, cube_right + 14, top + title_height + 30,
-                  top + height - 30, canvas);
+    DrawColourBar(colour_name, map, colour_low, colour_high, cube_right + 14,
+                  top + title_height + 30, top + height - 30, canvas);
   }
 }
 

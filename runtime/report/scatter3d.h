@@ -51,10 +51,11 @@ ScatterProjection PanelProjection(const Eigen::MatrixXd& points, bool has_title,
                                   double height);
 
 /// One panel in the rectangle (left, top, width, height): title, axes box with ticks, the
-/// points, and (unless colour_name is empty) a colour bar for `colour`.
+/// points, and (unless colour_name is empty) a colour bar for `colour`: viridis over the
+/// values' finite range, or with `cyclic` CyclicColour over [-pi, pi].
 /// @throws std::invalid_argument when points is not N x 3 or colour is not N long.
 void DrawScatterPanel(const Eigen::MatrixXd& points, const Eigen::VectorXd& colour,
                       const std::string& colour_name, const std::string& title, double left,
-                      double top, double width, double height, Canvas& canvas);
+                      double top, double width, double height, Canvas& canvas, bool cyclic = false);
 
 }  // namespace srl::runtime

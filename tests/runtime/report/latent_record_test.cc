@@ -95,6 +95,7 @@ TEST(LatentRecordTest, ScatterPadsToThreeDimensionsAndWrapsTheta) {
   EXPECT_EQ(scatter.points.col(2), Eigen::Vector3d::Zero());
   ASSERT_EQ(scatter.colourings.size(), 2u);
   EXPECT_EQ(scatter.colourings[0].first, "theta");
+  EXPECT_EQ(scatter.cyclic, (std::vector<bool>{true, false}));
   const Eigen::VectorXd& theta = scatter.colourings[0].second;
   EXPECT_NEAR(theta[0], -std::numbers::pi / 2, 1e-12);  // 3 pi / 2 wraps
   EXPECT_EQ(theta[1], std::numbers::pi);                // pi stays

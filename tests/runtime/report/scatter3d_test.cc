@@ -91,6 +91,31 @@ TEST(ScatterPanelTest, PointsArePaintedFarToNearInTheirColours) {
                std::invalid_argument);
 }
 
+TEST(ColourMapTest, CyclicMapClosesOnItself) {
+  EXPECT_EQ(CyclicColour(0), CyclicColour(1));
+  EXPECT_EQ(CyclicColour(0.25), CyclicColour(1.25));
+  EXPECT_EQ(CyclicColour(-0.25), CyclicColour(0.75));
+  EXPECT_EQ(CyclicColour(0.5), (Rgb{195, 190, 200}));  // angle 0: light grey, not white
+  EXPECT_EQ(Viridis(0), (Rgb{68, 1, 84}));
+  EXPECT_EQ(Viridis(2), (Rgb{253, 231, 37}));  // clamped
+}
+
+TEST(ScatterPanelTest, CyclicColouringGivesMinusPiAndPiOneColour) {
+  Eigen::MatrixXd points(3, 3);
+  points << 0, 0, 0, 1, 1, 1, 2, 0, 1;
+  const Eigen::Vector3d angle(-std::numbers::pi, std::numbers::pi, 0);
+  SvgCanvas canvas(400, 300);
+  DrawScatterPanel(points, angle, "theta", "", 0, 0, 400, 300, canvas, true);
+  const std::string svg = canvas.Finish();
+  const std::string dark = "fill=\"#2f1e3e\"/>";  // CyclicColour(0)
+  size_t circles_in_dark = 0;
+  for (size_t at = svg.find("<circle"); at != std::string::npos; at = svg.find("<circle", at + 1)) {
+    circles_in_dark += svg.compare(svg.find("fill=", at), dark.size(), dark) == 0;
+  }
+  EXPECT_EQ(circles_in_dark, 2u);
+  EXPECT_NE(svg.find("fill=\"#c3bec8\"/>"), std::string::npos);  // angle 0
+}
+
 TEST(ScatterPanelTest, PngPointsSitAtTheirProjectedPixels) {
   Eigen::MatrixXd points(3, 3);
   points << 0, 0, 0, 1, 1, 1, 0.5, 0.2, 0.9;
