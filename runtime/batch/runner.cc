@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -99,18 +100,27 @@ std::string RunFailure(const Job& job, const JobState& state, int status) {
   return reason;
 }
 
+// Runs the workers; after each round of reaping, `on_progress` is told which run jobs are
+// still queued or running, so that aggregates whose inputs are all done can be made.
 class Executor {
  public:
+  using Progress = std::function<void(const std::vector<bool>& pending)>;
   Executor(const BatchPlan& plan, const BatchOptions& options, BatchObserver& observer,
            std::vector<JobState>& states, BatchSummary& summary)
-      : plan_(plan), options_(options), observer_(observer), states_(states), summary_(summary) {}
+      : plan_(plan),
+        options_(options),
+        observer_(observer),
+        states_(states),
+        summary_(summary),
+        pending_(plan.jobs.size(), false) {}
 
-  void RunAll(std::vector<int> queue);
+  void RunAll(std::vector<int> queue, const Progress& on_progress);
   /// Why each executed run that did not complete failed, by job.
   const std::map<int, std::string>& failures() const { return failures_; }
+  const std::vector<bool>& pending() const { return pending_; }
 
  private:
-  void Reap(bool block);
+  void Reap();
   void Forward(int signal);
 
   const BatchPlan& plan_;
@@ -120,10 +130,13 @@ class Executor {
   BatchSummary& summary_;
   std::map<pid_t, RunningRun> running_;
   std::map<int, std::string> failures_;
+  std::vector<bool> pending_;
 };
 
-void Executor::RunAll(std::vector<int> queue) {
+void Executor::RunAll(std::vector<int> queue, const Progress& on_progress) {
+  for (int job : queue) pending_[job] = true;
   std::reverse(queue.begin(), queue.end());
+  on_progress(pending_);
   int forwarded = 0;
   while (!queue.empty() || !running_.empty()) {
     const int stop = StopSignal();
@@ -143,15 +156,16 @@ void Executor::RunAll(std::vector<int> queue) {
     std::vector<RunningRun> running;
     for (const auto& [pid, run] : running_) running.push_back(run);
     observer_.OnTick(running);
-    Reap(false);
+    Reap();
+    if (forwarded == 0) on_progress(pending_);
     if (!running_.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
 }
 
-void Executor::Reap(bool block) {
+void Executor::Reap() {
   while (!running_.empty()) {
     int status = 0;
-    const pid_t pid = waitpid(-1, &status, block ? 0 : WNOHANG);
+    const pid_t pid = waitpid(-1, &status, WNOHANG);
     if (pid == 0) return;
     if (pid < 0) {
       if (errno == EINTR) continue;
@@ -161,6 +175,7 @@ void Executor::Reap(bool block) {
     if (it == running_.end()) continue;
     const int job = it->second.job;
     running_.erase(it);
+    pending_[job] = false;
     const Job& run = plan_.jobs[job];
     states_[job] = RunJobState(*run.run, run.outputs.front());
     const bool ok = states_[job].freshness == Freshness::kFresh;
@@ -184,7 +199,8 @@ std::vector<JobState> InitialStates(const BatchPlan& plan) {
 
 // Runs one table, figure or the index; a failure is recorded, the batch goes on.
 void RunAggregate(const BatchPlan& plan, int j, const std::vector<JobState>& states,
-                  Renderer& renderer, BatchObserver& observer, BatchSummary& summary) {
+                  Renderer& renderer, BatchObserver& observer, BatchSummary& summary,
+                  std::vector<std::string>& failures) {
   const Job& job = plan.jobs[j];
   const std::string key = AggregateKey(plan, job, states);
   if (AggregateJobState(plan, job, key).freshness == Freshness::kFresh) {
@@ -202,7 +218,7 @@ void RunAggregate(const BatchPlan& plan, int j, const std::vector<JobState>& sta
     observer.OnJobEnd(j, true, "");
   } catch (const std::exception& e) {
     // A table or figure that cannot be drawn must not cost the other results.
-    summary.failures.push_back(job.name + ": " + e.what());
+    failures.push_back(job.name + ": " + e.what());
     observer.OnJobEnd(j, false, e.what());
   }
 }
@@ -254,9 +270,23 @@ BatchSummary ExecuteBatch(const BatchPlan& plan, const BatchOptions& options, Re
     }
   }
   observer.OnPlan(to_execute);
+  // Tables and figures are made as soon as every run they read is done, so a long batch
+  // delivers each experiment's results when its runs end; the index comes last.
+  std::vector<std::string> aggregate_failures;
+  std::vector<bool> made(plan.jobs.size(), false);
+  const auto make_ready = [&](const std::vector<bool>& pending) {
+    for (size_t j = 0; options.aggregate && j < plan.jobs.size(); ++j) {
+      const Job& job = plan.jobs[j];
+      if (job.kind == JobKind::kRun || job.kind == JobKind::kIndex || made[j]) continue;
+      if (StopSignal() != 0) return;
+      if (std::any_of(job.inputs.begin(), job.inputs.end(), [&](int i) { return pending[i]; }))
+        continue;
+      made[j] = true;
+      RunAggregate(plan, j, states, renderer, observer, summary, aggregate_failures);
+    }
+  };
   Executor executor(plan, options, observer, states, summary);
-  executor.RunAll(queue);
-  summary.stop_signal = StopSignal();
+  executor.RunAll(queue, make_ready);
   const std::set<int> selected(options.selected_runs.begin(), options.selected_runs.end());
   for (int j : selected) {
     const auto failure = executor.failures().find(j);
@@ -266,13 +296,16 @@ BatchSummary ExecuteBatch(const BatchPlan& plan, const BatchOptions& options, Re
       summary.failures.push_back(plan.jobs[j].name + ": " + states[j].reason);
     }
   }
-  if (summary.stop_signal != 0 || !options.aggregate) return summary;
-  for (size_t j = 0; j < plan.jobs.size(); ++j) {
-    // An interrupt between two tables stops there; each output is complete or absent.
-    if ((summary.stop_signal = StopSignal()) != 0) break;
-    if (plan.jobs[j].kind != JobKind::kRun)
-      RunAggregate(plan, j, states, renderer, observer, summary);
+  if (StopSignal() == 0 && options.aggregate) {
+    make_ready(executor.pending());
+    if (StopSignal() == 0) {
+      RunAggregate(plan, static_cast<int>(plan.jobs.size()) - 1, states, renderer, observer,
+                   summary, aggregate_failures);
+    }
   }
+  summary.stop_signal = StopSignal();
+  summary.failures.insert(summary.failures.end(), aggregate_failures.begin(),
+                          aggregate_failures.end());
   return summary;
 }
 
