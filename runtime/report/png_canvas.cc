@@ -54,6 +54,10 @@ std::string RasterText(const std::string& text) {
       out += '-';
     } else if (sequence == "\u00d7") {
       out += 'x';
+    } else if (sequence == "\u03c0") {
+      out += "pi";
+    } else if (sequence == "\u03b8") {
+      out += "theta";
     } else {
       out += '?';
     }

@@ -34,7 +34,8 @@ class PngCanvas : public Canvas {
 
 /// Width of `text` in OpenCV's raster font at font `size`, in logical units.
 double RasterTextWidth(const std::string& text, double size);
-/// `text` reduced to what the raster font can draw: ± -> "+/-", other non-ASCII -> "?".
+/// `text` reduced to what the raster font can draw: ± -> "+/-", − – — -> "-", × -> "x",
+/// π -> "pi", θ -> "theta", other non-ASCII -> "?", control characters -> " ".
 std::string RasterText(const std::string& text);
 
 }  // namespace srl::runtime

@@ -103,9 +103,25 @@ void DrawBox(const ScatterProjection& projection, Point centre, Canvas& canvas) 
 
 using ColourMap = Rgb (*)(double);
 
+// Nice-number ticks, or for the angle map multiples of pi/2 labelled as such.
+std::vector<std::pair<double, std::string>> ColourBarTicks(ColourMap map, double low, double high) {
+  std::vector<std::pair<double, std::string>> ticks;
+  if (map == CyclicColour) {
+    const double pi = std::numbers::pi;
+    return {{-pi, "\u2212\u03c0"},
+            {-pi / 2, "\u2212\u03c0/2"},
+            {0, "0"},
+            {pi / 2, "\u03c0/2"},
+            {pi, "\u03c0"}};
+  }
+  const AxisTicks nice = NiceTicks(low, high, 5);
+  for (double v : nice.values) ticks.emplace_back(v, TickLabel(v, nice.decimals));
+  return ticks;
+}
+
 void DrawColourBar(const std::string& name, ColourMap map, double low, double high, double x,
                    double top, double bottom, Canvas& canvas) {
-  constexpr int kSteps = 64;
+  constexpr int kSteps = 128;
   constexpr double kBarWidth = 10;
   const double step_height = (bottom - top) / kSteps;
   for (int i = 0; i < kSteps; ++i) {
@@ -117,11 +133,10 @@ void DrawColourBar(const std::string& name, ColourMap map, double low, double hi
   }
   canvas.StrokeRect(x, top, kBarWidth, bottom - top, kInk, 0.7);
   canvas.Text({x + kBarWidth / 2, top - 8}, name, {kLabelSize, kInk, TextAnchor::kMiddle});
-  const AxisTicks ticks = NiceTicks(low, high, 5);
-  for (double v : ticks.values) {
+  for (const auto& [v, label] : ColourBarTicks(map, low, high)) {
     const double y = high > low ? bottom - (v - low) / (high - low) * (bottom - top) : bottom;
     canvas.Line({x + kBarWidth, y}, {x + kBarWidth + 3, y}, kInk, 0.7);
-    canvas.Text({x + kBarWidth + 5, y + kTickSize * 0.35}, TickLabel(v, ticks.decimals),
+    canvas.Text({x + kBarWidth + 5, y + kTickSize * 0.35}, label,
                 {kTickSize, kInk, TextAnchor::kStart});
   }
 }

@@ -113,7 +113,8 @@ TEST(ScatterPanelTest, CyclicColouringGivesMinusPiAndPiOneColour) {
     circles_in_dark += svg.compare(svg.find("fill=", at), dark.size(), dark) == 0;
   }
   EXPECT_EQ(circles_in_dark, 2u);
-  EXPECT_NE(svg.find("fill=\"#c3bec8\"/>"), std::string::npos);  // angle 0
+  EXPECT_NE(svg.find("fill=\"#c3bec8\"/>"), std::string::npos);      // angle 0
+  EXPECT_NE(svg.find(">\u2212\u03c0/2</text>"), std::string::npos);  // bar ticks in pi
 }
 
 TEST(ScatterPanelTest, PngPointsSitAtTheirProjectedPixels) {
