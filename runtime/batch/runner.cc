@@ -1,6 +1,7 @@
 #include "runtime/batch/runner.h"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -31,6 +32,7 @@ struct WorkerLaunch {
   std::vector<std::string> args;
   std::string log_path;
   std::string header;
+  int lock_fd = -1;  // the run folder's lock, handed to the worker
 };
 
 WorkerLaunch MakeLaunch(const BatchPlan& plan, const Job& job, const BatchOptions& options,
@@ -64,6 +66,9 @@ WorkerLaunch MakeLaunch(const BatchPlan& plan, const Job& job, const BatchOption
   const int null = open("/dev/null", O_RDONLY | O_CLOEXEC);
   if (log < 0 || null < 0) _exit(127);
   if (write(log, launch.header.data(), launch.header.size()) < 0) _exit(127);
+  // A copy without close-on-exec: this worker, and no other child, keeps the lock until it
+  // ends, even when the batch dies first.
+  if (dup(launch.lock_fd) < 0) _exit(127);
   dup2(null, STDIN_FILENO);
   dup2(log, STDOUT_FILENO);
   dup2(log, STDERR_FILENO);
@@ -71,10 +76,27 @@ WorkerLaunch MakeLaunch(const BatchPlan& plan, const Job& job, const BatchOption
   _exit(127);
 }
 
+// Takes `<run folder>/batch.lock` so that two batches sharing a results folder never run one
+// run at the same time; -1 when another process holds it. The lock is released by the system
+// when its holders end, however they end.
+int LockRunFolder(const std::string& folder) {
+  const std::string path = (fs::path(folder) / "batch.lock").string();
+  const int fd = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error("cannot open " + path + ": " + strerror(errno));
+  if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    close(fd);
+    return -1;
+  }
+  return fd;
+}
+
+// Starts the worker of `job`; -1 when its folder is locked by another batch.
 pid_t StartWorker(const BatchPlan& plan, const Job& job, const BatchOptions& options,
                   bool resumable) {
   fs::create_directories(job.outputs.front());
-  const WorkerLaunch launch = MakeLaunch(plan, job, options, resumable);
+  WorkerLaunch launch = MakeLaunch(plan, job, options, resumable);
+  launch.lock_fd = LockRunFolder(job.outputs.front());
+  if (launch.lock_fd < 0) return -1;
   std::vector<char*> argv;
   for (const std::string& arg : launch.args) argv.push_back(const_cast<char*>(arg.c_str()));
   argv.push_back(nullptr);
@@ -82,6 +104,7 @@ pid_t StartWorker(const BatchPlan& plan, const Job& job, const BatchOptions& opt
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error(std::string("cannot start a worker: ") + strerror(errno));
   if (pid == 0) ExecWorker(launch, argv, parent);
+  close(launch.lock_fd);  // the worker holds it now
   return pid;
 }
 
@@ -149,8 +172,15 @@ void Executor::RunAll(std::vector<int> queue, const Progress& on_progress) {
       const int job = queue.back();
       queue.pop_back();
       observer_.OnJobStart(job);
-      running_[StartWorker(plan_, plan_.jobs[job], options_, states_[job].resumable)] = {
-          job, Clock::now()};
+      const pid_t pid = StartWorker(plan_, plan_.jobs[job], options_, states_[job].resumable);
+      if (pid < 0) {
+        pending_[job] = false;
+        failures_[job] = "being run by another batch (" + plan_.jobs[job].outputs.front() +
+                         "/batch.lock is held)";
+        observer_.OnJobEnd(job, false, failures_[job]);
+        continue;
+      }
+      running_[pid] = {job, Clock::now()};
       ++summary_.executed;
     }
     std::vector<RunningRun> running;

@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -352,6 +353,21 @@ TEST_F(BatchCliTest, FailedRunIsRecordedNotRetriedAndShownInItsTable) {
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(Starts()["f/broken/seed-1"], 2);
   EXPECT_EQ(Starts()["f/a/seed-1"], 1);
+}
+
+TEST_F(BatchCliTest, RunLockedByAnotherBatchIsLeftToIt) {
+  const fs::path folder = scratch_ / "res/runs/two/b/seed-0";
+  fs::create_directories(folder);
+  const int lock = open((folder / "batch.lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_EQ(flock(lock, LOCK_EX | LOCK_NB), 0);
+  Result r = Srl("batch exp --out res -j 2 --quiet");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("two/b/seed-0: being run by another batch"), std::string::npos) << r.err;
+  EXPECT_EQ(Starts().count("two/b/seed-0"), 0u);
+  close(lock);
+  r = Srl("batch exp --out res --quiet");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(Starts(), kEveryRunOnce);
 }
 
 TEST_F(BatchCliTest, LatentFigureDrawsTheLatentCsvOfItsVariantsFirstSeed) {
