@@ -40,6 +40,7 @@ void WriteLatentOutputs(const RunSetup& setup, const FeatureStage& features,
   record.latent = encoder->Encode(observations);
   const std::filesystem::path dir(folder);
   WriteLatentCsv(record, (dir / "latent.csv").string());
+  WriteLatentScatter(ScatterFromLatent(setup.name, record), (dir / "latent").string());
 
   const auto [image_rows, image_cols] = ImageShape(setup);
   if (image_rows * image_cols == 0 || image_rows * image_cols > observation_size) return;

@@ -1,5 +1,5 @@
 // What a run with a learned encoder leaves for a person to look at: the latent codes of its
-// last data window beside the true states (latent.csv, for Fig. 5 and 6 style scatters) and a
+// last data window beside the true states (latent.csv and its scatter, as in Fig. 5 and 6) and a
 // few observations next to their reconstructions (reconstructions.png).
 #pragma once
 
@@ -18,7 +18,9 @@ inline constexpr int kLatentStateColumns = 2;
 /// Observations shown in reconstructions.png, spread evenly over the window.
 inline constexpr int kReconstructionCount = 10;
 
-/// Writes `folder`/latent.csv and `folder`/reconstructions.png for the observations of
+/// Writes `folder`/latent.csv, its scatter latent.svg and latent.png (the first three latent
+/// dimensions, one panel per state column) and `folder`/reconstructions.png for the
+/// observations of
 /// `rollouts` (every step's observation before the step). No-op without an encoder; no
 /// picture when the observation is not an image the sensor can lay out.
 /// @throws std::runtime_error when a file cannot be written.

@@ -54,6 +54,8 @@ TEST_F(LatentExportTest, EncoderRunWritesLatentCodesBesideTheTrueStates) {
   // Pendulum states start hanging: theta near pi somewhere in the window.
   EXPECT_GT(record->states.col(0).maxCoeff(), 2.0);
 
+  EXPECT_TRUE(fs::exists(folder_ / "latent.svg"));
+  EXPECT_FALSE(cv::imread((folder_ / "latent.png").string()).empty());
   const cv::Mat picture = cv::imread((folder_ / "reconstructions.png").string(),
                                      cv::IMREAD_UNCHANGED);
   ASSERT_FALSE(picture.empty());
@@ -65,6 +67,7 @@ TEST_F(LatentExportTest, RawFeatureRunWritesNoLatentCodes) {
   ASSERT_EQ(outcome.status, RunStatus::kCompleted);
   EXPECT_FALSE(fs::exists(folder_ / "latent.csv"));
   EXPECT_FALSE(fs::exists(folder_ / "reconstructions.png"));
+  EXPECT_FALSE(fs::exists(folder_ / "latent.png"));
 }
 
 }  // namespace
