@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "runtime/core/atomic_file.h"
@@ -72,6 +73,16 @@ void CheckCurve(const fs::path& folder, int planned, JobState& state) {
   }
 }
 
+// Rows of a readable curve.csv, else a count that rules out resuming. An iteration writes
+// curve.csv before its checkpoint, so a curve short of the last iteration means the
+// checkpoint is too: resuming then continues with iterations left to run.
+int CurveRows(const std::string& folder) {
+  std::string text, error;
+  if (!TryRead(fs::path(folder) / "curve.csv", &text)) return 0;
+  const auto records = ParseCurveCsv(text, &error);
+  return records ? static_cast<int>(records->size()) : std::numeric_limits<int>::max();
+}
+
 }  // namespace
 
 const char* FreshnessName(Freshness freshness) {
@@ -101,7 +112,8 @@ JobState RunJobState(const lang::RunSpec& run, const std::string& folder) {
       return {Freshness::kFailed, FailureText(*manifest), manifest->iterations_completed};
     case RunStatus::kRunning:
       return {Freshness::kStale, Incomplete(manifest->iterations_completed, planned),
-              manifest->iterations_completed, manifest->iterations_completed < planned};
+              manifest->iterations_completed,
+              manifest->iterations_completed < planned && CurveRows(folder) < planned + 1};
     case RunStatus::kCompleted:
       break;
   }

@@ -26,8 +26,9 @@ struct JobState {
   /// "corrupt curve.csv: ...", "failed in learn.dual at iteration 2: ...".
   std::string reason;
   int iterations_done = 0;  // runs: iterations completed according to curve.csv
-  /// Runs: the folder holds an interrupted run of the same key with iterations left, which
-  /// its checkpoint continues; any other stale or failed run starts afresh.
+  /// Runs: the folder holds an interrupted run of the same key with iterations left (by its
+  /// manifest and its curve), which its checkpoint continues; any other stale or failed run
+  /// starts afresh.
   bool resumable = false;
 };
 

@@ -35,6 +35,7 @@ TEST_F(FreshnessTest, CompletedRunWithItsKeyIsFresh) {
   const JobState state = State();
   EXPECT_EQ(state.freshness, Freshness::kFresh) << state.reason;
   EXPECT_EQ(state.iterations_done, 2);
+  EXPECT_FALSE(state.resumable);
 }
 
 TEST_F(FreshnessTest, EmptyFolderIsMissing) { EXPECT_EQ(State().freshness, Freshness::kMissing); }
@@ -73,9 +74,16 @@ TEST_F(FreshnessTest, InterruptedRunIsIncomplete) {
   manifest.status = RunStatus::kRunning;
   manifest.iterations_completed = 1;
   WriteManifest(manifest);
-  const JobState state = State();
+  JobState state = State();
   EXPECT_EQ(state.freshness, Freshness::kStale);
   EXPECT_EQ(state.reason, "incomplete (1 of 2 iterations)");
+  EXPECT_TRUE(state.resumable);
+  WriteFileAtomically(folder_ + "/curve.csv", CurveCsv(testing::Records(1, 0.0)));
+  EXPECT_TRUE(State().resumable);
+  // Killed after the last iteration's curve and checkpoint but before its manifest: the
+  // checkpoint holds a finished run, which starts afresh rather than resuming.
+  WriteFileAtomically(folder_ + "/curve.csv", CurveCsv(testing::Records(2, 0.0)));
+  EXPECT_FALSE(State().resumable);
 }
 
 TEST_F(FreshnessTest, FailedRunWithItsKeyIsDoneAndFailed) {
