@@ -1,4 +1,4 @@
-// Helpers of the batch tests: experiments loaded from text, run folders written as a
+// Shared by the batch tests: experiments loaded from text, run folders written as a
 // finished run would leave them, a scratch folder per test.
 #pragma once
 
