@@ -105,13 +105,17 @@ void ReportRenderer::Curves(const lang::ComponentSpec& figure,
                             const std::vector<GroupCurves>& groups, const std::string& stem) {
   LineChart chart;
   chart.title = BlockText(figure, "title");
-  for (const GroupCurves& group : groups) {
+  // Each variant's mean policy in its own colour, dashed and without bars, beside it.
+  for (size_t g = 0; g < groups.size(); ++g) {
+    const GroupCurves& group = groups[g];
     const std::string runs = std::to_string(group.runs.size()) + " runs" +
                              (group.failed ? ", " + std::to_string(group.failed) + " failed" : "");
-    chart.series.push_back(SeriesFromRuns(group.label + " (" + runs + ")", group.runs));
-  }
-  for (const GroupCurves& group : groups) {
-    chart.series.push_back(MeanPolicySeriesFromRuns(group.label + " (mean policy)", group.runs));
+    CurveSeries stochastic = SeriesFromRuns(group.label + " (" + runs + ")", group.runs);
+    stochastic.style.colour_index = static_cast<int>(g);
+    CurveSeries mean = MeanPolicySeriesFromRuns(group.label + " (mean policy)", group.runs);
+    mean.style = {static_cast<int>(g), true, false};
+    chart.series.push_back(std::move(stochastic));
+    chart.series.push_back(std::move(mean));
   }
   WriteLineChart(chart, stem);
 }
