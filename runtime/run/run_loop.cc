@@ -259,7 +259,15 @@ void RunLoop::Finish(RunOutcome& outcome) {
 RunOutcome RunLoop::Run() {
   RunOutcome outcome;
   StartManifest();
-  if (TryResume()) outcome.resumed_at = state_.completed_iterations;
+  if (TryResume()) {
+    outcome.resumed_at = state_.completed_iterations;
+    // The folder's other files may be older or damaged: they are restored from the
+    // checkpoint, so that even a resumed finished run leaves a consistent folder.
+    WriteFileAtomically(Path("curve.csv"), CurveCsv(state_.records));
+    WriteFileAtomically(Path("timings.csv"), TimingsCsv(state_.times));
+    manifest_.iterations_completed = state_.completed_iterations;
+    WriteFileAtomically(Path("manifest.json"), ManifestJson(manifest_));
+  }
   observer_.OnStart(spec_.name, setup_.loop.iterations, outcome.resumed_at);
   int iteration = state_.completed_iterations + 1;
   try {

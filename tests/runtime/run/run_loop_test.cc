@@ -92,6 +92,24 @@ TEST_F(RunLoopTest, InterruptedRunResumesToTheSameRecords) {
   EXPECT_EQ(ReadFile(whole + "/curve.csv"), ReadFile(broken + "/curve.csv"));
 }
 
+TEST_F(RunLoopTest, ResumingAFinishedRunRestoresItsFolder) {
+  const lang::RunSpec run = LoadRun({"experiment.iterations=2"});
+  NullObserver observer;
+  const std::string folder = Folder("finished");
+  Execute(run, folder, observer);
+  const std::string curve = ReadFile(folder + "/curve.csv");
+  WriteFileAtomically(folder + "/curve.csv", curve.substr(0, curve.size() / 2));
+  const RunOutcome again = Execute(run, folder, observer);
+  EXPECT_EQ(again.resumed_at, 2);
+  EXPECT_EQ(again.status, RunStatus::kCompleted);
+  EXPECT_EQ(ReadFile(folder + "/curve.csv"), curve);
+  std::string error;
+  const auto manifest = ParseManifestJson(ReadFile(folder + "/manifest.json"), &error);
+  ASSERT_TRUE(manifest) << error;
+  EXPECT_EQ(manifest->iterations_completed, 2);
+  EXPECT_EQ(manifest->status, RunStatus::kCompleted);
+}
+
 TEST_F(RunLoopTest, CheckpointOfAnotherConfigurationIsIgnored) {
   NullObserver observer;
   const std::string folder = Folder("other");
