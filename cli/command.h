@@ -37,5 +37,6 @@ int RunFmt(const Invocation& invocation);
 int RunGraph(const Invocation& invocation);
 int RunRun(const Invocation& invocation);
 int RunSimulate(const Invocation& invocation);
+int RunBatch(const Invocation& invocation);
 
 }  // namespace srl::cli

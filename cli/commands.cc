@@ -2,8 +2,6 @@
 
 namespace srl::cli {
 
-int RunBatch(const Invocation& invocation);  // cli/batch.cc
-
 std::span<const Command> Commands() {
   static const Command kCommands[] = {
       {"run", "train and evaluate the runs of an experiment, print a summary table", RunRun},

@@ -100,7 +100,7 @@ TEST_F(CliTest, MisspelledOptionSuggestsTheNearest) {
 }
 
 TEST_F(CliTest, EveryCommandHasHelp) {
-  for (const char* command : {"run", "check", "fmt", "graph", "simulate"}) {
+  for (const char* command : {"run", "check", "fmt", "graph", "simulate", "batch"}) {
     const Result r = Srl(std::string(command) + " --help");
     EXPECT_EQ(r.exit_code, 0) << command;
     EXPECT_NE(r.out.find(std::string("usage: srl ") + command), std::string::npos) << command;
