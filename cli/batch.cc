@@ -37,6 +37,7 @@ const std::vector<FlagSpec>& BatchFlags() {
       {"emit", "slurm", "print a Slurm job-array script for the batch instead of running it"},
       {"only", "TEXT", "execute only the runs whose name contains TEXT (repeatable)"},
       {"retry-failed", "", "run again the runs whose manifest records a failure"},
+      {"no-runs", "", "execute no run: tables and figures from the runs already done"},
       {"quiet", "", "print only failures"},
   };
   return flags;
@@ -44,14 +45,16 @@ const std::vector<FlagSpec>& BatchFlags() {
 
 constexpr const char* kBatchHelp =
     "usage: srl batch DIR|FILE... [--out DIR] [-j N] [--dry-run] [--shard K/N|auto]\n"
-    "                 [--emit slurm] [--only TEXT]... [--retry-failed] [--quiet]\n\n"
+    "                 [--emit slurm] [--only TEXT]... [--retry-failed] [--no-runs] [--quiet]\n\n"
     "Regenerates every result of the experiments in DIR (its *.srl files that declare an\n"
     "experiment) or in the files given: each run into OUT/runs/<run name>/ as a separate\n"
     "worker process, then each experiment's tables and figures into OUT/<experiment>/, then\n"
     "OUT/README.md. Only jobs whose inputs changed are executed (configuration, seed,\n"
     "algorithm or srl version for runs; the runs read for tables and figures); a run that\n"
     "failed stays failed until --retry-failed. Exit code 1 if any run failed, 2 on bad\n"
-    "input (nothing runs), 130 when interrupted; a shard exits 0 when its runs failed.\n\n"
+    "input (nothing runs), 130 when interrupted; a shard exits 0 when its runs failed.\n"
+    "With --no-runs the tables and figures show what is done so far: runs not yet done are\n"
+    "counted (\"m ± s (3 of 5 runs)\", \"n/a (not run yet)\") and left out of curves.\n\n"
     "examples:\n"
     "  srl batch experiments/ -j 2\n"
     "  srl batch experiments/ --dry-run\n"
@@ -247,6 +250,13 @@ bool SelectRuns(const batch::BatchPlan& plan, const ParsedFlags& flags,
     });
   }
   options.aggregate = !flags.Has("shard") && only.empty();
+  if (flags.Has("no-runs")) {
+    if (flags.Has("shard") || !only.empty()) {
+      *error = "--no-runs executes no run; it cannot be combined with --shard or --only";
+      return false;
+    }
+    options.selected_runs.clear();
+  }
   return true;
 }
 

@@ -22,14 +22,18 @@ std::string Stem(const BatchPlan& plan, const Job& job) {
       .string();
 }
 
-// The run results of a job's inputs; a run that is not fresh counts as failed.
+// The run results of a job's inputs: a run whose manifest records a failure counts as
+// failed; one that is missing or stale (not run to completion by this batch, e.g. with
+// --no-runs) as missing.
 std::vector<RunResult> InputResults(const BatchPlan& plan, const Job& job,
                                     const std::vector<JobState>& run_states) {
   std::vector<RunResult> results;
   for (int input : job.inputs) {
     const Job& run = plan.jobs[input];
-    RunResult result{RunGroup(run.name), {}, run_states[input].freshness != Freshness::kFresh};
-    if (!result.failed) {
+    const Freshness freshness = run_states[input].freshness;
+    RunResult result{RunGroup(run.name), {}, freshness == Freshness::kFailed,
+                     freshness != Freshness::kFresh && freshness != Freshness::kFailed};
+    if (freshness == Freshness::kFresh) {
       std::string error;
       const std::string path = (fs::path(run.outputs.front()) / "curve.csv").string();
       auto records = ParseCurveCsv(ReadFile(path), &error);
@@ -53,9 +57,11 @@ std::vector<GroupCurves> CurvesOf(const std::string& experiment,
   std::map<std::string, size_t> index;
   for (const RunResult& result : results) {
     auto [it, added] = index.emplace(result.group, groups.size());
-    if (added) groups.push_back({GroupLabel(experiment, result.group), {}, 0});
+    if (added) groups.push_back({GroupLabel(experiment, result.group), {}, 0, 0});
     GroupCurves& group = groups[it->second];
-    if (result.failed) {
+    if (result.missing) {
+      ++group.missing;
+    } else if (result.failed) {
       ++group.failed;
     } else {
       group.runs.push_back(result.records);
@@ -108,8 +114,12 @@ void ReportRenderer::Curves(const lang::ComponentSpec& figure,
   // Each variant's mean policy in its own colour, dashed and without bars, beside it.
   for (size_t g = 0; g < groups.size(); ++g) {
     const GroupCurves& group = groups[g];
-    const std::string runs = std::to_string(group.runs.size()) + " runs" +
-                             (group.failed ? ", " + std::to_string(group.failed) + " failed" : "");
+    if (group.runs.empty()) continue;  // nothing completed: no curve, the colour stays its own
+    const int planned = static_cast<int>(group.runs.size()) + group.failed + group.missing;
+    const std::string runs =
+        std::to_string(group.runs.size()) +
+        (group.runs.size() == static_cast<size_t>(planned) ? "" : " of " + std::to_string(planned)) +
+        " runs" + (group.failed ? ", " + std::to_string(group.failed) + " failed" : "");
     CurveSeries stochastic = SeriesFromRuns(group.label + " (" + runs + ")", group.runs);
     stochastic.style.colour_index = static_cast<int>(g);
     CurveSeries mean = MeanPolicySeriesFromRuns(group.label + " (mean policy)", group.runs);

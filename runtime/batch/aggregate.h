@@ -18,6 +18,7 @@ struct GroupCurves {
   std::string label;  // the group without the experiment prefix ("pca/components=2")
   std::vector<std::vector<IterationRecord>> runs;  // completed runs only, in plan order
   int failed = 0;
+  int missing = 0;  // not run to completion yet
 };
 
 /// Writes tables and figures. Every output file is written atomically.

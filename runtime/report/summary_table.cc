@@ -34,6 +34,20 @@ std::string FailedCell(const SummaryRow& row) {
   return "n/a (" + std::to_string(row.failed) + " of " + std::to_string(row.runs) + " runs failed)";
 }
 
+// No statistics: runs failed, or none has completed yet.
+bool WithoutStatistics(const SummaryRow& row) { return row.failed > 0 || row.completed() == 0; }
+
+// The text of a row whose statistics are not shown.
+std::string NoStatisticsCell(const SummaryRow& row) {
+  return row.failed > 0 ? FailedCell(row) : "n/a (not run yet)";
+}
+
+// " (k of n runs)" when only some runs completed.
+std::string PartialNote(const SummaryRow& row) {
+  if (row.missing == 0) return "";
+  return " (" + std::to_string(row.completed()) + " of " + std::to_string(row.runs) + " runs)";
+}
+
 // RFC 4180: a field holding a comma, quote or line break is quoted, quotes doubled.
 std::string CsvField(const std::string& text) {
   if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
@@ -108,6 +122,10 @@ std::vector<SummaryRow> Summarize(const std::vector<RunResult>& runs) {
     std::vector<double> finals, areas;
     for (const RunResult* run : groups[group]) {
       ++row.runs;
+      if (run->missing) {
+        ++row.missing;
+        continue;
+      }
       if (run->failed || run->records.empty()) {
         ++row.failed;
         continue;
@@ -142,7 +160,7 @@ std::string SummaryMarkdown(const std::vector<SummaryRow>& rows, SummaryMetric m
     out += "| " + row.group + " | " + std::to_string(row.runs) + " |";
     auto cell = [&](double mean, double std) {
       out += ' ';
-      out += row.failed > 0 ? FailedCell(row) : PlusMinus(mean, std);
+      out += WithoutStatistics(row) ? NoStatisticsCell(row) : PlusMinus(mean, std) + PartialNote(row);
       out += " |";
     };
     if (final) cell(row.final_mean, row.final_std);
@@ -154,13 +172,14 @@ std::string SummaryMarkdown(const std::vector<SummaryRow>& rows, SummaryMetric m
 
 std::string SummaryCsv(const std::vector<SummaryRow>& rows, SummaryMetric metric) {
   const bool final = metric != SummaryMetric::kAuc, auc = metric != SummaryMetric::kFinal;
-  std::string out = "variant,runs,failed";
+  std::string out = "variant,runs,failed,missing";
   if (final) out += ",final_mean,final_std";
   if (auc) out += ",auc_mean,auc_std";
   out += '\n';
   for (const SummaryRow& row : rows) {
-    out += CsvField(row.group) + "," + std::to_string(row.runs) + "," + std::to_string(row.failed);
-    const bool empty = row.failed > 0;
+    out += CsvField(row.group) + "," + std::to_string(row.runs) + "," +
+           std::to_string(row.failed) + "," + std::to_string(row.missing);
+    const bool empty = WithoutStatistics(row);
     auto cell = [&](double value) {
       out += ',';
       if (!empty) out += FormatDouble(value);
@@ -184,10 +203,16 @@ std::string SummaryLatex(const std::vector<SummaryRow>& rows, const std::string&
   out += " \\\\\n\\midrule\n";
   for (const SummaryRow& row : rows) {
     out += LatexEscape(row.group) + " & " + std::to_string(row.runs);
-    const bool failed = row.failed > 0;
-    if (final)
-      out += " & " + (failed ? FailedCell(row) : LatexPlusMinus(row.final_mean, row.final_std));
-    if (auc) out += " & " + (failed ? FailedCell(row) : LatexPlusMinus(row.auc_mean, row.auc_std));
+    const bool none = WithoutStatistics(row);
+    const std::string partial = PartialNote(row);
+    if (final) {
+      out += " & " + (none ? NoStatisticsCell(row)
+                           : LatexPlusMinus(row.final_mean, row.final_std) + partial);
+    }
+    if (auc) {
+      out += " & " + (none ? NoStatisticsCell(row)
+                           : LatexPlusMinus(row.auc_mean, row.auc_std) + partial);
+    }
     out += " \\\\\n";
   }
   out += "\\bottomrule\n\\end{tabular}\n\\end{table}\n";

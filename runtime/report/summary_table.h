@@ -14,12 +14,17 @@ struct RunResult {
   std::string group;  // the run name without its seed part, e.g. "fig4/vae5"
   std::vector<IterationRecord> records;
   bool failed = false;
+  /// Not run to completion yet (a partial batch): left out of the statistics and counted,
+  /// but not a failure.
+  bool missing = false;
 };
 
 struct SummaryRow {
   std::string group;
-  int runs = 0;
+  int runs = 0;     // planned runs of the group
   int failed = 0;
+  int missing = 0;  // not run to completion yet
+  int completed() const { return runs - failed - missing; }
   double final_mean = 0, final_std = 0;  // eval_reward of the last iteration
   double auc_mean = 0, auc_std = 0;      // AreaUnderCurve
 };
@@ -28,8 +33,8 @@ struct SummaryRow {
 /// curve's average height, in reward per step. A single point gives its own value.
 double AreaUnderCurve(const std::vector<IterationRecord>& records);
 
-/// One row per group, in order of first appearance; failed runs are left out of the
-/// statistics and counted.
+/// One row per group, in order of first appearance; failed and missing runs are left out of
+/// the statistics and counted.
 std::vector<SummaryRow> Summarize(const std::vector<RunResult>& runs);
 
 /// Which statistics a table shows (the experiment language's `table { metric = ... }`).
@@ -38,14 +43,16 @@ enum class SummaryMetric { kBoth, kFinal, kAuc };
 std::optional<SummaryMetric> ParseSummaryMetric(const std::string& text);
 
 /// Markdown table: variant | runs | final reward | area under curve ("n/a (k of n runs
-/// failed)" where runs failed).
+/// failed)" where runs failed; "n/a (not run yet)" where none completed; "m ± s (k of n
+/// runs)" where only k completed and none failed).
 std::string SummaryMarkdown(const std::vector<SummaryRow>& rows);
 /// The same with only the chosen statistics' columns.
 std::string SummaryMarkdown(const std::vector<SummaryRow>& rows, SummaryMetric metric);
 
 /// CSV readable by pandas with default arguments: header
-/// `variant,runs,failed,final_mean,final_std,auc_mean,auc_std` (only the chosen metric's
-/// columns), numbers by FormatDouble; groups with failed runs get empty numeric cells.
+/// `variant,runs,failed,missing,final_mean,final_std,auc_mean,auc_std` (only the chosen
+/// metric's columns), numbers by FormatDouble; groups with failed runs or without a completed
+/// run get empty numeric cells.
 /// Variant names holding ',' or '"' are quoted.
 std::string SummaryCsv(const std::vector<SummaryRow>& rows,
                        SummaryMetric metric = SummaryMetric::kBoth);

@@ -190,6 +190,27 @@ TEST_F(BatchCliTest, SecondBatchExecutesNothingAndAnEditRerunsOnlyItsSeeds) {
   EXPECT_NE(r.err.find("srl batch: 5 jobs executed, 7 up to date"), std::string::npos) << r.err;
 }
 
+TEST_F(BatchCliTest, NoRunsTabulatesWhatIsDoneAndCountsTheRest) {
+  Result r = Srl("run exp/one.srl --run one/a/seed-0 --out res/runs --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = Srl("batch exp/one.srl --out res --no-runs");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(Starts().size(), 0u);  // no worker started (srl run writes no log.txt)
+  EXPECT_FALSE(fs::exists(scratch_ / "res/runs/one/a/seed-1"));
+  const std::string table = ReadFile((scratch_ / "res/one/main.md").string());
+  EXPECT_NE(table.find("| one/a | 2 | "), std::string::npos) << table;
+  EXPECT_NE(table.find(" (1 of 2 runs) |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| one/b | 2 | n/a (not run yet) | n/a (not run yet) |"),
+            std::string::npos)
+      << table;
+  EXPECT_TRUE(fs::exists(scratch_ / "res/one/curves.png"));
+  // Doing the rest later makes the tables stale and complete.
+  r = Srl("batch exp/one.srl --out res");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(ReadFile((scratch_ / "res/one/main.md").string()).find("runs)"), std::string::npos);
+  EXPECT_NE(Srl("batch exp --no-runs --shard 1/2").exit_code, 0);
+}
+
 TEST_F(BatchCliTest, DamagedOrOutdatedRunFoldersAreDetectedAndRerun) {
   ASSERT_EQ(Srl("batch exp --out res -j 2 --quiet").exit_code, 0);
   const fs::path runs = scratch_ / "res/runs";

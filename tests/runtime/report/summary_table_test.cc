@@ -45,18 +45,43 @@ TEST(SummaryTableTest, MarkdownGolden) {
 
 TEST(SummaryTableTest, CsvGolden) {
   EXPECT_EQ(SummaryCsv(Rows()),
-            "variant,runs,failed,final_mean,final_std,auc_mean,auc_std\n"
-            "fig4/vae5_dyn,3,0,-12.345,1.5,-20.25,2.125\n"
-            "fig4/pca 100%,3,1,,,,\n");
+            "variant,runs,failed,missing,final_mean,final_std,auc_mean,auc_std\n"
+            "fig4/vae5_dyn,3,0,0,-12.345,1.5,-20.25,2.125\n"
+            "fig4/pca 100%,3,1,0,,,,\n");
   EXPECT_EQ(SummaryCsv(Rows(), SummaryMetric::kFinal),
-            "variant,runs,failed,final_mean,final_std\n"
-            "fig4/vae5_dyn,3,0,-12.345,1.5\n"
-            "fig4/pca 100%,3,1,,\n");
+            "variant,runs,failed,missing,final_mean,final_std\n"
+            "fig4/vae5_dyn,3,0,0,-12.345,1.5\n"
+            "fig4/pca 100%,3,1,0,,\n");
   std::vector<SummaryRow> quoted = {Rows()[0]};
   quoted[0].group = "a,\"b\"";
   EXPECT_EQ(SummaryCsv(quoted, SummaryMetric::kAuc),
-            "variant,runs,failed,auc_mean,auc_std\n"
-            "\"a,\"\"b\"\"\",3,0,-20.25,2.125\n");
+            "variant,runs,failed,missing,auc_mean,auc_std\n"
+            "\"a,\"\"b\"\"\",3,0,0,-20.25,2.125\n");
+}
+
+TEST(SummaryTableTest, RunsNotYetDoneAreCountedApartFromFailures) {
+  IterationRecord first, last;
+  first.rollouts = 0;
+  first.eval_reward = -90.0;
+  last.rollouts = 10;
+  last.eval_reward = -30.0;
+  std::vector<RunResult> runs = {{"e/a", {first, last}, false, false},
+                                 {"e/a", {}, false, true},
+                                 {"e/b", {}, false, true}};
+  const std::vector<SummaryRow> rows = Summarize(runs);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].missing, 1);
+  EXPECT_EQ(rows[0].failed, 0);
+  EXPECT_EQ(rows[0].completed(), 1);
+  EXPECT_EQ(SummaryMarkdown(rows, SummaryMetric::kFinal),
+            "| variant | runs | final reward per step |\n"
+            "| --- | ---: | ---: |\n"
+            "| e/a | 2 | -30.00 ± 0.00 (1 of 2 runs) |\n"
+            "| e/b | 1 | n/a (not run yet) |\n");
+  EXPECT_EQ(SummaryCsv(rows, SummaryMetric::kFinal),
+            "variant,runs,failed,missing,final_mean,final_std\n"
+            "e/a,2,0,1,-30,0\n"
+            "e/b,1,0,1,,\n");
 }
 
 TEST(SummaryTableTest, LatexGolden) {
