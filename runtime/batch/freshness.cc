@@ -152,7 +152,16 @@ std::string AggregateKey(const BatchPlan& plan, const Job& job,
       text << "input " << in.name << " " << AggregateKey(plan, in, run_states) << "\n";
     }
   }
+  if (job.kind == JobKind::kIndex) {
+    // The index quotes the hand-written findings: a changed text redraws it.
+    std::string findings;
+    if (TryRead(FindingsFile(plan), &findings)) text << "findings=" << lang::Fnv1a64(findings);
+  }
   return lang::HashHex(lang::Fnv1a64(text.str()));
+}
+
+std::string FindingsFile(const BatchPlan& plan) {
+  return (fs::path(plan.out) / "findings.md").string();
 }
 
 JobState AggregateJobState(const BatchPlan& plan, const Job& job, const std::string& key) {

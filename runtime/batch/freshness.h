@@ -51,6 +51,8 @@ std::string AggregateKey(const BatchPlan& plan, const Job& job,
 
 /// The state of a table or figure job: FRESH iff its key file holds `key` and every output
 /// exists; MISSING when nothing was written; STALE otherwise.
+/// `<out>/findings.md`: what a person concluded from the results, quoted by README.md.
+std::string FindingsFile(const BatchPlan& plan);
 JobState AggregateJobState(const BatchPlan& plan, const Job& job, const std::string& key);
 
 }  // namespace srl::runtime::batch

@@ -28,16 +28,18 @@ std::string Cell(const std::string& text) {
 void ExperimentSection(const BatchPlan& plan, int e, const std::vector<JobState>& run_states,
                        std::ostringstream& out) {
   const lang::CheckedExperiment& experiment = *plan.experiments[e];
-  int runs = 0, failed = 0;
+  int runs = 0, failed = 0, missing = 0;
   for (size_t j = 0; j < plan.jobs.size(); ++j) {
     if (plan.jobs[j].kind != JobKind::kRun || plan.jobs[j].experiment != e) continue;
     ++runs;
-    if (run_states[j].freshness != Freshness::kFresh) ++failed;
+    if (run_states[j].freshness == Freshness::kFailed) ++failed;
+    else if (run_states[j].freshness != Freshness::kFresh) ++missing;
   }
   out << "\n## " << experiment.name << "\n\n";
   if (!experiment.description.empty()) out << Cell(experiment.description) << "\n\n";
   out << "From `" << experiment.file << "`: " << runs << " runs";
   if (failed > 0) out << ", " << failed << " failed";
+  if (missing > 0) out << ", " << missing << " not run yet";
   out << " (run folders under `runs/" << experiment.name << "/`).\n\n"
       << "| output | title | paper |\n| --- | --- | --- |\n";
   for (const Job& job : plan.jobs) {
@@ -70,6 +72,17 @@ std::string IndexText(const BatchPlan& plan, const std::vector<JobState>& run_st
       << "); do not edit: run `srl batch` again to regenerate.\n"
          "Each table gives, per variant, mean ± sample std over seeds; \"paper\" is what the\n"
          "paper reported for it.\n";
+  std::string findings;
+  try {
+    if (fs::exists(FindingsFile(plan))) findings = ReadFile(FindingsFile(plan));
+  } catch (const std::exception&) {
+    findings.clear();  // unreadable: the index goes without
+  }
+  if (!findings.empty()) {
+    out << "\n## Findings\n\n(From `findings.md`, written by hand from the tables below.)\n\n"
+        << findings;
+    if (findings.back() != '\n') out << "\n";
+  }
   for (size_t e = 0; e < plan.experiments.size(); ++e) {
     ExperimentSection(plan, static_cast<int>(e), run_states, out);
   }

@@ -211,6 +211,20 @@ TEST_F(BatchCliTest, NoRunsTabulatesWhatIsDoneAndCountsTheRest) {
   EXPECT_NE(Srl("batch exp --no-runs --shard 1/2").exit_code, 0);
 }
 
+TEST_F(BatchCliTest, IndexQuotesTheHandWrittenFindingsAndFollowsTheirEdits) {
+  fs::create_directories(scratch_ / "res");
+  WriteFileAtomically((scratch_ / "res/findings.md").string(), "Variant a learns.\n");
+  ASSERT_EQ(Srl("batch exp/one.srl --out res --no-runs").exit_code, 0);
+  std::string readme = ReadFile((scratch_ / "res/README.md").string());
+  EXPECT_NE(readme.find("## Findings"), std::string::npos) << readme;
+  EXPECT_NE(readme.find("Variant a learns.\n"), std::string::npos) << readme;
+  EXPECT_NE(readme.find("4 runs, 4 not run yet"), std::string::npos) << readme;
+  WriteFileAtomically((scratch_ / "res/findings.md").string(), "Variant b learns too.\n");
+  ASSERT_EQ(Srl("batch exp/one.srl --out res --no-runs").exit_code, 0);
+  readme = ReadFile((scratch_ / "res/README.md").string());
+  EXPECT_NE(readme.find("Variant b learns too."), std::string::npos) << readme;
+}
+
 TEST_F(BatchCliTest, DamagedOrOutdatedRunFoldersAreDetectedAndRerun) {
   ASSERT_EQ(Srl("batch exp --out res -j 2 --quiet").exit_code, 0);
   const fs::path runs = scratch_ / "res/runs";
