@@ -8,6 +8,11 @@
 namespace srl::runtime::encode {
 
 template <typename S>
+S MinLogVariance() {
+  return static_cast<S>(2.0 * std::log(kMinDecoderSigma));
+}
+
+template <typename S>
 Vec<S> KlToStandardNormal(const Mat<S>& mu, const Mat<S>& sigma) {
   const auto variance = sigma.array().square();
   return (S(0.5) * (mu.array().square() + variance - variance.log() - S(1)))
@@ -68,6 +73,7 @@ void VaeNetwork<S>::Forward(const Vec<S>& params, const Mat<S>& input, const Mat
   DenseForward(mu_head_, params, features, trace.mu);
   DenseForward(sigma_head_, params, features, trace.sigma_pre);
   ApplyActivation(Activation::kSquare, trace.sigma_pre, trace.sigma);
+  trace.sigma = trace.sigma.cwiseMax(static_cast<S>(kMinEncoderSigma));
   // Reparameterisation: z = mu + sigma * eps.
   trace.z = noise.size() == 0 ? trace.mu : Mat<S>(trace.mu + trace.sigma.cwiseProduct(noise));
   if (dynamics_) {
@@ -92,6 +98,7 @@ void VaeNetwork<S>::Forward(const Vec<S>& params, const Mat<S>& input, const Mat
   DenseForward(mean_head_, params, last, trace.mean);
   if (log_variance_head_) {
     DenseForward(*log_variance_head_, params, last, trace.log_variance);
+    trace.log_variance = trace.log_variance.cwiseMax(MinLogVariance<S>());
   } else {
     trace.log_variance.resize(1, 1);
     trace.log_variance(0, 0) = variance_ == DecoderVariance::kConstant
@@ -133,6 +140,9 @@ double VaeNetwork<S>::Loss(const Vec<S>& params, const Batch<S>& batch, Vec<S>* 
     grad_mean = residual.cwiseProduct(precision);
     grad_log_variance = (S(0.5) * (S(1) - residual.array().square() * precision.array())).matrix();
     grad_log_variance.array().colwise() *= scale.array();
+    // Clamped entries (exactly at the floor) pass no gradient to the head.
+    grad_log_variance =
+        (trace.log_variance.array() > MinLogVariance<S>()).select(grad_log_variance, S(0));
   } else {
     const S precision = std::exp(-trace.log_variance(0, 0));
     grad_mean = residual * precision;
@@ -195,7 +205,8 @@ void VaeNetwork<S>::EncoderBackward(const Vec<S>& params, const Mat<S>& input, c
                                     const Mat<S>& grad_mu, const Mat<S>& grad_sigma,
                                     Vec<S>& gradient) const {
   const Mat<S>& features = encoder_.empty() ? input : trace.encoder_out.back();
-  Mat<S> grad_pre = grad_sigma;
+  Mat<S> grad_pre =
+      (trace.sigma.array() > static_cast<S>(kMinEncoderSigma)).select(grad_sigma, S(0));
   ActivationBackward(Activation::kSquare, trace.sigma_pre, trace.sigma, grad_pre);
   const bool need_input_grad = !encoder_.empty();
   Mat<S> grad_h, grad_extra;

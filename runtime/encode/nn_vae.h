@@ -11,6 +11,14 @@
 namespace srl::runtime::encode {
 
 /// How the decoder's variance depends on the code.
+/// Floors that keep the ELBO bounded (docs/encoders.md, "Floors"): the per-output decoder
+/// sigma of kHead is at least kMinDecoderSigma (data in [0, 1]: 1 % of full scale; without it
+/// a pixel that is always dark drives its sigma to 0 and the likelihood to infinity), and the
+/// encoder's sigma at least kMinEncoderSigma. Both are hard clamps with zero gradient below:
+/// above them the network computes exactly what it did without.
+inline constexpr double kMinDecoderSigma = 0.01;
+inline constexpr double kMinEncoderSigma = 1e-4;
+
 enum class DecoderVariance {
   kHead,      // log sigma^2 = W3 h + b3, one value per output (paper eq. 3)
   kConstant,  // one learned log sigma^2 shared by every output, independent of z

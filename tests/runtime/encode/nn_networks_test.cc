@@ -149,5 +149,27 @@ TEST(VaeNetworkTest, SigmaHeadUsesTheSquareTransfer) {
   EXPECT_NEAR(sigma(0, 1), 2.25, 1e-15);
 }
 
+TEST(VaeNetworkTest, FloorsKeepTheElboFiniteWhereSigmasCollapse) {
+  Rng rng = MakeStream(24, "vae");
+  const VaeNetwork<double> vae(kInput, {}, 2, 0);
+  VecD params = vae.InitialParameters(rng);
+  // The log-variance head is the last block (W: 2 x kInput, b: kInput): log sigma^2 = -100,
+  // and the sigma head's bias 0 with W = 0: encoder sigma = 0.
+  const Eigen::Index head = params.size() - (2 * kInput + kInput);
+  params.segment(head, 2 * kInput + kInput).setZero();
+  params.tail(kInput).setConstant(-100.0);
+  const Eigen::Index sigma_w = kInput * 2 + 2, sigma_b = sigma_w + kInput * 2;
+  params.segment(sigma_w, kInput * 2 + 2).setZero();
+  Batch<double> batch = MakeBatch(rng, 2, 0, false, true);
+  VecD gradient = VecD::Zero(params.size());
+  const double loss = vae.Loss(params, batch, &gradient);
+  ASSERT_TRUE(std::isfinite(loss));
+  ASSERT_TRUE(gradient.allFinite());
+  // Clamped outputs pass no gradient to the parameters that produced them.
+  EXPECT_EQ(gradient.tail(kInput).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(gradient.segment(sigma_b, 2).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_NEAR(vae.EncodeSigma(params, batch.input)(0, 0), kMinEncoderSigma, 1e-18);
+}
+
 }  // namespace
 }  // namespace srl::runtime::encode
