@@ -189,7 +189,9 @@ DualSolution SolveDual(const DualProblem& problem, const DualSolverOptions& opti
         Describe(problem, scaled, scale, shift, {newton.eta, newton.alpha}, eta_min, options);
     if (!std::isfinite(out.dual_value) || fallback.dual_value <= out.dual_value) {
       fallback.solver_status =
-          run.status + (newton.converged ? "+newton_converged" : "+newton_stopped");
+          run.status + (newton.converged ? "+newton_converged"
+                        : newton.stalled ? "+newton_stalled"
+                                         : "+newton_stopped");
       fallback.solver_iterations = run.iterations + newton.iterations;
       fallback.used_fallback = true;
       out = std::move(fallback);
@@ -199,9 +201,14 @@ DualSolution SolveDual(const DualProblem& problem, const DualSolverOptions& opti
   out.start_eta = start * scale;
   if (!out.accepted && !converged) {
     std::ostringstream message;
-    message << "Ipopt returned " << run.status << " after " << run.iterations
-            << " iterations and the solution fails the acceptance test (KL = " << out.kl
-            << " for epsilon = " << problem.epsilon
+    message << "Ipopt returned " << run.status << " after " << run.iterations << " iterations";
+    if (out.used_fallback) {
+      message << ", the damped-Newton fall-back did not converge (" << out.solver_status << ", "
+              << out.solver_iterations << " iterations in all)";
+    }
+    message << ", and the solution fails the acceptance test (KL = "
+            << out.kl << " for epsilon = " << problem.epsilon << ", eta = " << out.eta
+            << (run.eta <= eta_min * (1.0 + 1e-6) ? " at its lower bound" : "")
             << ", max stationarity violation = " << out.max_stationarity_violation << ")";
     throw NumericalError("learn.dual", message.str());
   }

@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace srl::runtime::learn::internal {
 namespace {
@@ -13,6 +14,11 @@ constexpr double kMuCeiling = 1e12;
 // A step is taken when the actual decrease is at least this fraction of the predicted one.
 constexpr double kAcceptRatio = 1e-4;
 constexpr int kMaxRejectionsPerStep = 40;
+// Stalled: over this many steps g fell by less than kStallDecrease (1 + |g|). This happens
+// when eta sits at its lower bound and the dual degenerates to a max over samples
+// (docs/learner.md): the Hessian grows like 1 / eta and the steps vanish.
+constexpr int kStallSteps = 10;
+constexpr double kStallDecrease = 1e-10;
 
 }  // namespace
 
@@ -25,6 +31,7 @@ NewtonDualOutcome RunDampedNewtonDual(const DualProblem& problem, double eta,
   x << std::clamp(eta, eta_min, eta_max), alpha;
   DualEvaluation at = EvaluateDual(problem, x[0], x.tail(dim - 1), true);
   double mu = -1.0;  // relative to the mean Hessian diagonal, set at the first step
+  std::vector<double> values = {at.value};
   while (out.iterations < max_iterations) {
     if (at.gradient.lpNorm<Eigen::Infinity>() <= tolerance) {
       out.converged = true;
@@ -62,6 +69,13 @@ NewtonDualOutcome RunDampedNewtonDual(const DualProblem& problem, double eta,
     }
     if (!stepped) break;  // no decrease even with the heaviest damping: at the optimum
     ++out.iterations;
+    values.push_back(at.value);
+    if (values.size() > kStallSteps &&
+        values[values.size() - 1 - kStallSteps] - at.value <
+            kStallDecrease * (1.0 + std::abs(at.value))) {
+      out.stalled = true;
+      break;
+    }
   }
   if (!out.converged) out.converged = at.gradient.lpNorm<Eigen::Infinity>() <= tolerance;
   out.eta = x[0];
