@@ -286,7 +286,7 @@ int Execute(const batch::BatchPlan& plan, const batch::BatchOptions& options,
   }
   if (mode != ProgressPrinter::Mode::kQuiet) {
     in.err << "srl batch: " << summary.executed << " jobs executed, " << summary.skipped
-           << " up to date\n";
+           << (flags.Has("no-runs") ? " runs not executed (--no-runs)\n" : " up to date\n");
   }
   for (const std::string& failure : summary.failures)
     in.err << "srl batch: error: " << failure << "\n";
