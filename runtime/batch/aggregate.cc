@@ -33,12 +33,16 @@ std::vector<RunResult> InputResults(const BatchPlan& plan, const Job& job,
     const Freshness freshness = run_states[input].freshness;
     RunResult result{RunGroup(run.name), {}, freshness == Freshness::kFailed,
                      freshness != Freshness::kFresh && freshness != Freshness::kFailed};
-    if (freshness == Freshness::kFresh) {
+    // A failed run's curve up to its failure is still drawn (not tabulated).
+    if (freshness == Freshness::kFresh || freshness == Freshness::kFailed) {
       std::string error;
       const std::string path = (fs::path(run.outputs.front()) / "curve.csv").string();
-      auto records = ParseCurveCsv(ReadFile(path), &error);
-      if (!records) throw std::runtime_error(path + ": " + error);
-      result.records = std::move(*records);
+      const bool fresh = freshness == Freshness::kFresh;
+      std::string text;
+      if (fresh || std::filesystem::exists(path)) text = ReadFile(path);
+      auto records = ParseCurveCsv(text, &error);
+      if (!records && fresh) throw std::runtime_error(path + ": " + error);
+      if (records) result.records = std::move(*records);
     }
     results.push_back(std::move(result));
   }
@@ -57,12 +61,13 @@ std::vector<GroupCurves> CurvesOf(const std::string& experiment,
   std::map<std::string, size_t> index;
   for (const RunResult& result : results) {
     auto [it, added] = index.emplace(result.group, groups.size());
-    if (added) groups.push_back({GroupLabel(experiment, result.group), {}, 0, 0});
+    if (added) groups.push_back({GroupLabel(experiment, result.group), {}, 0, 0, {}});
     GroupCurves& group = groups[it->second];
     if (result.missing) {
       ++group.missing;
     } else if (result.failed) {
       ++group.failed;
+      if (result.records.size() > 1) group.failed_runs.push_back(result.records);
     } else {
       group.runs.push_back(result.records);
     }
@@ -114,6 +119,15 @@ void ReportRenderer::Curves(const lang::ComponentSpec& figure,
   // Each variant's mean policy in its own colour, dashed and without bars, beside it.
   for (size_t g = 0; g < groups.size(); ++g) {
     const GroupCurves& group = groups[g];
+    if (!group.failed_runs.empty()) {
+      // What the failed runs learned before they failed, in the group's colour, no bars.
+      CurveSeries partial = SeriesFromRuns(
+          group.label + " (" + std::to_string(group.failed_runs.size()) +
+              " failed runs, until they failed)",
+          group.failed_runs);
+      partial.style = {static_cast<int>(g), false, false};
+      chart.series.push_back(std::move(partial));
+    }
     if (group.runs.empty()) continue;  // nothing completed: no curve, the colour stays its own
     const int planned = static_cast<int>(group.runs.size()) + group.failed + group.missing;
     const std::string runs =

@@ -19,6 +19,8 @@ struct GroupCurves {
   std::vector<std::vector<IterationRecord>> runs;  // completed runs only, in plan order
   int failed = 0;
   int missing = 0;  // not run to completion yet
+  /// The curves of failed runs up to their failure (drawn, never tabulated).
+  std::vector<std::vector<IterationRecord>> failed_runs;
 };
 
 /// Writes tables and figures. Every output file is written atomically.

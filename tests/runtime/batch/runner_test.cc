@@ -108,6 +108,22 @@ TEST_F(RunnerTest, FailedRunIsCountedInTablesAndReportedNotRerun) {
   for (int j : observer_.started) EXPECT_NE(plan.jobs[j].kind, JobKind::kRun);
 }
 
+TEST_F(RunnerTest, FailedRunsCurvesUpToTheirFailureGoToFiguresNotTables) {
+  const BatchPlan plan = MakeTestPlan("figure c {\n  kind = curves\n}\n");
+  WriteAllRuns(plan);
+  Manifest manifest = testing::CompletedManifest(*plan.jobs[1].run);
+  manifest.status = RunStatus::kFailed;
+  manifest.failure = RunFailure{"learn.dual", "degenerate", 1};
+  WriteFileAtomically(plan.jobs[1].outputs.front() + "/manifest.json", ManifestJson(manifest));
+  Execute(plan);
+  ASSERT_FALSE(renderer_.curve_groups.empty());
+  const GroupCurves& group = renderer_.curve_groups[0];
+  EXPECT_EQ(group.failed, 1);
+  EXPECT_EQ(group.runs.size(), 1u);
+  ASSERT_EQ(group.failed_runs.size(), 1u);  // its curve.csv up to the failure
+  EXPECT_EQ(renderer_.table_rows[0].failed, 1);
+}
+
 TEST_F(RunnerTest, ChangedRunInputMakesItsAggregatesStale) {
   const BatchPlan plan = MakeTestPlan("figure c {\n  kind = curves\n}\n");
   WriteAllRuns(plan);
