@@ -38,6 +38,8 @@ const std::vector<FlagSpec>& BatchFlags() {
       {"only", "TEXT", "execute only the runs whose name contains TEXT (repeatable)"},
       {"retry-failed", "", "run again the runs whose manifest records a failure"},
       {"no-runs", "", "execute no run: tables and figures from the runs already done"},
+      {"quick", "", "a small profile to try the batch in minutes: 1 seed, 1 update, 10 "
+                    "evaluation roll-outs per run, into results-quick/ by default"},
       {"quiet", "", "print only failures"},
   };
   return flags;
@@ -45,7 +47,8 @@ const std::vector<FlagSpec>& BatchFlags() {
 
 constexpr const char* kBatchHelp =
     "usage: srl batch DIR|FILE... [--out DIR] [-j N] [--dry-run] [--shard K/N|auto]\n"
-    "                 [--emit slurm] [--only TEXT]... [--retry-failed] [--no-runs] [--quiet]\n\n"
+    "                 [--emit slurm] [--only TEXT]... [--retry-failed] [--no-runs] [--quick]\n"
+    "                 [--quiet]\n\n"
     "Regenerates every result of the experiments in DIR (its *.srl files that declare an\n"
     "experiment) or in the files given: each run into OUT/runs/<run name>/ as a separate\n"
     "worker process, then each experiment's tables and figures into OUT/<experiment>/, then\n"
@@ -54,7 +57,9 @@ constexpr const char* kBatchHelp =
     "failed stays failed until --retry-failed. Exit code 1 if any run failed, 2 on bad\n"
     "input (nothing runs), 130 when interrupted; a shard exits 0 when its runs failed.\n"
     "With --no-runs the tables and figures show what is done so far: runs not yet done are\n"
-    "counted (\"m ± s (3 of 5 runs)\", \"n/a (not run yet)\") and left out of curves.\n\n"
+    "counted (\"m ± s (3 of 5 runs)\", \"n/a (not run yet)\") and left out of curves.\n"
+    "--quick runs every experiment with 1 seed, 1 update and 10 evaluation roll-outs into\n"
+    "results-quick/: the whole batch in minutes, to try it; its numbers are not results.\n\n"
     "examples:\n"
     "  srl batch experiments/ -j 2\n"
     "  srl batch experiments/ --dry-run\n"
@@ -108,13 +113,21 @@ struct LoadedExperiments {
   std::vector<lang::CheckedExperiment> experiments;
 };
 
+// `--quick`: every experiment cut to one seed and one update with a small evaluation, to
+// see the whole batch (runs, tables, figures, index) work in minutes. Its numbers are not
+// results.
+std::vector<std::string> QuickProfile() {
+  return {"experiment.seeds=1", "experiment.iterations=1", "evaluate.rollouts=10"};
+}
+
 // Loads and checks every file; false when any has an error (all are reported).
-bool LoadAll(const std::vector<std::string>& files, LoadedExperiments& loaded, std::ostream& err) {
+bool LoadAll(const std::vector<std::string>& files, const std::vector<std::string>& overrides,
+             LoadedExperiments& loaded, std::ostream& err) {
   bool ok = true;
   loaded.experiments.reserve(files.size());
   for (const std::string& path : files) {
     loaded.sources.push_back(std::make_unique<lang::SourceSet>());
-    LoadResult result = LoadAndCompile(path, {}, *loaded.sources.back(), err);
+    LoadResult result = LoadAndCompile(path, overrides, *loaded.sources.back(), err);
     if (result.experiment)
       loaded.experiments.push_back(std::move(*result.experiment));
     else
@@ -260,10 +273,11 @@ bool SelectRuns(const batch::BatchPlan& plan, const ParsedFlags& flags,
   return true;
 }
 
-std::string EmitArguments(const std::vector<std::string>& positional, const std::string& out) {
+std::string EmitArguments(const std::vector<std::string>& positional, const std::string& out,
+                          bool quick) {
   std::string arguments;
   for (const std::string& argument : positional) arguments += argument + " ";
-  return arguments + "--out " + out;
+  return arguments + (quick ? "--quick " : "") + "--out " + out;
 }
 
 int Execute(const batch::BatchPlan& plan, const batch::BatchOptions& options,
@@ -323,13 +337,16 @@ int RunBatch(const Invocation& in) {
   options.parallel = static_cast<int>(*parallel);
   std::vector<std::string> files;
   LoadedExperiments loaded;
-  if (!ExperimentFiles(flags->positional, &files, in.err) || !LoadAll(files, loaded, in.err))
+  if (flags->Has("quick")) options.overrides = QuickProfile();
+  if (!ExperimentFiles(flags->positional, &files, in.err) ||
+      !LoadAll(files, options.overrides, loaded, in.err))
     return kExitBadInput;
   if (files.empty()) {
     in.err << "srl batch: error: no experiment file found\n";
     return kExitBadInput;
   }
-  const std::string out = flags->Value("out").value_or("results");
+  const std::string out =
+      flags->Value("out").value_or(flags->Has("quick") ? "results-quick" : "results");
   std::vector<const lang::CheckedExperiment*> experiments;
   for (const lang::CheckedExperiment& experiment : loaded.experiments)
     experiments.push_back(&experiment);
@@ -346,7 +363,7 @@ int RunBatch(const Invocation& in) {
   }
   if (emit) {
     const int tasks = std::max<int>(1, static_cast<int>(plan.RunJobs().size()));
-    in.out << batch::SlurmScript({SelfPath(), EmitArguments(flags->positional, out), out, tasks});
+    in.out << batch::SlurmScript({SelfPath(), EmitArguments(flags->positional, out, flags->Has("quick")), out, tasks});
     return kExitOk;
   }
   if (flags->Has("dry-run")) {

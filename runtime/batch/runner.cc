@@ -49,6 +49,10 @@ WorkerLaunch MakeLaunch(const BatchPlan& plan, const Job& job, const BatchOption
                  "--quiet"};
   // A checkpoint is only continued for an interrupted run of the same key; a damaged or
   // outdated folder is recomputed from the start, so no stale file survives in it.
+  for (const std::string& set : options.overrides) {
+    launch.args.push_back("--set");
+    launch.args.push_back(set);
+  }
   if (!resumable) launch.args.push_back("--fresh");
   launch.log_path = (fs::path(job.outputs.front()) / "log.txt").string();
   launch.header = "== " + UtcNowIso8601() + " srl batch started:";

@@ -22,6 +22,8 @@ struct BatchOptions {
   std::vector<int> selected_runs;
   bool retry_failed = false;  // rerun runs whose manifest records a failure
   bool aggregate = true;      // false for shards: runs only, never tables or figures
+  /// `KEY=VALUE` overrides the plan was loaded with, passed to every worker as --set.
+  std::vector<std::string> overrides;
 };
 
 /// A worker in flight, for progress displays.

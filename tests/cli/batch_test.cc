@@ -225,6 +225,22 @@ TEST_F(BatchCliTest, IndexQuotesTheHandWrittenFindingsAndFollowsTheirEdits) {
   EXPECT_NE(readme.find("Variant b learns too."), std::string::npos) << readme;
 }
 
+TEST_F(BatchCliTest, QuickProfileRunsOneSeedOfOneUpdateWithTheSameSettingsInItsWorkers) {
+  Result r = Srl("batch exp --quick");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(Starts("results-quick"),
+            (std::map<std::string, int>{
+                {"one/a/seed-0", 1}, {"one/b/seed-0", 1}, {"two/a/seed-0", 1}, {"two/b/seed-0", 1}}));
+  std::string error;
+  const auto curve = srl::runtime::ParseCurveCsv(
+      ReadFile((scratch_ / "results-quick/runs/one/a/seed-0/curve.csv").string()), &error);
+  ASSERT_TRUE(curve) << error;
+  EXPECT_EQ(curve->size(), 2u);  // iteration 0 and one update
+  // The workers ran the plan's configuration: a second quick batch finds everything fresh.
+  r = Srl("batch exp --quick");
+  EXPECT_NE(r.err.find("0 jobs executed"), std::string::npos) << r.err;
+}
+
 TEST_F(BatchCliTest, DamagedOrOutdatedRunFoldersAreDetectedAndRerun) {
   ASSERT_EQ(Srl("batch exp --out res -j 2 --quiet").exit_code, 0);
   const fs::path runs = scratch_ / "res/runs";
