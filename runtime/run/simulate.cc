@@ -44,26 +44,6 @@ void CheckOptions(const SimulateOptions& options) {
   }
 }
 
-// The roll-outs: one at a time, each cut at the steps still to go.
-std::vector<Rollout> RunRollouts(const Pendulum& pendulum, const Camera& camera,
-                                 const SimulateOptions& options) {
-  const std::unique_ptr<Policy> policy = MakePolicy(options);
-  std::vector<Rollout> rollouts;
-  long remaining = options.steps;
-  for (uint64_t index = 0; remaining > 0; ++index) {
-    RolloutOptions rollout_options;
-    rollout_options.seed = options.seed;
-    rollout_options.first_index = index;
-    rollout_options.count = 1;
-    rollout_options.max_steps = static_cast<int>(std::min<long>(pendulum.max_steps(), remaining));
-    rollout_options.append_time_feature = options.policy == SimulatePolicy::kSine;
-    rollouts.push_back(
-        CollectRollouts(pendulum, camera, IdentityFeaturizer(), *policy, rollout_options).front());
-    remaining -= rollouts.back().steps();
-  }
-  return rollouts;
-}
-
 std::string TrajectoryCsv(const std::vector<Rollout>& rollouts, double dt_s) {
   std::string csv = "step,time_s,rollout,theta,thetadot,action,reward,end_reason\n";
   char line[256];
@@ -81,14 +61,43 @@ std::string TrajectoryCsv(const std::vector<Rollout>& rollouts, double dt_s) {
   return csv;
 }
 
+
+}  // namespace
+
+std::vector<Rollout> RunSimulationRollouts(const Environment& world, const Sensor& sensor,
+                                           const Policy& policy, uint64_t seed, long steps,
+                                           int max_steps, bool time_feature) {
+  std::vector<Rollout> rollouts;
+  long remaining = steps;
+  for (uint64_t index = 0; remaining > 0; ++index) {
+    RolloutOptions rollout_options;
+    rollout_options.seed = seed;
+    rollout_options.first_index = index;
+    rollout_options.count = 1;
+    rollout_options.max_steps = static_cast<int>(std::min<long>(max_steps, remaining));
+    rollout_options.append_time_feature = time_feature;
+    rollouts.push_back(
+        CollectRollouts(world, sensor, IdentityFeaturizer(), policy, rollout_options).front());
+    remaining -= rollouts.back().steps();
+  }
+  return rollouts;
+}
+
+SimulateSummary SummarizeRollouts(const std::vector<Rollout>& rollouts) {
+  SimulateSummary summary;
+  summary.rollouts = static_cast<int>(rollouts.size());
+  summary.steps = static_cast<int>(TotalSteps(rollouts));
+  summary.reward_per_step = RewardPerStep(rollouts);
+  for (const Rollout& r : rollouts) summary.resets += r.end_reason == EndReason::kReset;
+  return summary;
+}
+
 std::string FrameName(long step, long steps) {
   const size_t digits = std::max<size_t>(4, std::to_string(steps - 1).size());
   std::string number = std::to_string(step);
   number.insert(0, digits - std::min(digits, number.size()), '0');
   return "frame-" + number + ".png";
 }
-
-}  // namespace
 
 std::string_view ToString(SimulatePolicy policy) {
   switch (policy) {
@@ -116,13 +125,11 @@ SimulateSummary Simulate(const PendulumConfig& world, const CameraConfig& camera
   CheckOptions(options);
   const Pendulum pendulum(world);
   const Camera camera(camera_config);
-  const std::vector<Rollout> rollouts = RunRollouts(pendulum, camera, options);
-
-  SimulateSummary summary;
-  summary.rollouts = static_cast<int>(rollouts.size());
-  summary.steps = static_cast<int>(TotalSteps(rollouts));
-  summary.reward_per_step = RewardPerStep(rollouts);
-  for (const Rollout& r : rollouts) summary.resets += r.end_reason == EndReason::kReset;
+  const std::unique_ptr<Policy> policy = MakePolicy(options);
+  const std::vector<Rollout> rollouts =
+      RunSimulationRollouts(pendulum, camera, *policy, options.seed, options.steps,
+                            pendulum.max_steps(), options.policy == SimulatePolicy::kSine);
+  SimulateSummary summary = SummarizeRollouts(rollouts);
 
   const std::filesystem::path folder(options.output_dir);
   const std::string csv_path = (folder / "trajectory.csv").string();

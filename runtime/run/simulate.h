@@ -8,6 +8,8 @@
 #include <string_view>
 #include <vector>
 
+#include "runtime/core/component.h"
+#include "runtime/run/rollout.h"
 #include "runtime/sense/camera_config.h"
 #include "runtime/world/pendulum_config.h"
 
@@ -43,6 +45,18 @@ struct SimulateSummary {
   double reward_per_step = 0.0;   // pooled over all steps
   double difference_range = 0.0;  // |difference| mapped to black/white in the sheet
 };
+
+/// `steps` control steps of `world` seen by `sensor` under `policy`: roll-outs 0, 1, ... (the
+/// streams of RolloutStreams for `seed`), one after another, each cut at the steps still to
+/// go and at `max_steps`; `time_feature` appends the time since the roll-out started to the
+/// features (open-loop policies).
+std::vector<Rollout> RunSimulationRollouts(const Environment& world, const Sensor& sensor,
+                                           const Policy& policy, uint64_t seed, long steps,
+                                           int max_steps, bool time_feature);
+/// Steps, roll-outs, resets and reward per step of `rollouts` (files left empty).
+SimulateSummary SummarizeRollouts(const std::vector<Rollout>& rollouts);
+/// "frame-NNNN.png" with at least four digits, as many as `steps - 1` needs.
+std::string FrameName(long step, long steps);
 
 /// Runs `steps` control steps of the pendulum seen by its camera. When the reset coin ends a
 /// roll-out a new one starts (roll-out indices 0, 1, ... with the streams of RolloutStreams);

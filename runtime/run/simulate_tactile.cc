@@ -245,34 +245,18 @@ SimulateSummary SimulateTactile(const TactileConfig& world_config,
   const TactilePlatform world(world_config);
   const TactileArray sensor(sensor_config);
   const std::unique_ptr<Policy> policy = MakeTactilePolicy(options, world);
-  std::vector<Rollout> rollouts;
-  for (long index = 0, remaining = options.steps; remaining > 0; ++index) {
-    RolloutOptions rollout_options;
-    rollout_options.seed = options.seed;
-    rollout_options.first_index = static_cast<uint64_t>(index);
-    rollout_options.max_steps = static_cast<int>(std::min<long>(world.max_steps(), remaining));
-    rollout_options.append_time_feature = options.policy == SimulatePolicy::kSine;
-    rollouts.push_back(
-        CollectRollouts(world, sensor, IdentityFeaturizer(), *policy, rollout_options).front());
-    remaining -= rollouts.back().steps();
-  }
-
-  SimulateSummary summary;
-  summary.rollouts = static_cast<int>(rollouts.size());
-  summary.steps = static_cast<int>(TotalSteps(rollouts));
-  summary.reward_per_step = RewardPerStep(rollouts);
-  for (const Rollout& r : rollouts) summary.resets += r.end_reason == EndReason::kReset;
+  const std::vector<Rollout> rollouts =
+      RunSimulationRollouts(world, sensor, *policy, options.seed, options.steps,
+                            world.max_steps(), options.policy == SimulatePolicy::kSine);
+  SimulateSummary summary = SummarizeRollouts(rollouts);
   const std::filesystem::path folder(options.output_dir);
   const std::string csv_path = (folder / "trajectory.csv").string();
   WriteFileAtomically(csv_path, TrajectoryCsv(rollouts, world.dt_s()));
   summary.files.push_back(csv_path);
-  const size_t digits = std::max<size_t>(4, std::to_string(summary.steps - 1).size());
   long step = 0;
   for (const Rollout& r : rollouts) {
     for (int t = 0; t < r.steps(); ++t, ++step) {
-      std::string number = std::to_string(step);
-      number.insert(0, digits - std::min(digits, number.size()), '0');
-      const std::string path = (folder / "frames" / ("frame-" + number + ".png")).string();
+      const std::string path = (folder / "frames" / FrameName(step, summary.steps)).string();
       WriteImage(DrawFrame(world_config, r.states.row(t).transpose(), options.frame_height_px,
                            r.rewards[t]),
                  path);
