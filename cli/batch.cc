@@ -17,7 +17,6 @@
 #include "cli/load.h"
 #include "cli/progress.h"
 #include "lang/frontend.h"
-#include "lang/parser.h"
 #include "runtime/batch/dry_run.h"
 #include "runtime/batch/runner.h"
 #include "runtime/batch/shard.h"
@@ -67,19 +66,7 @@ constexpr const char* kBatchHelp =
     "  srl batch experiments/ --emit slurm > batch.sh && bash batch.sh\n\n";
 
 // A file of a folder that declares no experiment is an include; its syntax must still be
-// sound, or a broken experiment file would be skipped silently.
-bool ParsesCleanly(const std::string& path, std::ostream& err) {
-  std::string error;
-  std::optional<lang::SourceFile> file = lang::SourceFile::Load(path, &error);
-  if (!file) {
-    err << "srl batch: error: " << error << "\n";
-    return false;
-  }
-  lang::DiagnosticSink sink;
-  const bool parsed = lang::ParseFile(*file, sink).has_value();
-  err << lang::RenderAll(sink);
-  return parsed && !sink.has_errors();
-}
+// sound (ParsesCleanly), or a broken experiment file would be skipped silently.
 
 // The experiment files named by the arguments: folders give their *.srl files (not
 // recursive) that declare an experiment. False on a missing path or an unparsable file.
@@ -101,7 +88,7 @@ bool ExperimentFiles(const std::vector<std::string>& arguments, std::vector<std:
     for (const std::string& path : found) {
       if (lang::DeclaresExperiment(path))
         files->push_back(path);
-      else if (!ParsesCleanly(path, err))
+      else if (!ParsesCleanly(path, "srl batch", err))
         ok = false;
     }
   }

@@ -6,7 +6,6 @@
 #include "cli/flags.h"
 #include "cli/load.h"
 #include "lang/frontend.h"
-#include "lang/parser.h"
 
 namespace srl::cli {
 namespace {
@@ -28,19 +27,6 @@ constexpr const char* kCheckHelp =
     "  srl check experiments/*.srl\n"
     "  srl check experiments/fig4_encoders.srl --list\n"
     "  srl check experiments/pendulum.srl --set vae.latent=3\n\n";
-
-bool CheckIncludeOnly(const std::string& path, std::ostream& err) {
-  std::string error;
-  std::optional<lang::SourceFile> file = lang::SourceFile::Load(path, &error);
-  if (!file) {
-    err << "srl: error: " << error << "\n";
-    return false;
-  }
-  lang::DiagnosticSink sink;
-  const bool parsed = lang::ParseFile(*file, sink).has_value();
-  err << lang::RenderAll(sink);
-  return parsed && !sink.has_errors();
-}
 
 }  // namespace
 
@@ -64,7 +50,7 @@ int RunCheck(const Invocation& in) {
     if (!lang::DeclaresExperiment(path)) {
       // A file without an experiment block (like experiments/base.srl) exists to be
       // included: its syntax is checked here, its meaning where it is included.
-      if (!CheckIncludeOnly(path, in.err)) failed = true;
+      if (!ParsesCleanly(path, "srl", in.err)) failed = true;
       continue;
     }
     lang::SourceSet sources;

@@ -4,6 +4,7 @@
 #include <set>
 
 #include "lang/frontend.h"
+#include "lang/parser.h"
 #include "runtime/graph/component_graph.h"
 
 namespace srl::cli {
@@ -27,6 +28,19 @@ LoadResult LoadAndCompile(const std::string& path, const std::vector<std::string
     if (d.severity == lang::Severity::kWarning) ++result.warnings;
   if (!sink.has_errors()) result.experiment = std::move(experiment);
   return result;
+}
+
+bool ParsesCleanly(const std::string& path, const std::string& prefix, std::ostream& err) {
+  std::string error;
+  std::optional<lang::SourceFile> file = lang::SourceFile::Load(path, &error);
+  if (!file) {
+    err << prefix << ": error: " << error << "\n";
+    return false;
+  }
+  lang::DiagnosticSink sink;
+  const bool parsed = lang::ParseFile(*file, sink).has_value();
+  err << lang::RenderAll(sink);
+  return parsed && !sink.has_errors();
 }
 
 }  // namespace srl::cli

@@ -24,4 +24,8 @@ struct LoadResult {
 LoadResult LoadAndCompile(const std::string& path, const std::vector<std::string>& overrides,
                           lang::SourceSet& sources, std::ostream& err);
 
+/// Whether `path` loads and parses without error (for files that declare no experiment and
+/// are only included); diagnostics go to `err`, a load failure as "<prefix>: error: ...".
+bool ParsesCleanly(const std::string& path, const std::string& prefix, std::ostream& err);
+
 }  // namespace srl::cli

@@ -48,6 +48,24 @@ const std::vector<Rgb>& SeriesPalette() {
   return palette;
 }
 
+namespace {
+
+// Linear interpolation between evenly spaced colour stops, t in [0, 1].
+template <size_t N>
+Rgb Interpolate(const std::array<Rgb, N>& stops, double t) {
+  const double position = t * (N - 1);
+  const size_t low = std::min(static_cast<size_t>(position), N - 2);
+  const double f = position - low;
+  auto mix = [f](uint8_t a, uint8_t b) {
+    return static_cast<uint8_t>(std::lround(a + f * (static_cast<double>(b) - a)));
+  };
+  const Rgb& a = stops[low];
+  const Rgb& b = stops[low + 1];
+  return {mix(a.r, b.r), mix(a.g, b.g), mix(a.b, b.b)};
+}
+
+}  // namespace
+
 Rgb Viridis(double t) {
   // Viridis sampled at nine evenly spaced points, linearly interpolated between them.
   static constexpr std::array<Rgb, 9> kStops = {
@@ -55,15 +73,7 @@ Rgb Viridis(double t) {
       Rgb{40, 174, 128}, Rgb{94, 201, 98}, Rgb{173, 220, 48}, Rgb{253, 231, 37}};
   if (!(t > 0)) t = 0;  // NaN too
   if (t > 1) t = 1;
-  const double position = t * (kStops.size() - 1);
-  const size_t low = std::min(static_cast<size_t>(position), kStops.size() - 2);
-  const double f = position - low;
-  auto mix = [f](uint8_t a, uint8_t b) {
-    return static_cast<uint8_t>(std::lround(a + f * (static_cast<double>(b) - a)));
-  };
-  const Rgb& a = kStops[low];
-  const Rgb& b = kStops[low + 1];
-  return {mix(a.r, b.r), mix(a.g, b.g), mix(a.b, b.b)};
+  return Interpolate(kStops, t);
 }
 
 Rgb CyclicColour(double t) {
@@ -76,15 +86,7 @@ Rgb CyclicColour(double t) {
       Rgb{195, 95, 70},   Rgb{125, 45, 62},   Rgb{47, 30, 62}};
   if (!std::isfinite(t)) t = 0;
   t -= std::floor(t);
-  const double position = t * (kStops.size() - 1);
-  const size_t low = std::min(static_cast<size_t>(position), kStops.size() - 2);
-  const double f = position - low;
-  auto mix = [f](uint8_t a, uint8_t b) {
-    return static_cast<uint8_t>(std::lround(a + f * (static_cast<double>(b) - a)));
-  };
-  const Rgb& a = kStops[low];
-  const Rgb& b = kStops[low + 1];
-  return {mix(a.r, b.r), mix(a.g, b.g), mix(a.b, b.b)};
+  return Interpolate(kStops, t);
 }
 
 }  // namespace srl::runtime
