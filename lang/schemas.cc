@@ -379,7 +379,14 @@ std::vector<BlockSchema> BuildSchemas() {
       {"evaluate", "", EvaluateKeys(), "Evaluation of the policy after every update."},
       {"table",
        "",
-       {Key("metric", "final value, area under the curve, or both").Enum({"both", "final", "auc"}),
+       {Key("kind", "learning summary, or how often the final mean policy reaches the goal")
+            .Enum({"summary", "goal"}),
+        Key("metric", "summary tables: final value, area under the curve, or both")
+            .Enum({"both", "final", "auc"}),
+        Key("within", "goal tables: goal distance counted as reached")
+            .Number(std::numbers::pi / 180.0, Dimension::Angle(), "1 deg")
+            .Positive(),
+        Key("min_steps", "goal tables: shorter roll-outs are not counted").Integer(10).Min(1),
         Key("title", "table caption").String(""),
         Key("paper", "what the paper reported for it").String("")},
        "A results table: one row per variant, mean and std over seeds."},

@@ -1,12 +1,15 @@
 #include "runtime/batch/aggregate.h"
 
+#include <cmath>
 #include <filesystem>
+#include <numbers>
 #include <map>
 #include <sstream>
 #include <stdexcept>
 
 #include "runtime/core/atomic_file.h"
 #include "runtime/report/figures.h"
+#include "runtime/report/goal_table.h"
 #include "runtime/report/latent_record.h"
 #include "srl/build_info.h"
 
@@ -75,6 +78,39 @@ std::vector<GroupCurves> CurvesOf(const std::string& experiment,
   return groups;
 }
 
+// The goal records of a goal table's inputs: a completed run without final_policy.csv has
+// none (it predates the record); a damaged one is an error.
+std::vector<GoalRunResult> GoalInputs(const BatchPlan& plan, const Job& job,
+                                      const std::vector<JobState>& run_states) {
+  std::vector<GoalRunResult> results;
+  for (int input : job.inputs) {
+    const Job& run = plan.jobs[input];
+    const Freshness freshness = run_states[input].freshness;
+    GoalRunResult result;
+    result.group = RunGroup(run.name);
+    result.failed = freshness == Freshness::kFailed;
+    result.missing = freshness != Freshness::kFresh && !result.failed;
+    if (freshness == Freshness::kFresh) {
+      const std::string path = FinalPolicyFile(run);
+      if (fs::exists(path)) {
+        std::string error;
+        auto records = ParseGoalCsv(ReadFile(path), &error);
+        if (!records) throw std::runtime_error(path + ": " + error);
+        result.rollouts = std::move(*records);
+      }
+    }
+    results.push_back(std::move(result));
+  }
+  return results;
+}
+
+GoalCriterion CriterionOf(const lang::ComponentSpec& table) {
+  GoalCriterion criterion;
+  criterion.within_deg = table.Number("within") * 180.0 / std::numbers::pi;
+  criterion.min_steps = static_cast<int>(table.Integer("min_steps"));
+  return criterion;
+}
+
 void WriteKey(const BatchPlan& plan, const Job& job, const std::string& key) {
   WriteFileAtomically(KeyFile(plan, job), key + "\n");
 }
@@ -110,6 +146,27 @@ void ReportRenderer::Table(const lang::CheckedExperiment& experiment,
   WriteFileAtomically(stem + ".tex", "% " + experiment.name + " (" + experiment.file + "), srl " +
                                          build_info::kVersion + "\n" +
                                          SummaryLatex(rows, title, metric));
+}
+
+void ReportRenderer::GoalTable(const lang::CheckedExperiment& experiment,
+                               const lang::ComponentSpec& table,
+                               const std::vector<GoalRow>& rows, const GoalCriterion& criterion,
+                               const std::string& stem) {
+  const std::string title = BlockText(table, "title");
+  std::ostringstream md;
+  if (!title.empty()) md << "# " << title << "\n\n";
+  md << "Experiment `" << experiment.name << "` (" << experiment.file << "), srl "
+     << build_info::kVersion
+     << "; the final mean policy's evaluation roll-outs (final_policy.csv of each run), "
+        "percentages per run, mean ± sample std over seeds.\n\n"
+     << GoalTableMarkdown(rows, criterion);
+  const std::string paper = BlockText(table, "paper");
+  if (!paper.empty()) md << "\nPaper: " << paper << "\n";
+  WriteFileAtomically(stem + ".md", md.str());
+  WriteFileAtomically(stem + ".csv", GoalTableCsv(rows));
+  WriteFileAtomically(stem + ".tex", "% " + experiment.name + " (" + experiment.file + "), srl " +
+                                         build_info::kVersion + "\n" +
+                                         GoalTableLatex(rows, criterion, title));
 }
 
 void ReportRenderer::Curves(const lang::ComponentSpec& figure,
@@ -157,7 +214,12 @@ void ExecuteAggregate(const BatchPlan& plan, const Job& job,
                       Renderer& renderer) {
   const lang::CheckedExperiment& experiment = *plan.experiments[job.experiment];
   const std::string stem = Stem(plan, job);
-  if (job.kind == JobKind::kTable) {
+  if (job.kind == JobKind::kTable && IsGoalTable(job.block)) {
+    const GoalCriterion criterion = CriterionOf(job.block);
+    renderer.GoalTable(experiment, job.block,
+                       SummarizeGoal(GoalInputs(plan, job, run_states), criterion), criterion,
+                       stem);
+  } else if (job.kind == JobKind::kTable) {
     renderer.Table(experiment, job.block, Summarize(InputResults(plan, job, run_states)), stem);
   } else if (job.block.Symbol("kind") == "latent") {
     const Job& run = plan.jobs[job.inputs.front()];

@@ -9,6 +9,7 @@
 #include "lang/graph_spec.h"
 #include "runtime/batch/freshness.h"
 #include "runtime/batch/plan.h"
+#include "runtime/report/goal_table.h"
 #include "runtime/report/summary_table.h"
 
 namespace srl::runtime::batch {
@@ -30,6 +31,11 @@ class Renderer {
   /// Writes `stem`.md, .csv and .tex for `table` (fields metric, title, paper).
   virtual void Table(const lang::CheckedExperiment& experiment, const lang::ComponentSpec& table,
                      const std::vector<SummaryRow>& rows, const std::string& stem) = 0;
+  /// Writes `stem`.md, .csv and .tex for a goal table (fields kind = goal, within,
+  /// min_steps, title, paper).
+  virtual void GoalTable(const lang::CheckedExperiment& experiment,
+                         const lang::ComponentSpec& table, const std::vector<GoalRow>& rows,
+                         const GoalCriterion& criterion, const std::string& stem) = 0;
   /// Writes `stem`.svg and .png: learning curves of every group and their mean policies.
   virtual void Curves(const lang::ComponentSpec& figure, const std::vector<GroupCurves>& groups,
                       const std::string& stem) = 0;
@@ -43,6 +49,9 @@ class ReportRenderer : public Renderer {
  public:
   void Table(const lang::CheckedExperiment& experiment, const lang::ComponentSpec& table,
              const std::vector<SummaryRow>& rows, const std::string& stem) override;
+  void GoalTable(const lang::CheckedExperiment& experiment, const lang::ComponentSpec& table,
+                 const std::vector<GoalRow>& rows, const GoalCriterion& criterion,
+                 const std::string& stem) override;
   void Curves(const lang::ComponentSpec& figure, const std::vector<GroupCurves>& groups,
               const std::string& stem) override;
   void Latent(const lang::ComponentSpec& figure, const std::string& latent_csv,

@@ -148,6 +148,14 @@ std::string AggregateKey(const BatchPlan& plan, const Job& job,
     if (in.kind == JobKind::kRun) {
       text << "run " << in.name << " " << RunKey(*in.run) << " "
            << RunResultStatus(run_states[input]) << "\n";
+      if (job.kind == JobKind::kTable && IsGoalTable(job.block)) {
+        // The record is optional (older runs lack it): its appearance or change redraws.
+        std::string record;
+        text << "final_policy "
+             << (TryRead(FinalPolicyFile(in), &record) ? lang::HashHex(lang::Fnv1a64(record))
+                                                       : std::string("none"))
+             << "\n";
+      }
     } else {
       text << "input " << in.name << " " << AggregateKey(plan, in, run_states) << "\n";
     }

@@ -108,6 +108,17 @@ std::string KeyFile(const BatchPlan& plan, const Job& job) {
       .string();
 }
 
+std::string FinalPolicyFile(const Job& run) {
+  return (fs::path(run.outputs.front()) / "final_policy.csv").string();
+}
+
+bool IsGoalTable(const lang::ComponentSpec& table) {
+  const auto it = table.fields.find("kind");
+  if (it == table.fields.end()) return false;
+  const auto* text = std::get_if<std::string>(&it->second.value);
+  return text && *text == "goal";
+}
+
 BatchPlan MakePlan(std::vector<const lang::CheckedExperiment*> experiments,
                    const std::string& out) {
   std::stable_sort(experiments.begin(), experiments.end(),

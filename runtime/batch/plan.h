@@ -54,6 +54,11 @@ std::string RunFolder(const std::string& out, const std::string& run_name);
 std::string ExperimentFolder(const std::string& out, const std::string& experiment);
 /// `<out>/<experiment>/.keys/<block>.key`: the input key of a table or figure job.
 std::string KeyFile(const BatchPlan& plan, const Job& job);
+/// `<run folder>/final_policy.csv` of a run job: what goal tables read.
+std::string FinalPolicyFile(const Job& run);
+/// True for `table { kind = goal }`: a table of the final policy's goal record rather than
+/// of the learning curves.
+bool IsGoalTable(const lang::ComponentSpec& table);
 
 /// Which run jobs shard `k` of `n` (1-based k) executes: those at position p among the
 /// run jobs with p % n == k - 1.

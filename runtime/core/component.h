@@ -43,6 +43,9 @@ class Environment {
   /// Probability that a roll-out ends after any step (the reset MDP's 1 - gamma).
   virtual double reset_probability() const = 0;
   virtual Eigen::VectorXd SampleInitialState(Rng& rng) const = 0;
+  /// How far `state` is from the task's goal, in radians (0 at the goal): what the
+  /// final-policy record reports. Never given to a policy.
+  virtual double GoalDistance(const Eigen::Ref<const Eigen::VectorXd>& state) const = 0;
   /// Advances `state` by one control step under the commanded `action`; `noise` drives the
   /// control noise. Does not modify *this.
   /// @throws NumericalError when the integrator fails (message names step input and state).

@@ -1,35 +1,15 @@
 #include "runtime/report/latent_record.h"
 
-#include <charconv>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 
 #include "runtime/core/atomic_file.h"
+#include "runtime/report/csv_cells.h"
 #include "runtime/report/iteration_record.h"
 
 namespace srl::runtime {
 namespace {
-
-std::vector<std::string> SplitCells(const std::string& line) {
-  std::vector<std::string> cells(1);
-  for (char c : line) {
-    if (c == ',') {
-      cells.emplace_back();
-    } else {
-      cells.back() += c;
-    }
-  }
-  return cells;
-}
-
-bool ParseNumber(const std::string& text, double& out) {
-  if (text == "nan") return out = std::nan(""), true;
-  if (text == "inf") return out = INFINITY, true;
-  if (text == "-inf") return out = -INFINITY, true;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), out);
-  return !text.empty() && ec == std::errc() && end == text.data() + text.size();
-}
 
 bool Fail(std::string* error, int line, const std::string& message) {
   if (error) *error = "line " + std::to_string(line) + ": " + message;
@@ -46,7 +26,7 @@ std::string LatentName(int index) {
 // The header: z1..zd, then at least zero state names; fills the latent width and the names.
 bool ParseHeader(const std::string& line, int& latent_dims, std::vector<std::string>& names,
                  std::string* error) {
-  const std::vector<std::string> cells = SplitCells(line);
+  const std::vector<std::string> cells = SplitCsvCells(line);
   latent_dims = 0;
   while (latent_dims < static_cast<int>(cells.size()) &&
          cells[latent_dims] == LatentName(latent_dims)) {
@@ -119,16 +99,7 @@ void WriteLatentCsv(const LatentRecord& record, const std::string& path) {
 }
 
 std::optional<LatentRecord> ParseLatentCsv(const std::string& text, std::string* error) {
-  std::vector<std::string> lines;
-  size_t start = 0;
-  while (start < text.size()) {
-    size_t end = text.find('\n', start);
-    if (end == std::string::npos) end = text.size();
-    std::string line = text.substr(start, end - start);
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    lines.push_back(line);
-    start = end + 1;
-  }
+  const std::vector<std::string> lines = SplitCsvLines(text);
   if (lines.empty()) return Fail(error, 1, "empty file, expected a header"), std::nullopt;
   LatentRecord record;
   int dims = 0;
@@ -139,7 +110,7 @@ std::optional<LatentRecord> ParseLatentCsv(const std::string& text, std::string*
   record.states.resize(n, columns - dims);
   for (Eigen::Index i = 0; i < n; ++i) {
     const int line_number = static_cast<int>(i) + 2;
-    const std::vector<std::string> cells = SplitCells(lines[i + 1]);
+    const std::vector<std::string> cells = SplitCsvCells(lines[i + 1]);
     if (static_cast<int>(cells.size()) != columns) {
       Fail(error, line_number,
            std::to_string(cells.size()) + " cells, expected " + std::to_string(columns));
@@ -147,7 +118,7 @@ std::optional<LatentRecord> ParseLatentCsv(const std::string& text, std::string*
     }
     for (int j = 0; j < columns; ++j) {
       double value = 0;
-      if (!ParseNumber(cells[j], value)) {
+      if (!ParseCsvNumber(cells[j], value)) {
         Fail(error, line_number,
              "column " + std::to_string(j + 1) + ": '" + cells[j] + "' is not a number");
         return std::nullopt;

@@ -9,6 +9,7 @@
 #include "runtime/learn/library_versions.h"
 #include "runtime/learn/npreps.h"
 #include "runtime/run/feature_stage.h"
+#include "runtime/run/final_policy.h"
 #include "runtime/run/latent_export.h"
 #include "runtime/run/run_key.h"
 #include "runtime/run/run_state.h"
@@ -45,7 +46,9 @@ class RunLoop {
   bool TryResume();
   void InitialIteration();
   void Iteration(int iteration);
-  IterationRecord Evaluate(const Policy& policy, StageTimes& times) const;
+  /// Evaluates `policy`; `mean_rollouts`, when given, receives the mean policy's roll-outs.
+  IterationRecord Evaluate(const Policy& policy, StageTimes& times,
+                           std::vector<Rollout>* mean_rollouts = nullptr) const;
   void CollectTraining(const Policy& policy, int iteration, int count, StageTimes& times);
   learn::SampleBatch WindowBatch(int iteration) const;
   /// The roll-outs of the learner's window after the last iteration.
@@ -97,7 +100,8 @@ bool RunLoop::TryResume() {
   return true;
 }
 
-IterationRecord RunLoop::Evaluate(const Policy& policy, StageTimes& times) const {
+IterationRecord RunLoop::Evaluate(const Policy& policy, StageTimes& times,
+                                  std::vector<Rollout>* mean_rollouts) const {
   const Clock::time_point start = Clock::now();
   RolloutOptions options;
   options.seed = setup_.loop.eval_seed;
@@ -107,7 +111,7 @@ IterationRecord RunLoop::Evaluate(const Policy& policy, StageTimes& times) const
   const std::vector<Rollout> stochastic = CollectRollouts(
       *setup_.world, *setup_.sensor, features_.featurizer(), policy, options);
   options.explore = false;
-  const std::vector<Rollout> mean = CollectRollouts(*setup_.world, *setup_.sensor,
+  std::vector<Rollout> mean = CollectRollouts(*setup_.world, *setup_.sensor,
                                                     features_.featurizer(), policy, options);
   IterationRecord record;
   record.eval_reward = RewardPerStep(stochastic);
@@ -126,6 +130,7 @@ IterationRecord RunLoop::Evaluate(const Policy& policy, StageTimes& times) const
     std::swap(record.eval_reward, record.eval_mean_policy_reward);
   }
   times.evaluate_s = SecondsSince(start);
+  if (mean_rollouts) *mean_rollouts = std::move(mean);
   return record;
 }
 
@@ -222,7 +227,14 @@ void RunLoop::Iteration(int iteration) {
   times.embedding_s = report.seconds.embedding;
   times.dual_s = report.seconds.dual;
   times.policy_s = report.seconds.policy;
-  IterationRecord record = Evaluate(*update.policy, times);
+  const bool last = iteration == setup_.loop.iterations;
+  std::vector<Rollout> mean_rollouts;
+  IterationRecord record = Evaluate(*update.policy, times, last ? &mean_rollouts : nullptr);
+  if (last) {
+    // Before the last commit: a run killed in between redoes the iteration and this file.
+    WriteFileAtomically(Path("final_policy.csv"),
+                        GoalCsv(GoalRecordsOf(*setup_.world, mean_rollouts)));
+  }
   record.iteration = iteration;
   record.rollouts = setup_.loop.initial_rollouts + (iteration - 1) * setup_.loop.rollouts_per_iteration;
   record.samples = report.n;

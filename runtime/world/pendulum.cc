@@ -146,6 +146,14 @@ Eigen::VectorXd Pendulum::action_limit() const {
   return Eigen::VectorXd::Constant(1, config_.max_torque_nm);
 }
 
+double Pendulum::GoalDistance(const Eigen::Ref<const Eigen::VectorXd>& state) const {
+  if (state.size() != 2) {
+    throw std::invalid_argument("pendulum: GoalDistance needs a state of 2 values, got " +
+                                std::to_string(state.size()));
+  }
+  return std::abs(WrapAngle(state[0], AngleWrap::kSymmetric));
+}
+
 Eigen::VectorXd Pendulum::SampleInitialState(Rng& rng) const {
   double theta = 0.0;
   switch (config_.start) {

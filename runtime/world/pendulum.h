@@ -31,6 +31,8 @@ class Pendulum : public Environment {
   double reset_probability() const override { return config_.reset_probability; }
   /// Draws the angle per config.start (uniform: one uniform, otherwise one normal).
   Eigen::VectorXd SampleInitialState(Rng& rng) const override;
+  /// |theta| from upright, wrapped to [0, pi].
+  double GoalDistance(const Eigen::Ref<const Eigen::VectorXd>& state) const override;
   /// a_exec = clip(a) + N(0, control_noise^2): exactly one normal drawn from `noise` per step,
   /// held over dt. The reward is that of the state at the start and the clipped action.
   /// @throws NumericalError ("world.pendulum") for a non-finite state or action or when

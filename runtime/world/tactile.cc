@@ -111,6 +111,15 @@ Eigen::VectorXd TactilePlatform::SampleInitialState(Rng& rng) const {
                       config_.initial_tilt_rad * std::sin(phi));
 }
 
+double TactilePlatform::GoalDistance(const Eigen::Ref<const Eigen::VectorXd>& state) const {
+  if (state.size() != state_size()) {
+    throw std::invalid_argument("tactile: GoalDistance needs a state of " +
+                                std::to_string(state_size()) + " values, got " +
+                                std::to_string(state.size()));
+  }
+  return std::hypot(state[tactile::kAlpha], state[tactile::kBeta]);
+}
+
 StepResult TactilePlatform::Step(const Eigen::Ref<const Eigen::VectorXd>& state,
                                  const Eigen::Ref<const Eigen::VectorXd>& action,
                                  Rng& /*noise*/) const {

@@ -38,6 +38,9 @@ class TactilePlatform : public Environment {
   /// the pole held fixed settles the finger and provides the first contact samples.
   /// @throws NumericalError as Step.
   Eigen::VectorXd SampleInitialState(Rng& rng) const override;
+  /// sqrt(alpha^2 + beta^2): the pole's distance from the centre in the measure of the
+  /// reward (the paper's "within 1 degree").
+  double GoalDistance(const Eigen::Ref<const Eigen::VectorXd>& state) const override;
   /// Draws nothing from `noise` (the servo is noise-free). The reward is that of the state at
   /// the start of the step.
   /// @throws std::invalid_argument for wrong sizes; NumericalError ("world.tactile") for a

@@ -275,7 +275,7 @@ TEST_F(BatchCliTest, ParallelWorkersGiveByteIdenticalResults) {
   ASSERT_EQ(Srl("batch exp --out serial -j 1 --quiet").exit_code, 0);
   ASSERT_EQ(Srl("batch exp --out parallel -j 2 --quiet").exit_code, 0);
   const auto serial = DeterministicFiles("serial");
-  EXPECT_EQ(serial.size(), 8u + 3u + 3u + 1u);  // curves, two tables, README
+  EXPECT_EQ(serial.size(), 8u + 8u + 3u + 3u + 1u);  // curves, final policies, two tables, README
   EXPECT_EQ(serial, DeterministicFiles("parallel"));
 }
 

@@ -70,7 +70,7 @@ TEST(SchemaDocsTest, KeysAreTheAgreedList) {
         "state_bandwidth", "cv_representers", "cv_evaluations", "lambda_min", "lambda_max", "ridge",
         "hessian", "rff_features", "policy_fit", "initial_std", "noise_floor"}},
       {"evaluate", {"rollouts", "seed", "policy"}},
-      {"table", {"metric", "title", "paper"}},
+      {"table", {"kind", "metric", "within", "min_steps", "title", "paper"}},
       {"figure", {"kind", "title", "latent_of", "paper"}},
       {"variant", {}},
   };

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "runtime/report/goal_record.h"
 #include "tests/runtime/batch/batch_test_util.h"
 
 namespace srl::runtime::batch {
@@ -24,6 +25,14 @@ class RecordingRenderer : public Renderer {
     for (const char* extension : {".md", ".csv", ".tex"})
       WriteFileAtomically(stem + extension, "t");
   }
+  void GoalTable(const lang::CheckedExperiment&, const lang::ComponentSpec& table,
+                 const std::vector<GoalRow>& rows, const GoalCriterion&,
+                 const std::string& stem) override {
+    calls.push_back("goal " + table.name);
+    goal_rows = rows;
+    for (const char* extension : {".md", ".csv", ".tex"})
+      WriteFileAtomically(stem + extension, "g");
+  }
   void Curves(const lang::ComponentSpec& figure, const std::vector<GroupCurves>& groups,
               const std::string& stem) override {
     if (fail_figures) throw std::runtime_error("cannot draw");
@@ -39,6 +48,7 @@ class RecordingRenderer : public Renderer {
 
   std::vector<std::string> calls;
   std::vector<SummaryRow> table_rows;
+  std::vector<GoalRow> goal_rows;
   std::vector<GroupCurves> curve_groups;
   bool fail_figures = false;
 };
@@ -89,6 +99,48 @@ TEST_F(RunnerTest, FreshRunsAreAggregatedOnceThenNothingExecutes) {
   EXPECT_EQ(summary.executed, 0);
   EXPECT_EQ(summary.skipped, 7);
   EXPECT_TRUE(renderer_.calls.empty());
+}
+
+TEST_F(RunnerTest, GoalTableReadsFinalPolicyRecordsAndRedrawsWhenOneAppears) {
+  const BatchPlan plan =
+      MakeTestPlan("table g {\n  kind = goal\n  within = 2 deg\n  min_steps = 3\n}\n");
+  WriteAllRuns(plan);
+  // Only the first run of variant a has a record: 3 long roll-outs, 2 end within 2 deg.
+  const std::vector<GoalRolloutRecord> record = {{0, 5, "reset", 180, 1.5, 1.0, -2},
+                                                 {1, 4, "reset", 180, 2.5, 1.9, -2},
+                                                 {2, 3, "step_limit", 180, 0.5, 0.5, -2},
+                                                 {3, 2, "reset", 180, 9.0, 9.0, -2}};
+  const std::string first = FinalPolicyFile(plan.jobs[0]);
+  WriteFileAtomically(first, GoalCsv(record));
+  Execute(plan);
+  EXPECT_EQ(renderer_.calls, (std::vector<std::string>{"goal g"}));
+  ASSERT_EQ(renderer_.goal_rows.size(), 2u);
+  const GoalRow& a = renderer_.goal_rows[0];
+  EXPECT_EQ(a.group, "r/a");
+  EXPECT_EQ(a.counted, 1);
+  EXPECT_EQ(a.without_record, 1);
+  EXPECT_EQ(a.rollouts, 3);
+  EXPECT_NEAR(a.ended_mean, 200.0 / 3.0, 1e-12);
+  EXPECT_DOUBLE_EQ(a.reached_mean, 100.0);
+  EXPECT_EQ(renderer_.goal_rows[1].without_record, 2);
+  // Unchanged: nothing to do. A record appearing in another run redraws the table.
+  renderer_.calls.clear();
+  EXPECT_EQ(Execute(plan).executed, 0);
+  WriteFileAtomically(FinalPolicyFile(plan.jobs[2]), GoalCsv(record));
+  Execute(plan);
+  EXPECT_EQ(renderer_.calls, (std::vector<std::string>{"goal g"}));
+  EXPECT_EQ(renderer_.goal_rows[1].counted, 1);
+}
+
+TEST_F(RunnerTest, DamagedFinalPolicyRecordFailsTheGoalTable) {
+  const BatchPlan plan = MakeTestPlan("table g {\n  kind = goal\n}\n");
+  WriteAllRuns(plan);
+  WriteFileAtomically(FinalPolicyFile(plan.jobs[0]), "rollout,steps\n1,2\n");
+  const BatchSummary summary = Execute(plan);
+  ASSERT_EQ(summary.failures.size(), 1u);
+  EXPECT_NE(summary.failures[0].find("final_policy.csv: line 1: expected the header"),
+            std::string::npos)
+      << summary.failures[0];
 }
 
 TEST_F(RunnerTest, FailedRunIsCountedInTablesAndReportedNotRerun) {

@@ -25,6 +25,9 @@ class CounterEnvironment : public Environment {
   double dt_s() const override { return 0.1; }
   double reset_probability() const override { return reset_probability_; }
   Eigen::VectorXd SampleInitialState(Rng&) const override { return Eigen::VectorXd::Zero(1); }
+  double GoalDistance(const Eigen::Ref<const Eigen::VectorXd>& state) const override {
+    return std::abs(state[0]);
+  }
   StepResult Step(const Eigen::Ref<const Eigen::VectorXd>& state,
                   const Eigen::Ref<const Eigen::VectorXd>& action, Rng&) const override {
     StepResult result;

@@ -8,6 +8,7 @@
 
 #include "lang/frontend.h"
 #include "runtime/core/atomic_file.h"
+#include "runtime/report/goal_record.h"
 #include "runtime/report/manifest.h"
 
 namespace srl::runtime {
@@ -79,6 +80,36 @@ TEST_F(RunLoopTest, SameSeedGivesBitIdenticalCurves) {
   EXPECT_GT(first.records.back().samples, 0);
 }
 
+TEST_F(RunLoopTest, FinalPolicyRecordHasEveryMeanPolicyEvaluationRollout) {
+  const lang::RunSpec run = LoadRun({"experiment.iterations=2", "evaluate.rollouts=7"});
+  NullObserver observer;
+  const std::string folder = Folder("final");
+  const RunOutcome outcome = Execute(run, folder, observer);
+  ASSERT_EQ(outcome.status, RunStatus::kCompleted);
+  std::string error;
+  const auto records = ParseGoalCsv(ReadFile(folder + "/final_policy.csv"), &error);
+  ASSERT_TRUE(records) << error;
+  ASSERT_EQ(records->size(), 7u);
+  double pooled_reward = 0.0;
+  long steps = 0;
+  for (size_t i = 0; i < records->size(); ++i) {
+    const GoalRolloutRecord& r = (*records)[i];
+    EXPECT_EQ(r.rollout, static_cast<int>(i));
+    EXPECT_GE(r.steps, 1);
+    EXPECT_TRUE(r.end == "reset" || r.end == "step_limit") << r.end;
+    // The pendulum starts hanging (about 180 degrees from upright, std 0.1 rad).
+    EXPECT_NEAR(r.start_deg, 180.0, 30.0);
+    EXPECT_LE(r.min_deg, r.start_deg);
+    EXPECT_LE(r.min_deg, r.final_deg);
+    EXPECT_GE(r.final_deg, 0.0);
+    EXPECT_LE(r.final_deg, 180.0);
+    pooled_reward += r.reward_per_step * r.steps;
+    steps += r.steps;
+  }
+  // The same roll-outs as the record's mean-policy reward of the last iteration.
+  EXPECT_NEAR(pooled_reward / steps, outcome.records.back().eval_mean_policy_reward, 1e-9);
+}
+
 TEST_F(RunLoopTest, InterruptedRunResumesToTheSameRecords) {
   const lang::RunSpec run = LoadRun({"experiment.iterations=4"});
   NullObserver observer;
@@ -90,6 +121,7 @@ TEST_F(RunLoopTest, InterruptedRunResumesToTheSameRecords) {
   EXPECT_EQ(resumed.resumed_at, 2);
   EXPECT_EQ(resumed.status, RunStatus::kCompleted);
   EXPECT_EQ(ReadFile(whole + "/curve.csv"), ReadFile(broken + "/curve.csv"));
+  EXPECT_EQ(ReadFile(whole + "/final_policy.csv"), ReadFile(broken + "/final_policy.csv"));
 }
 
 TEST_F(RunLoopTest, ResumingAFinishedRunRestoresItsFolder) {

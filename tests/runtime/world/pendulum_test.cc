@@ -60,6 +60,16 @@ TEST(PendulumTest, DefaultsAreThePapersSetUp) {
   EXPECT_EQ(pendulum.reset_probability(), 0.02);
 }
 
+TEST(PendulumTest, GoalDistanceIsTheAngleFromUprightWrapped) {
+  const Pendulum pendulum{PendulumConfig{}};
+  const double pi = std::numbers::pi;
+  EXPECT_NEAR(pendulum.GoalDistance(Eigen::Vector2d(pi, 3.0)), pi, 1e-15);
+  EXPECT_NEAR(pendulum.GoalDistance(Eigen::Vector2d(-0.25, 0.0)), 0.25, 1e-15);
+  EXPECT_NEAR(pendulum.GoalDistance(Eigen::Vector2d(4 * pi + 0.25, 0.0)), 0.25, 1e-14);
+  EXPECT_NEAR(pendulum.GoalDistance(Eigen::Vector2d(-2 * pi - 0.5, 0.0)), 0.5, 1e-14);
+  EXPECT_THROW(pendulum.GoalDistance(Eigen::VectorXd::Zero(3)), std::invalid_argument);
+}
+
 TEST(PendulumTest, InvalidConfigurationIsRejected) {
   PendulumConfig config;
   config.mass_kg = -1.0;

@@ -68,6 +68,14 @@ TEST(TactilePlatformTest, RewardAtKnownAngles) {
   EXPECT_NEAR(five_deg, -20.4456, 1e-4);
 }
 
+TEST(TactilePlatformTest, GoalDistanceIsTheTiltInTheRewardsMeasure) {
+  const TactilePlatform env{TactileConfig{}};
+  const double degree = std::numbers::pi / 180.0;
+  EXPECT_NEAR(env.GoalDistance(env.RestingState(3 * degree, -4 * degree)), 5 * degree, 1e-15);
+  EXPECT_EQ(env.GoalDistance(env.RestingState(0.0, 0.0)), 0.0);
+  EXPECT_THROW(env.GoalDistance(Eigen::VectorXd::Zero(3)), std::invalid_argument);
+}
+
 TEST(TactilePlatformTest, RestingFingerPressesWithThePreload) {
   const TactilePlatform env{TactileConfig{}};
   const Eigen::VectorXd state = env.RestingState(0.0, 0.0);
