@@ -24,9 +24,14 @@ void ThrowIfInvalid(const lang::ComponentSpec& spec, const std::vector<std::stri
   Unsupported(spec, message);
 }
 
-std::unique_ptr<Environment> MakeWorld(const lang::ComponentSpec& spec) {
+std::unique_ptr<Environment> MakeWorld(const lang::ComponentSpec& spec,
+                                       const lang::ComponentSpec* sensor) {
   if (spec.type == "tactile") {
-    const TactileConfig config = ReadConfig<TactileConfig>(spec);
+    TactileConfig config = ReadConfig<TactileConfig>(spec);
+    // Every reading of a tactile_array averages a whole group of contact samples.
+    if (sensor != nullptr && sensor->type == "tactile_array") {
+      config = config.ForSensorSamples(static_cast<int>(sensor->Integer("samples")));
+    }
     ThrowIfInvalid(spec, config.Validate());
     return std::make_unique<TactilePlatform>(config);
   }
@@ -126,16 +131,16 @@ RunSetup BuildRunSetup(const lang::RunSpec& run) {
   setup.seed = run.seed;
   setup.loop = ReadLoopSettings(run);
   const lang::ComponentSpec& world_spec = run.Only("world");
-  setup.world = MakeWorld(world_spec);
   const lang::ComponentSpec& learner_spec = run.Only("learner");
-  setup.learner = ReadConfig<learn::NpRepsConfig>(learner_spec);
-  ThrowIfInvalid(learner_spec, setup.learner.Validate());
-
   const lang::ComponentSpec* features = run.Find(learner_spec.Reference("features"));
   if (features == nullptr) Unsupported(learner_spec, "features block not found");
   const lang::ComponentSpec* sensor_spec = features;
   if (features->keyword == "encoder") sensor_spec = run.Find(features->Reference("input"));
   if (sensor_spec == nullptr) Unsupported(*features, "input block not found");
+
+  setup.world = MakeWorld(world_spec, sensor_spec);
+  setup.learner = ReadConfig<learn::NpRepsConfig>(learner_spec);
+  ThrowIfInvalid(learner_spec, setup.learner.Validate());
   setup.sensor = MakeSensor(*sensor_spec, &setup.layout, &setup);
   if (features->keyword == "encoder" && features->type != "raw") {
     const uint64_t shared_seed =

@@ -242,7 +242,9 @@ SimulateSummary SimulateTactile(const TactileConfig& world_config,
         "simulate: need steps >= 1, a frame height of at least 60 pixels, an output folder "
         "and finite amplitude and frequency");
   }
-  const TactilePlatform world(world_config);
+  // As in a run: every reading averages a whole group of recorded contact samples.
+  const TactileConfig config = world_config.ForSensorSamples(sensor_config.samples);
+  const TactilePlatform world(config);
   const TactileArray sensor(sensor_config);
   const std::unique_ptr<Policy> policy = MakeTactilePolicy(options, world);
   const std::vector<Rollout> rollouts =
@@ -257,7 +259,7 @@ SimulateSummary SimulateTactile(const TactileConfig& world_config,
   for (const Rollout& r : rollouts) {
     for (int t = 0; t < r.steps(); ++t, ++step) {
       const std::string path = (folder / "frames" / FrameName(step, summary.steps)).string();
-      WriteImage(DrawFrame(world_config, r.states.row(t).transpose(), options.frame_height_px,
+      WriteImage(DrawFrame(config, r.states.row(t).transpose(), options.frame_height_px,
                            r.rewards[t]),
                  path);
       summary.files.push_back(path);

@@ -1,6 +1,7 @@
 #include "runtime/world/tactile_config.h"
 
 #include <cmath>
+#include <numeric>
 #include <sstream>
 
 #include "runtime/core/config_problems.h"
@@ -11,6 +12,14 @@ int TactileConfig::substeps_per_window() const {
   const double count = std::round(control_window_s * substep_rate_hz);
   const int substeps = std::isfinite(count) && count < 1e7 ? static_cast<int>(count) : 0;
   return substeps < samples_per_window ? samples_per_window : substeps;
+}
+
+TactileConfig TactileConfig::ForSensorSamples(int sensor_samples) const {
+  TactileConfig config = *this;
+  if (sensor_samples >= 1 && sensor_samples <= 1000 && samples_per_window >= 1) {
+    config.samples_per_window = std::lcm(samples_per_window, sensor_samples);
+  }
+  return config;
 }
 
 std::vector<std::string> TactileConfig::Validate() const {

@@ -48,6 +48,12 @@ struct TactileConfig {
   /// contact sample. The substep length is control_window / substeps, so windows are exact.
   int substeps_per_window() const;
 
+  /// This configuration recording lcm(samples_per_window, sensor_samples) contact samples
+  /// per window, so that a sensor reading `sensor_samples` per window averages a whole group
+  /// of them in each reading (12 stays 12 for 1, 2, 3, 4, 6 or 12 readings).
+  /// Non-positive or over 1000 `sensor_samples` leave it unchanged (the sensor rejects them).
+  TactileConfig ForSensorSamples(int sensor_samples) const;
+
   /// Calls v(key, field) for every field that the experiment language sets, in order.
   template <typename Visitor>
   void Visit(Visitor&& v) {

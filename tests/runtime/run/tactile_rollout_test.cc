@@ -117,5 +117,25 @@ TEST_F(TactileRolloutTest, RolloutsEndWithTheResetProbability) {
   EXPECT_NEAR(static_cast<double>(steps) / 60.0, 20.0, 4 * 2.5);
 }
 
+TEST(TactileSensorSamplesTest, AnyReadingCountWorksAndDivisorsOfTwelveAreUnchanged) {
+  const TactileConfig paper;
+  for (int samples : {1, 2, 3, 4, 6, 12}) {
+    EXPECT_EQ(paper.ForSensorSamples(samples).samples_per_window, 12) << samples;
+  }
+  EXPECT_EQ(paper.ForSensorSamples(8).samples_per_window, 24);
+  EXPECT_EQ(paper.ForSensorSamples(5).samples_per_window, 60);
+  EXPECT_EQ(paper.ForSensorSamples(0).samples_per_window, 12);
+  // Eight readings per window: the world records 24 samples, a roll-out runs.
+  TactileArrayConfig eight;
+  eight.samples = 8;
+  const TactilePlatform env(paper.ForSensorSamples(eight.samples));
+  const TactileArray sensor(eight);
+  const std::vector<Rollout> rollouts = Collect(env, sensor, 3, 0, 2, 4);
+  ASSERT_EQ(rollouts.size(), 2u);
+  EXPECT_EQ(rollouts[0].observations.cols(), 8 * 19);
+  EXPECT_EQ(rollouts[0].states.cols(), 13 + 6 * 24);
+  EXPECT_TRUE(rollouts[0].observations.allFinite());
+}
+
 }  // namespace
 }  // namespace srl::runtime
