@@ -12,7 +12,7 @@ function(srl_add_test)
   endif()
   set(timeout 900)
   if("slow" IN_LIST labels)
-    set(timeout 7200)  # learning over several seeds
+    set(timeout 14400)  # learning over several seeds: about 2 hours portable
   endif()
   gtest_discover_tests(${T_NAME} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                        PROPERTIES LABELS "${labels}" TIMEOUT ${timeout} DISCOVERY_TIMEOUT 60)
