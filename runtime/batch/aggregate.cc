@@ -190,7 +190,8 @@ void ReportRenderer::Curves(const lang::ComponentSpec& figure,
     const std::string runs =
         std::to_string(group.runs.size()) +
         (group.runs.size() == static_cast<size_t>(planned) ? "" : " of " + std::to_string(planned)) +
-        " runs" + (group.failed ? ", " + std::to_string(group.failed) + " failed" : "");
+        (planned == 1 ? " run" : " runs") +
+        (group.failed ? ", " + std::to_string(group.failed) + " failed" : "");
     CurveSeries stochastic = SeriesFromRuns(group.label + " (" + runs + ")", group.runs);
     stochastic.style.colour_index = static_cast<int>(g);
     CurveSeries mean = MeanPolicySeriesFromRuns(group.label + " (mean policy)", group.runs);
