@@ -65,11 +65,10 @@ constexpr const char* kBatchHelp =
     "  srl batch experiments/fig4_encoders.srl --shard 2/4 --out /shared/results\n"
     "  srl batch experiments/ --emit slurm > batch.sh && bash batch.sh\n\n";
 
-// A file of a folder that declares no experiment is an include; its syntax must still be
-// sound (ParsesCleanly), or a broken experiment file would be skipped silently.
-
 // The experiment files named by the arguments: folders give their *.srl files (not
-// recursive) that declare an experiment. False on a missing path or an unparsable file.
+// recursive) that declare an experiment. A file that declares none is an include whose
+// syntax must still be sound (ParsesCleanly), or a broken experiment file would be skipped
+// silently. False on a missing path or an unparsable file.
 bool ExperimentFiles(const std::vector<std::string>& arguments, std::vector<std::string>* files,
                      std::ostream& err) {
   bool ok = true;
@@ -350,7 +349,8 @@ int RunBatch(const Invocation& in) {
   }
   if (emit) {
     const int tasks = std::max<int>(1, static_cast<int>(plan.RunJobs().size()));
-    in.out << batch::SlurmScript({SelfPath(), EmitArguments(flags->positional, out, flags->Has("quick")), out, tasks});
+    const std::string arguments = EmitArguments(flags->positional, out, flags->Has("quick"));
+    in.out << batch::SlurmScript({SelfPath(), arguments, out, tasks});
     return kExitOk;
   }
   if (flags->Has("dry-run")) {

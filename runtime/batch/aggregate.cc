@@ -1,9 +1,8 @@
 #include "runtime/batch/aggregate.h"
 
-#include <cmath>
 #include <filesystem>
-#include <numbers>
 #include <map>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 
@@ -25,17 +24,21 @@ std::string Stem(const BatchPlan& plan, const Job& job) {
       .string();
 }
 
-// The run results of a job's inputs: a run whose manifest records a failure counts as
-// failed; one that is missing or stale (not run to completion by this batch, e.g. with
-// --no-runs) as missing.
+// How a table counts an input run: failed when its manifest records a failure, missing when
+// it is not done (not run to completion by this batch, e.g. with --no-runs).
+bool IsFailed(Freshness freshness) { return freshness == Freshness::kFailed; }
+bool IsMissing(Freshness freshness) {
+  return freshness != Freshness::kFresh && freshness != Freshness::kFailed;
+}
+
+// The run results of a job's inputs, counted by IsFailed and IsMissing.
 std::vector<RunResult> InputResults(const BatchPlan& plan, const Job& job,
                                     const std::vector<JobState>& run_states) {
   std::vector<RunResult> results;
   for (int input : job.inputs) {
     const Job& run = plan.jobs[input];
     const Freshness freshness = run_states[input].freshness;
-    RunResult result{RunGroup(run.name), {}, freshness == Freshness::kFailed,
-                     freshness != Freshness::kFresh && freshness != Freshness::kFailed};
+    RunResult result{RunGroup(run.name), {}, IsFailed(freshness), IsMissing(freshness)};
     // A failed run's curve up to its failure is still drawn (not tabulated).
     if (freshness == Freshness::kFresh || freshness == Freshness::kFailed) {
       std::string error;
@@ -86,10 +89,7 @@ std::vector<GoalRunResult> GoalInputs(const BatchPlan& plan, const Job& job,
   for (int input : job.inputs) {
     const Job& run = plan.jobs[input];
     const Freshness freshness = run_states[input].freshness;
-    GoalRunResult result;
-    result.group = RunGroup(run.name);
-    result.failed = freshness == Freshness::kFailed;
-    result.missing = freshness != Freshness::kFresh && !result.failed;
+    GoalRunResult result{RunGroup(run.name), IsFailed(freshness), IsMissing(freshness), {}};
     if (freshness == Freshness::kFresh) {
       const std::string path = FinalPolicyFile(run);
       if (fs::exists(path)) {

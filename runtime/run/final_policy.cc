@@ -1,6 +1,5 @@
 #include "runtime/run/final_policy.h"
 
-#include <algorithm>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -21,12 +20,14 @@ std::vector<GoalRolloutRecord> GoalRecordsOf(const Environment& env,
     record.rollout = static_cast<int>(r.index);
     record.steps = r.steps();
     record.end = std::string(ToString(r.end_reason));
-    record.start_deg = kDegrees * env.GoalDistance(r.states.row(0).transpose());
-    record.final_deg = kDegrees * env.GoalDistance(r.states.row(r.steps()).transpose());
-    record.min_deg = record.start_deg;
-    for (int t = 1; t <= r.steps(); ++t) {
-      record.min_deg = std::min(record.min_deg, kDegrees * env.GoalDistance(r.states.row(t).transpose()));
+    // One distance per state: the start (row 0), every step, and the final state (row T).
+    Eigen::VectorXd distance(r.steps() + 1);
+    for (int t = 0; t <= r.steps(); ++t) {
+      distance[t] = kDegrees * env.GoalDistance(r.states.row(t).transpose());
     }
+    record.start_deg = distance[0];
+    record.final_deg = distance[r.steps()];
+    record.min_deg = distance.minCoeff();
     record.reward_per_step = r.rewards.mean();
     records.push_back(std::move(record));
   }
