@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <set>
 #include <ostream>
 #include <sstream>
 
@@ -142,10 +143,11 @@ class BatchProgress : public batch::BatchObserver {
   BatchProgress(const batch::BatchPlan& plan, std::ostream& err, ProgressPrinter::Mode mode)
       : plan_(plan), err_(err), mode_(mode) {}
 
-  void OnPlan(const std::vector<int>& to_execute) override {
+  void OnPlan(const std::vector<int>& to_execute, const std::vector<int>& copies) override {
     total_ = static_cast<int>(to_execute.size());
+    copies_.insert(copies.begin(), copies.end());
     for (int j : to_execute)
-      if (plan_.jobs[j].kind == batch::JobKind::kRun) ++runs_left_;
+      if (plan_.jobs[j].kind == batch::JobKind::kRun && !copies_.count(j)) ++runs_left_;
     if (mode_ == ProgressPrinter::Mode::kLines)
       err_ << "srl batch: " << total_ << " of " << plan_.jobs.size() << " jobs to execute\n";
   }
@@ -163,6 +165,7 @@ class BatchProgress : public batch::BatchObserver {
   const batch::BatchPlan& plan_;
   std::ostream& err_;
   ProgressPrinter::Mode mode_;
+  std::set<int> copies_;  // copied runs: instant, left out of the ETA
   int total_ = 0, done_ = 0, runs_left_ = 0, runs_done_ = 0;
   Clock::time_point started_ = Clock::now(), last_draw_;
   bool line_open_ = false;
@@ -171,13 +174,15 @@ class BatchProgress : public batch::BatchObserver {
 void BatchProgress::OnJobEnd(int job, bool ok, const std::string& message) {
   ++done_;
   const batch::Job& j = plan_.jobs[job];
-  if (j.kind == batch::JobKind::kRun) ++runs_done_, --runs_left_;
+  const bool copy = copies_.count(job) > 0;
+  if (j.kind == batch::JobKind::kRun && !copy) ++runs_done_, --runs_left_;
   if (mode_ == ProgressPrinter::Mode::kQuiet) return;
   if (mode_ == ProgressPrinter::Mode::kLines || !ok) {
     if (line_open_) err_ << "\r\033[K";
     line_open_ = false;
+    const std::string done = copy ? " copied from " + plan_.jobs[j.same_as].name : " done";
     err_ << "[" << done_ << "/" << total_ << "] " << batch::JobKindName(j.kind) << " " << j.name
-         << (ok ? " done" : " FAILED: " + message) << "\n";
+         << (ok ? done : " FAILED: " + message) << "\n";
   }
 }
 

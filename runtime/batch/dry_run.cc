@@ -128,18 +128,22 @@ double EstimatedSeconds(const lang::RunSpec& run) {
 std::string DryRunText(const BatchPlan& plan, const BatchOptions& options) {
   const std::vector<JobState> states = PredictStates(plan, options);
   std::ostringstream out;
-  int to_execute = 0, runs_to_execute = 0;
+  int to_execute = 0, runs_to_execute = 0, copies = 0;
   double total_s = 0.0;
   for (size_t j = 0; j < plan.jobs.size(); ++j) {
     const Job& job = plan.jobs[j];
-    const bool execute = WillExecute(plan, static_cast<int>(j), states[j], options);
-    const bool selected = job.kind != JobKind::kRun ||
+    const bool execute = WillExecute(plan, static_cast<int>(j), states, options);
+    const int source = CopySource(plan, static_cast<int>(j), states, options);
+    const bool selected = job.kind != JobKind::kRun || source >= 0 ||
                           std::find(options.selected_runs.begin(), options.selected_runs.end(),
                                     static_cast<int>(j)) != options.selected_runs.end();
     if (!selected || (job.kind != JobKind::kRun && !options.aggregate)) continue;
     out << (execute ? "* " : "  ") << JobKindName(job.kind) << " " << job.name << "  "
         << StateText(states[j]);
-    if (job.kind == JobKind::kRun) {
+    if (source >= 0) {
+      out << "  copy of " << plan.jobs[source].name;
+      if (execute) ++copies;
+    } else if (job.kind == JobKind::kRun) {
       const double cost = EstimatedSeconds(*job.run);
       out << "  " << Approximate(cost);
       if (execute) total_s += cost, ++runs_to_execute;
@@ -149,7 +153,8 @@ std::string DryRunText(const BatchPlan& plan, const BatchOptions& options) {
   }
   out << to_execute << " of " << plan.jobs.size() << " jobs to execute (" << runs_to_execute
       << " runs, " << (runs_to_execute > 0 ? Approximate(total_s) : std::string("~0s"))
-      << " of one core)\n";
+      << " of one core" << (copies > 0 ? "; " + std::to_string(copies) + " copied" : "")
+      << ")\n";
   return out.str();
 }
 

@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <map>
 #include <set>
 #include <stdexcept>
+
+#include "runtime/run/run_key.h"
 
 namespace srl::runtime::batch {
 namespace {
@@ -127,6 +130,7 @@ BatchPlan MakePlan(std::vector<const lang::CheckedExperiment*> experiments,
   plan.out = out;
   plan.experiments = experiments;
   std::set<std::string> names;
+  std::map<std::string, int> first_with_key;
   std::vector<std::vector<int>> runs_of(experiments.size());
   for (size_t e = 0; e < experiments.size(); ++e) {
     const lang::CheckedExperiment& experiment = *experiments[e];
@@ -134,9 +138,12 @@ BatchPlan MakePlan(std::vector<const lang::CheckedExperiment*> experiments,
       throw std::invalid_argument("experiment '" + experiment.name + "' is declared by two files");
     }
     for (const lang::RunSpec& run : experiment.runs) {
-      runs_of[e].push_back(static_cast<int>(plan.jobs.size()));
+      const int j = static_cast<int>(plan.jobs.size());
+      runs_of[e].push_back(j);
       plan.jobs.push_back(
           {JobKind::kRun, run.name, static_cast<int>(e), &run, {}, {}, {RunFolder(out, run.name)}});
+      const auto [first, inserted] = first_with_key.emplace(RunKey(run), j);
+      if (!inserted) plan.jobs.back().same_as = first->second;
     }
   }
   std::vector<int> aggregates;
@@ -157,8 +164,9 @@ BatchPlan MakePlan(std::vector<const lang::CheckedExperiment*> experiments,
 }
 
 std::vector<int> ShardRunJobs(const BatchPlan& plan, int k, int n) {
-  std::vector<int> selected;
-  const std::vector<int> runs = plan.RunJobs();
+  std::vector<int> selected, runs;
+  for (int j : plan.RunJobs())
+    if (plan.jobs[j].same_as < 0) runs.push_back(j);
   for (size_t p = 0; p < runs.size(); ++p)
     if (static_cast<int>(p % n) == k - 1) selected.push_back(runs[p]);
   return selected;

@@ -26,6 +26,10 @@ struct Job {
   std::vector<int> inputs;
   /// The files the job writes (runs: the run folder).
   std::vector<std::string> outputs;
+  /// Runs: the first run job of the plan with the same RunKey (the same resolved
+  /// configuration and seed, as when two experiments share a variant), whose results this
+  /// run's are copied from rather than computed again; -1 when this run is the first.
+  int same_as = -1;
 };
 
 struct BatchPlan {
@@ -61,7 +65,8 @@ std::string FinalPolicyFile(const Job& run);
 bool IsGoalTable(const lang::ComponentSpec& table);
 
 /// Which run jobs shard `k` of `n` (1-based k) executes: those at position p among the
-/// run jobs with p % n == k - 1.
+/// run jobs that are no copy (same_as < 0) with p % n == k - 1. Copies are made by the
+/// batch that aggregates.
 std::vector<int> ShardRunJobs(const BatchPlan& plan, int k, int n);
 
 }  // namespace srl::runtime::batch

@@ -10,12 +10,15 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <map>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <thread>
 
+#include "runtime/core/atomic_file.h"
 #include "runtime/report/manifest.h"
 
 namespace srl::runtime::batch {
@@ -141,7 +144,9 @@ class Executor {
         summary_(summary),
         pending_(plan.jobs.size(), false) {}
 
-  void RunAll(std::vector<int> queue, const Progress& on_progress);
+  /// Computes the run jobs of `queue` and copies those of `copies`, each as soon as its
+  /// source is done.
+  void RunAll(std::vector<int> queue, const std::vector<int>& copies, const Progress& on_progress);
   /// Why each executed run that did not complete failed, by job.
   const std::map<int, std::string>& failures() const { return failures_; }
   const std::vector<bool>& pending() const { return pending_; }
@@ -149,6 +154,8 @@ class Executor {
  private:
   void Reap();
   void Forward(int signal);
+  void Copy(int job);
+  void CopyWaitingOn(int source);
 
   const BatchPlan& plan_;
   const BatchOptions& options_;
@@ -158,10 +165,17 @@ class Executor {
   std::map<pid_t, RunningRun> running_;
   std::map<int, std::string> failures_;
   std::vector<bool> pending_;
+  std::vector<int> copies_;  // copies not made yet
 };
 
-void Executor::RunAll(std::vector<int> queue, const Progress& on_progress) {
+void Executor::RunAll(std::vector<int> queue, const std::vector<int>& copies,
+                      const Progress& on_progress) {
   for (int job : queue) pending_[job] = true;
+  for (int job : copies) pending_[job] = true;
+  copies_ = copies;
+  for (int job : copies)
+    if (StopSignal() == 0 && !pending_[plan_.jobs[job].same_as]) Copy(job);
+  std::erase_if(copies_, [&](int job) { return !pending_[job]; });
   std::reverse(queue.begin(), queue.end());
   on_progress(pending_);
   int forwarded = 0;
@@ -194,6 +208,46 @@ void Executor::RunAll(std::vector<int> queue, const Progress& on_progress) {
     if (forwarded == 0) on_progress(pending_);
     if (!running_.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
+  // Sources that were stopped or never started leave their copies undone.
+  for (int job : copies_) {
+    pending_[job] = false;
+    failures_[job] = "not copied: " + plan_.jobs[plan_.jobs[job].same_as].name + " did not complete";
+  }
+  copies_.clear();
+}
+
+void Executor::Copy(int job) {
+  pending_[job] = false;
+  const Job& run = plan_.jobs[job];
+  const int source = run.same_as;
+  const Freshness done = states_[source].freshness;
+  if (done != Freshness::kFresh && done != Freshness::kFailed) {
+    failures_[job] = "not copied: " + plan_.jobs[source].name + " did not complete";
+    return;
+  }
+  observer_.OnJobStart(job);
+  ++summary_.executed;
+  try {
+    CopyRun(plan_, source, job);
+    states_[job] = RunJobState(*run.run, run.outputs.front());
+  } catch (const std::exception& e) {
+    states_[job] = {Freshness::kStale, e.what(), 0};
+  }
+  const bool ok = states_[job].freshness == Freshness::kFresh;
+  if (!ok) failures_[job] = states_[job].reason;
+  observer_.OnJobEnd(job, ok, ok ? "" : failures_[job]);
+}
+
+void Executor::CopyWaitingOn(int source) {
+  std::vector<int> waiting;
+  for (int job : copies_)
+    if (plan_.jobs[job].same_as == source) waiting.push_back(job);
+  std::erase_if(copies_, [&](int job) { return plan_.jobs[job].same_as == source; });
+  if (StopSignal() != 0) {
+    copies_.insert(copies_.end(), waiting.begin(), waiting.end());  // reported at the end
+    return;
+  }
+  for (int job : waiting) Copy(job);
 }
 
 void Executor::Reap() {
@@ -215,6 +269,7 @@ void Executor::Reap() {
     const bool ok = states_[job].freshness == Freshness::kFresh;
     if (!ok) failures_[job] = RunFailure(run, states_[job], status);
     observer_.OnJobEnd(job, ok, ok ? "" : failures_[job]);
+    CopyWaitingOn(job);
   }
 }
 
@@ -263,23 +318,58 @@ void RequestStop(int signal) { g_stop_signal = signal; }
 int StopSignal() { return g_stop_signal; }
 void ResetStop() { g_stop_signal = 0; }
 
-bool WillExecute(const BatchPlan& plan, int job, const JobState& state,
+namespace {
+
+bool Selected(const BatchOptions& options, int job) {
+  const auto& selected = options.selected_runs;
+  return std::find(selected.begin(), selected.end(), job) != selected.end();
+}
+
+// Done: nothing left to do for the run in this batch (fresh, or failed and not retried).
+bool Done(const JobState& state, const BatchOptions& options) {
+  return state.freshness == Freshness::kFresh ||
+         (state.freshness == Freshness::kFailed && !options.retry_failed);
+}
+
+// True when run job `job` is computed by a worker of this batch.
+bool Computes(const BatchPlan& plan, int job, const std::vector<JobState>& states,
+              const BatchOptions& options) {
+  return Selected(options, job) && !Done(states[job], options) &&
+         CopySource(plan, job, states, options) < 0;
+}
+
+}  // namespace
+
+int CopySource(const BatchPlan& plan, int job, const std::vector<JobState>& states,
+               const BatchOptions& options) {
+  const Job& run = plan.jobs[job];
+  if (run.kind != JobKind::kRun || run.same_as < 0 || Done(states[job], options)) return -1;
+  const int source = run.same_as;  // never a copy itself
+  const bool selected = Selected(options, job);
+  if (Done(states[source], options)) return selected || options.aggregate ? source : -1;
+  return selected && Computes(plan, source, states, options) ? source : -1;
+}
+
+bool WillExecute(const BatchPlan& plan, int job, const std::vector<JobState>& states,
                  const BatchOptions& options) {
   if (plan.jobs[job].kind != JobKind::kRun) {
-    return options.aggregate && state.freshness != Freshness::kFresh;
+    return options.aggregate && states[job].freshness != Freshness::kFresh;
   }
-  const auto& selected = options.selected_runs;
-  if (std::find(selected.begin(), selected.end(), job) == selected.end()) return false;
-  if (state.freshness == Freshness::kFailed) return options.retry_failed;
-  return state.freshness != Freshness::kFresh;
+  return CopySource(plan, job, states, options) >= 0 || Computes(plan, job, states, options);
 }
 
 std::vector<JobState> PredictStates(const BatchPlan& plan, const BatchOptions& options) {
   std::vector<JobState> states = InitialStates(plan);
   std::vector<JobState> after = states;
+  // In plan order, so that a copy's source (always earlier) is predicted first.
   for (size_t j = 0; j < plan.jobs.size(); ++j) {
-    if (plan.jobs[j].kind == JobKind::kRun && WillExecute(plan, j, states[j], options))
+    if (plan.jobs[j].kind != JobKind::kRun) continue;
+    const int source = CopySource(plan, static_cast<int>(j), states, options);
+    if (source >= 0) {
+      after[j] = after[source];
+    } else if (Computes(plan, static_cast<int>(j), states, options)) {
       after[j] = {Freshness::kFresh, "", plan.jobs[j].run->iterations};
+    }
   }
   for (size_t j = 0; j < plan.jobs.size(); ++j) {
     const Job& job = plan.jobs[j];
@@ -289,21 +379,65 @@ std::vector<JobState> PredictStates(const BatchPlan& plan, const BatchOptions& o
   return states;
 }
 
+void CopyRun(const BatchPlan& plan, int source, int copy) {
+  const Job& from_job = plan.jobs[source];
+  const Job& to_job = plan.jobs[copy];
+  const fs::path from = from_job.outputs.front(), to = to_job.outputs.front();
+  fs::create_directories(to);
+  const int lock = LockRunFolder(to.string());
+  if (lock < 0) {
+    throw std::runtime_error("being run by another batch (" + (to / "batch.lock").string() +
+                             " is held)");
+  }
+  struct Unlock {
+    int fd;
+    ~Unlock() { close(fd); }
+  } unlock{lock};
+  std::string error;
+  std::optional<Manifest> manifest =
+      ParseManifestJson(ReadFile((from / "manifest.json").string()), &error);
+  if (!manifest) throw std::runtime_error("corrupt " + (from / "manifest.json").string() + ": " + error);
+  const auto kept = [](const fs::path& file) {
+    const std::string name = file.filename().string();
+    return name == "log.txt" || name == "batch.lock";
+  };
+  fs::remove(to / "manifest.json");
+  for (const auto& entry : fs::directory_iterator(to))
+    if (entry.is_regular_file() && !kept(entry.path())) fs::remove(entry.path());
+  for (const auto& entry : fs::directory_iterator(from)) {
+    if (!entry.is_regular_file() || kept(entry.path()) || entry.path().filename() == "manifest.json")
+      continue;
+    WriteFileAtomically((to / entry.path().filename()).string(), ReadFile(entry.path().string()));
+  }
+  const lang::RunSpec& run = *to_job.run;
+  manifest->run_name = run.name;
+  manifest->experiment = run.experiment;
+  manifest->experiment_file = plan.experiments[to_job.experiment]->file;
+  manifest->variant = run.variant;
+  manifest->seed_index = run.seed_index;
+  manifest->copied_from = from_job.name;
+  WriteFileAtomically((to / "manifest.json").string(), ManifestJson(*manifest));
+  std::ofstream log(to / "log.txt", std::ios::app);
+  // Not a "== " line: those count the workers started for the run.
+  log << "-- " << UtcNowIso8601() << " srl batch copied the results of " << from_job.name
+      << " (same configuration and seed)\n";
+}
+
 BatchSummary ExecuteBatch(const BatchPlan& plan, const BatchOptions& options, Renderer& renderer,
                           BatchObserver& observer) {
   BatchSummary summary;
   std::vector<JobState> states = PredictStates(plan, options);
-  std::vector<int> to_execute, queue;
+  std::vector<int> to_execute, queue, copies;
   for (size_t j = 0; j < plan.jobs.size(); ++j) {
     const bool run = plan.jobs[j].kind == JobKind::kRun;
-    if (WillExecute(plan, j, states[j], options)) {
+    if (WillExecute(plan, j, states, options)) {
       to_execute.push_back(j);
-      if (run) queue.push_back(j);
+      if (run) (CopySource(plan, j, states, options) >= 0 ? copies : queue).push_back(j);
     } else if (run) {
       ++summary.skipped;
     }
   }
-  observer.OnPlan(to_execute);
+  observer.OnPlan(to_execute, copies);
   // Tables and figures are made as soon as every run they read is done, so a long batch
   // delivers each experiment's results when its runs end; the index comes last.
   std::vector<std::string> aggregate_failures;
@@ -320,7 +454,7 @@ BatchSummary ExecuteBatch(const BatchPlan& plan, const BatchOptions& options, Re
     }
   };
   Executor executor(plan, options, observer, states, summary);
-  executor.RunAll(queue, make_ready);
+  executor.RunAll(queue, copies, make_ready);
   const std::set<int> selected(options.selected_runs.begin(), options.selected_runs.end());
   for (int j : selected) {
     const auto failure = executor.failures().find(j);

@@ -36,8 +36,9 @@ struct RunningRun {
 class BatchObserver {
  public:
   virtual ~BatchObserver() = default;
-  /// Before anything starts: the jobs that will execute (plan indices, in order).
-  virtual void OnPlan(const std::vector<int>& to_execute) {}
+  /// Before anything starts: the jobs that will execute (plan indices, in order), and
+  /// those of them that are runs copied from an identical run rather than computed.
+  virtual void OnPlan(const std::vector<int>& to_execute, const std::vector<int>& copies) {}
   virtual void OnJobStart(int job) {}
   /// `ok` false when the job failed; `message` says why.
   virtual void OnJobEnd(int job, bool ok, const std::string& message) {}
@@ -73,8 +74,25 @@ void ResetStop();
 /// ran (assuming they complete). Indexed like plan.jobs.
 std::vector<JobState> PredictStates(const BatchPlan& plan, const BatchOptions& options);
 
-/// True when plan.jobs[job] executes in a batch with this state and these options.
-bool WillExecute(const BatchPlan& plan, int job, const JobState& state,
+/// True when plan.jobs[job] executes (is computed, copied or drawn) in a batch with these
+/// states (indexed like plan.jobs, as PredictStates gives them) and these options.
+bool WillExecute(const BatchPlan& plan, int job, const std::vector<JobState>& states,
                  const BatchOptions& options);
+
+/// The run job that run job `job` is copied from in such a batch, or -1 when it is not
+/// copied. A run that is not done yet is copied from its `same_as` source when the source is
+/// done (fresh, or failed and not retried) and the run is selected or the batch aggregates,
+/// or when the run is selected and its source is computed by this batch. A selected run
+/// whose source is neither is computed itself (the results are the same either way).
+int CopySource(const BatchPlan& plan, int job, const std::vector<JobState>& states,
+               const BatchOptions& options);
+
+/// Copies the results of run job `source` into the folder of run job `copy`, whose
+/// configuration and seed are the same: every file but log.txt, the manifest rewritten to
+/// name `copy` (and record `copied_from`). The old manifest is removed first and the new one
+/// written last, so a copy cut short is missing, never fresh.
+/// @throws std::runtime_error when a file cannot be read or written, or another batch holds
+///         the folder's lock.
+void CopyRun(const BatchPlan& plan, int source, int copy);
 
 }  // namespace srl::runtime::batch

@@ -38,6 +38,9 @@ struct Manifest {
   std::string finished_at;
   double wall_seconds = 0.0;
   std::optional<double> final_reward;
+  /// Set when `srl batch` copied this run from an identical one (same configuration and
+  /// seed) of another experiment or variant instead of computing it again: that run's name.
+  std::string copied_from;
 };
 
 /// Pretty-printed JSON, keys in a fixed order.

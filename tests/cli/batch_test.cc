@@ -32,10 +32,12 @@ struct Result {
   std::string out, err;
 };
 
-// Two variants of two seeds on the true pendulum state: four runs of about 0.1 s each.
-std::string Experiment(const std::string& name, int rollouts_b, const std::string& extra = "") {
-  return "experiment " + name +
-         " {\n  seeds = 2\n  iterations = 3\n}\n"
+// Two variants of two seeds on the true pendulum state: four runs of about 0.1 s each. Runs
+// of experiments with the same settings and `seed` are the same runs (the batch copies them).
+std::string Experiment(const std::string& name, int rollouts_b, const std::string& extra = "",
+                       int seed = 1) {
+  return "experiment " + name + " {\n  seed = " + std::to_string(seed) +
+         "\n  seeds = 2\n  iterations = 3\n}\n"
          "world pendulum {\n  max_steps = 30\n}\n"
          "sensor state {\n  sees = pendulum\n}\n"
          "learner npreps {\n  features = state\n  initial_rollouts = 4\n  rollouts = 2\n"
@@ -65,7 +67,7 @@ class BatchCliTest : public ::testing::Test {
   void WriteExperiments(int rollouts_b) {
     WriteFileAtomically((scratch_ / "exp/one.srl").string(),
                         Experiment("one", rollouts_b, kTableAndFigure));
-    WriteFileAtomically((scratch_ / "exp/two.srl").string(), Experiment("two", 3));
+    WriteFileAtomically((scratch_ / "exp/two.srl").string(), Experiment("two", 3, "", 2));
     WriteFileAtomically((scratch_ / "exp/base.srl").string(), "evaluate.rollouts = 3\n");
   }
 
@@ -292,6 +294,55 @@ TEST_F(BatchCliTest, ShardsRunEachRunOnceThenAPlainBatchOnlyAggregates) {
   EXPECT_EQ(Starts(), kEveryRunOnce);
   ASSERT_EQ(Srl("batch exp --out reference -j 2 --quiet").exit_code, 0);
   EXPECT_EQ(DeterministicFiles("res"), DeterministicFiles("reference"));
+}
+
+TEST_F(BatchCliTest, RunsIdenticalToAnotherExperimentsAreCopiedNotComputedAgain) {
+  // three.srl repeats the settings and seed of one.srl under another name: its runs are
+  // one's, computed once and copied (as a figure's variant often repeats another's).
+  WriteFileAtomically((scratch_ / "exp/three.srl").string(), Experiment("three", 3));
+  Result r = Srl("batch exp --out res --dry-run");
+  EXPECT_NE(r.out.find("* run three/a/seed-0  missing  copy of one/a/seed-0\n"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("\n17 of 17 jobs to execute (8 runs, "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" of one core; 4 copied)\n"), std::string::npos) << r.out;
+  r = Srl("batch exp --out res -j 2");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("run three/b/seed-1 copied from one/b/seed-1\n"), std::string::npos) << r.err;
+  std::map<std::string, int> expected = kEveryRunOnce;
+  for (const char* run : {"three/a/seed-0", "three/a/seed-1", "three/b/seed-0", "three/b/seed-1"})
+    expected[run] = 0;  // a log line says where the results came from, no worker started
+  EXPECT_EQ(Starts(), expected);
+  const fs::path runs = scratch_ / "res/runs";
+  for (const char* run : {"a/seed-0", "a/seed-1", "b/seed-0", "b/seed-1"}) {
+    for (const char* file : {"curve.csv", "final_policy.csv", "timings.csv"}) {
+      EXPECT_EQ(ReadFile((runs / "three" / run / file).string()),
+                ReadFile((runs / "one" / run / file).string()))
+          << run << " " << file;
+    }
+  }
+  std::string error;
+  const auto manifest = srl::runtime::ParseManifestJson(
+      ReadFile((runs / "three/b/seed-1/manifest.json").string()), &error);
+  ASSERT_TRUE(manifest) << error;
+  EXPECT_EQ(manifest->run_name, "three/b/seed-1");
+  EXPECT_EQ(manifest->experiment, "three");
+  EXPECT_EQ(manifest->variant, "b");
+  EXPECT_EQ(manifest->seed_index, 1);
+  EXPECT_EQ(manifest->copied_from, "one/b/seed-1");
+  EXPECT_EQ(manifest->status, srl::runtime::RunStatus::kCompleted);
+  EXPECT_EQ(ReadFile((scratch_ / "res/three/results.md").string()).find("not run"),
+            std::string::npos);
+  r = Srl("batch exp --out res");
+  EXPECT_NE(r.err.find("srl batch: 0 jobs executed, 17 up to date"), std::string::npos) << r.err;
+
+  // Shards compute the runs that are no copy, each once; the aggregating batch copies.
+  for (int k = 1; k <= 3; ++k) {
+    r = Srl("batch exp --out sharded --quiet --shard " + std::to_string(k) + "/3");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+  }
+  EXPECT_EQ(Starts("sharded"), kEveryRunOnce);
+  ASSERT_EQ(Srl("batch exp --out sharded --quiet").exit_code, 0);
+  EXPECT_EQ(DeterministicFiles("sharded"), DeterministicFiles("res"));
 }
 
 TEST_F(BatchCliTest, MpirunRanksShareTheRuns) {

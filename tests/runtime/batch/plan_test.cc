@@ -73,5 +73,22 @@ TEST_F(PlanTest, ShardsPartitionTheRunsInPlanOrder) {
   EXPECT_EQ(ShardRunJobs(plan, 1, 1), runs);
 }
 
+TEST_F(PlanTest, RunsWithTheSameKeyAreCopiesOfTheFirstAndNoShardComputesThem) {
+  const auto& first = Load("a.srl", TwoVariantExperiment("first", 2));
+  std::string text = TwoVariantExperiment("second", 2);
+  text.replace(text.find("npreps.rollouts = 3"), 19, "npreps.rollouts = 4");  // b differs
+  const auto& second = Load("b.srl", text);
+  const BatchPlan plan = MakePlan({&first, &second}, "out");
+  std::vector<int> same_as;
+  for (int j : plan.RunJobs()) same_as.push_back(plan.jobs[j].same_as);
+  // first/a/0, first/a/1, first/b/0, first/b/1, second/a/0, second/a/1, second/b/0, second/b/1
+  EXPECT_EQ(same_as, (std::vector<int>{-1, -1, -1, -1, 0, 1, -1, -1}));
+  std::multiset<int> all;
+  for (int k = 1; k <= 2; ++k)
+    for (int j : ShardRunJobs(plan, k, 2)) all.insert(j);
+  EXPECT_EQ(std::vector<int>(all.begin(), all.end()), (std::vector<int>{0, 1, 2, 3, 6, 7}));
+  EXPECT_EQ(ShardRunJobs(plan, 2, 2), (std::vector<int>{1, 3, 7}));
+}
+
 }  // namespace
 }  // namespace srl::runtime::batch

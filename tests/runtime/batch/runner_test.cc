@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "runtime/batch/dry_run.h"
 #include "runtime/report/goal_record.h"
 #include "tests/runtime/batch/batch_test_util.h"
 
@@ -246,8 +247,117 @@ TEST_F(RunnerTest, PredictionMarksRunsToExecuteAndTheirAggregates) {
   // The run will be completed anew with the same key: its table stands (runs are
   // deterministic); a failure would change the key.
   EXPECT_EQ(states[4].freshness, Freshness::kFresh);
-  EXPECT_TRUE(WillExecute(plan, 3, states[3], options_));
-  EXPECT_FALSE(WillExecute(plan, 0, states[0], options_));
+  EXPECT_TRUE(WillExecute(plan, 3, states, options_));
+  EXPECT_FALSE(WillExecute(plan, 0, states, options_));
+}
+
+// Experiments r and s with the same settings and seed: s's runs (jobs 4-7) are r's (0-3).
+class CopyTest : public RunnerTest {
+ protected:
+  BatchPlan MakeTwinPlan() {
+    const auto& r = Load("a.srl", TwoVariantExperiment("r", 2));
+    const auto& s = Load("b.srl", TwoVariantExperiment("s", 2));
+    BatchPlan plan = MakePlan({&r, &s}, (scratch_ / "out").string());
+    options_.worker = "/nonexistent/srl";  // nothing may be computed
+    options_.selected_runs = plan.RunJobs();
+    return plan;
+  }
+  void WriteSources(const BatchPlan& plan) {
+    for (int j = 0; j < 4; ++j)
+      WriteCompletedRun(*plan.jobs[j].run, plan.jobs[j].outputs.front(), 10.0 * j);
+  }
+  static std::string Read(const Job& run, const char* file) {
+    return ReadFile(run.outputs.front() + "/" + file);
+  }
+};
+
+TEST_F(CopyTest, DoneRunIsCopiedIntoItsTwinWhichIsThenFresh) {
+  const BatchPlan plan = MakeTwinPlan();
+  WriteSources(plan);
+  WriteFileAtomically(FinalPolicyFile(plan.jobs[1]), "record");
+  // An older computation's leftovers in a copy's folder go; its log stays.
+  WriteFileAtomically(plan.jobs[5].outputs.front() + "/encoder-3.weights", "old");
+  WriteFileAtomically(plan.jobs[5].outputs.front() + "/log.txt", "== earlier\n");
+  BatchSummary summary = Execute(plan);
+  EXPECT_TRUE(summary.failures.empty());
+  EXPECT_EQ(summary.executed, 4 + 3);  // the copies, two tables, the index
+  EXPECT_EQ(observer_.started, (std::vector<int>{4, 5, 6, 7, 8, 9, 10}));
+  for (int j = 4; j < 8; ++j) {
+    EXPECT_EQ(RunJobState(*plan.jobs[j].run, plan.jobs[j].outputs.front()).freshness,
+              Freshness::kFresh);
+    EXPECT_EQ(Read(plan.jobs[j], "curve.csv"), Read(plan.jobs[j - 4], "curve.csv"));
+  }
+  EXPECT_EQ(Read(plan.jobs[5], "final_policy.csv"), "record");
+  EXPECT_FALSE(fs::exists(plan.jobs[5].outputs.front() + "/encoder-3.weights"));
+  const std::string log = Read(plan.jobs[5], "log.txt");
+  EXPECT_EQ(log.rfind("== earlier\n-- ", 0), 0u) << log;
+  EXPECT_NE(log.find(" srl batch copied the results of r/a/seed-1 (same configuration and seed)"),
+            std::string::npos);
+  std::string error;
+  const auto manifest = ParseManifestJson(Read(plan.jobs[5], "manifest.json"), &error);
+  ASSERT_TRUE(manifest) << error;
+  EXPECT_EQ(manifest->run_name, "s/a/seed-1");
+  EXPECT_EQ(manifest->experiment, "s");
+  EXPECT_EQ(manifest->experiment_file, (scratch_ / "b.srl").string());
+  EXPECT_EQ(manifest->variant, "a");
+  EXPECT_EQ(manifest->seed_index, 1);
+  EXPECT_EQ(manifest->copied_from, "r/a/seed-1");
+  ASSERT_EQ(renderer_.table_rows.size(), 2u);  // s's table, drawn last, from the copies
+  EXPECT_EQ(renderer_.table_rows[1].runs, 2);
+  EXPECT_EQ(renderer_.table_rows[1].failed, 0);
+  summary = Execute(plan);
+  EXPECT_EQ(summary.executed, 0);
+}
+
+TEST_F(CopyTest, FailedRunIsCopiedAsFailedAndBothAreReported) {
+  const BatchPlan plan = MakeTwinPlan();
+  WriteSources(plan);
+  Manifest manifest = testing::CompletedManifest(*plan.jobs[1].run);
+  manifest.status = RunStatus::kFailed;
+  manifest.failure = RunFailure{"learn.dual", "diverged", 1};
+  WriteFileAtomically(plan.jobs[1].outputs.front() + "/manifest.json", ManifestJson(manifest));
+  BatchSummary summary = Execute(plan);
+  EXPECT_EQ(summary.failures,
+            (std::vector<std::string>{"r/a/seed-1: failed in learn.dual at iteration 1: diverged",
+                                      "s/a/seed-1: failed in learn.dual at iteration 1: diverged"}));
+  summary = Execute(plan);  // failed stays failed: nothing is copied again
+  EXPECT_EQ(summary.executed, 0);
+  EXPECT_EQ(summary.failures.size(), 2u);
+}
+
+TEST_F(CopyTest, ShardsCopyNothingAndAnyAggregatingBatchCopies) {
+  const BatchPlan plan = MakeTwinPlan();
+  WriteSources(plan);
+  options_.aggregate = false;
+  options_.selected_runs = ShardRunJobs(plan, 1, 1);
+  EXPECT_EQ(options_.selected_runs, (std::vector<int>{0, 1, 2, 3}));
+  EXPECT_EQ(Execute(plan).executed, 0);
+  EXPECT_FALSE(fs::exists(plan.jobs[4].outputs.front()));
+  options_.aggregate = true;
+  options_.selected_runs.clear();  // --no-runs: copying a done run computes nothing
+  const BatchSummary summary = Execute(plan);
+  EXPECT_EQ(summary.executed, 4 + 3);
+  EXPECT_TRUE(summary.failures.empty());
+}
+
+TEST_F(CopyTest, CopyOnlyOfASourceThatIsDoneOrComputedInTheSameBatch) {
+  const BatchPlan plan = MakeTwinPlan();
+  options_.aggregate = false;
+  options_.selected_runs = {5};  // --only s/a/seed-1 while r/a/seed-1 is not done
+  std::vector<JobState> states = PredictStates(plan, options_);
+  EXPECT_EQ(CopySource(plan, 5, states, options_), -1);  // computed itself
+  EXPECT_TRUE(WillExecute(plan, 5, states, options_));
+  EXPECT_FALSE(WillExecute(plan, 1, states, options_));
+  options_.selected_runs = {1, 5};
+  states = PredictStates(plan, options_);
+  EXPECT_EQ(CopySource(plan, 5, states, options_), 1);
+  EXPECT_TRUE(WillExecute(plan, 1, states, options_));
+  options_.aggregate = true;
+  options_.selected_runs = plan.RunJobs();
+  const std::string text = DryRunText(plan, options_);
+  EXPECT_NE(text.find("* run s/a/seed-1  missing  copy of r/a/seed-1\n"), std::string::npos)
+      << text;
+  EXPECT_NE(text.find(" of one core; 4 copied)\n"), std::string::npos) << text;
 }
 
 }  // namespace

@@ -26,6 +26,7 @@ TEST(ManifestTest, JsonRoundTripsAllFields) {
   m.finished_at = "2026-12-14T18:05:00Z";
   m.wall_seconds = 300.5;
   m.final_reward = -28.5;
+  m.copied_from = "fig4/vae5/seed-2";
   const std::string json = ManifestJson(m);
   std::string error;
   const auto parsed = ParseManifestJson(json, &error);
@@ -34,6 +35,9 @@ TEST(ManifestTest, JsonRoundTripsAllFields) {
   EXPECT_EQ(parsed->seed, m.seed);
   ASSERT_TRUE(parsed->failure);
   EXPECT_EQ(parsed->failure->stage, "learn.dual");
+  EXPECT_EQ(parsed->copied_from, "fig4/vae5/seed-2");
+  m.copied_from.clear();  // a computed run has no such key
+  EXPECT_EQ(ManifestJson(m).find("copied_from"), std::string::npos);
 }
 
 TEST(ManifestTest, MalformedJsonIsAnErrorNotACrash) {
