@@ -8,8 +8,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
-#include <set>
 #include <ostream>
 #include <sstream>
 
@@ -143,9 +143,9 @@ class BatchProgress : public batch::BatchObserver {
   BatchProgress(const batch::BatchPlan& plan, std::ostream& err, ProgressPrinter::Mode mode)
       : plan_(plan), err_(err), mode_(mode) {}
 
-  void OnPlan(const std::vector<int>& to_execute, const std::vector<int>& copies) override {
+  void OnPlan(const std::vector<int>& to_execute, const std::map<int, int>& copies) override {
     total_ = static_cast<int>(to_execute.size());
-    copies_.insert(copies.begin(), copies.end());
+    copies_ = copies;
     for (int j : to_execute)
       if (plan_.jobs[j].kind == batch::JobKind::kRun && !copies_.count(j)) ++runs_left_;
     if (mode_ == ProgressPrinter::Mode::kLines)
@@ -165,7 +165,7 @@ class BatchProgress : public batch::BatchObserver {
   const batch::BatchPlan& plan_;
   std::ostream& err_;
   ProgressPrinter::Mode mode_;
-  std::set<int> copies_;  // copied runs: instant, left out of the ETA
+  std::map<int, int> copies_;  // copy -> source; copies are instant, left out of the ETA
   int total_ = 0, done_ = 0, runs_left_ = 0, runs_done_ = 0;
   Clock::time_point started_ = Clock::now(), last_draw_;
   bool line_open_ = false;
@@ -180,7 +180,7 @@ void BatchProgress::OnJobEnd(int job, bool ok, const std::string& message) {
   if (mode_ == ProgressPrinter::Mode::kLines || !ok) {
     if (line_open_) err_ << "\r\033[K";
     line_open_ = false;
-    const std::string done = copy ? " copied from " + plan_.jobs[j.same_as].name : " done";
+    const std::string done = copy ? " copied from " + plan_.jobs[copies_.at(job)].name : " done";
     err_ << "[" << done_ << "/" << total_ << "] " << batch::JobKindName(j.kind) << " " << j.name
          << (ok ? done : " FAILED: " + message) << "\n";
   }

@@ -27,8 +27,8 @@ struct Job {
   /// The files the job writes (runs: the run folder).
   std::vector<std::string> outputs;
   /// Runs: the first run job of the plan with the same RunKey (the same resolved
-  /// configuration and seed, as when two experiments share a variant), whose results this
-  /// run's are copied from rather than computed again; -1 when this run is the first.
+  /// configuration and seed, as when two experiments share a variant), the one computed for
+  /// all of them while none is done (runner.h, CopySource); -1 when this run is the first.
   int same_as = -1;
 };
 

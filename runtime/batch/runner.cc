@@ -144,9 +144,10 @@ class Executor {
         summary_(summary),
         pending_(plan.jobs.size(), false) {}
 
-  /// Computes the run jobs of `queue` and copies those of `copies`, each as soon as its
-  /// source is done.
-  void RunAll(std::vector<int> queue, const std::vector<int>& copies, const Progress& on_progress);
+  /// Computes the run jobs of `queue` and makes the copies of `copies` (copy -> source),
+  /// each as soon as its source is done.
+  void RunAll(std::vector<int> queue, const std::map<int, int>& copies,
+              const Progress& on_progress);
   /// Why each executed run that did not complete failed, by job.
   const std::map<int, std::string>& failures() const { return failures_; }
   const std::vector<bool>& pending() const { return pending_; }
@@ -154,7 +155,7 @@ class Executor {
  private:
   void Reap();
   void Forward(int signal);
-  void Copy(int job);
+  void Copy(int job, int source);
   void CopyWaitingOn(int source);
 
   const BatchPlan& plan_;
@@ -165,17 +166,17 @@ class Executor {
   std::map<pid_t, RunningRun> running_;
   std::map<int, std::string> failures_;
   std::vector<bool> pending_;
-  std::vector<int> copies_;  // copies not made yet
+  std::map<int, int> copies_;  // copy -> source, for copies not made yet
 };
 
-void Executor::RunAll(std::vector<int> queue, const std::vector<int>& copies,
+void Executor::RunAll(std::vector<int> queue, const std::map<int, int>& copies,
                       const Progress& on_progress) {
   for (int job : queue) pending_[job] = true;
-  for (int job : copies) pending_[job] = true;
+  for (const auto& [copy, source] : copies) pending_[copy] = true;
   copies_ = copies;
-  for (int job : copies)
-    if (StopSignal() == 0 && !pending_[plan_.jobs[job].same_as]) Copy(job);
-  std::erase_if(copies_, [&](int job) { return !pending_[job]; });
+  for (const auto& [copy, source] : copies)
+    if (StopSignal() == 0 && !pending_[source]) Copy(copy, source);
+  std::erase_if(copies_, [&](const auto& entry) { return !pending_[entry.first]; });
   std::reverse(queue.begin(), queue.end());
   on_progress(pending_);
   int forwarded = 0;
@@ -209,17 +210,16 @@ void Executor::RunAll(std::vector<int> queue, const std::vector<int>& copies,
     if (!running_.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   // Sources that were stopped or never started leave their copies undone.
-  for (int job : copies_) {
-    pending_[job] = false;
-    failures_[job] = "not copied: " + plan_.jobs[plan_.jobs[job].same_as].name + " did not complete";
+  for (const auto& [copy, source] : copies_) {
+    pending_[copy] = false;
+    failures_[copy] = "not copied: " + plan_.jobs[source].name + " did not complete";
   }
   copies_.clear();
 }
 
-void Executor::Copy(int job) {
+void Executor::Copy(int job, int source) {
   pending_[job] = false;
   const Job& run = plan_.jobs[job];
-  const int source = run.same_as;
   const Freshness done = states_[source].freshness;
   if (done != Freshness::kFresh && done != Freshness::kFailed) {
     failures_[job] = "not copied: " + plan_.jobs[source].name + " did not complete";
@@ -239,15 +239,14 @@ void Executor::Copy(int job) {
 }
 
 void Executor::CopyWaitingOn(int source) {
+  if (StopSignal() != 0) return;  // the copies left are reported at the end
   std::vector<int> waiting;
-  for (int job : copies_)
-    if (plan_.jobs[job].same_as == source) waiting.push_back(job);
-  std::erase_if(copies_, [&](int job) { return plan_.jobs[job].same_as == source; });
-  if (StopSignal() != 0) {
-    copies_.insert(copies_.end(), waiting.begin(), waiting.end());  // reported at the end
-    return;
+  for (const auto& [copy, from] : copies_)
+    if (from == source) waiting.push_back(copy);
+  for (int copy : waiting) {
+    copies_.erase(copy);
+    Copy(copy, source);
   }
-  for (int job : waiting) Copy(job);
 }
 
 void Executor::Reap() {
@@ -343,11 +342,21 @@ bool Computes(const BatchPlan& plan, int job, const std::vector<JobState>& state
 int CopySource(const BatchPlan& plan, int job, const std::vector<JobState>& states,
                const BatchOptions& options) {
   const Job& run = plan.jobs[job];
-  if (run.kind != JobKind::kRun || run.same_as < 0 || Done(states[job], options)) return -1;
-  const int source = run.same_as;  // never a copy itself
+  if (run.kind != JobKind::kRun || Done(states[job], options)) return -1;
+  // The runs with this key: the first of the plan (the one computed), then the others.
+  const int first = run.same_as < 0 ? job : run.same_as;
+  std::vector<int> twins = {first};
+  for (size_t j = first + 1; j < plan.jobs.size(); ++j)
+    if (plan.jobs[j].kind == JobKind::kRun && plan.jobs[j].same_as == first) twins.push_back(j);
+  if (twins.size() == 1) return -1;
   const bool selected = Selected(options, job);
-  if (Done(states[source], options)) return selected || options.aggregate ? source : -1;
-  return selected && Computes(plan, source, states, options) ? source : -1;
+  // Whichever twin is done already, even a later one (results computed before a variant
+  // was repeated elsewhere count as much as the first's).
+  for (int twin : twins) {
+    if (twin != job && Done(states[twin], options)) return selected || options.aggregate ? twin : -1;
+  }
+  if (job == first) return -1;
+  return selected && Computes(plan, first, states, options) ? first : -1;
 }
 
 bool WillExecute(const BatchPlan& plan, int job, const std::vector<JobState>& states,
@@ -361,7 +370,8 @@ bool WillExecute(const BatchPlan& plan, int job, const std::vector<JobState>& st
 std::vector<JobState> PredictStates(const BatchPlan& plan, const BatchOptions& options) {
   std::vector<JobState> states = InitialStates(plan);
   std::vector<JobState> after = states;
-  // In plan order, so that a copy's source (always earlier) is predicted first.
+  // In plan order: a copy's source is done already (its state stays) or is the first run of
+  // its key, predicted before it.
   for (size_t j = 0; j < plan.jobs.size(); ++j) {
     if (plan.jobs[j].kind != JobKind::kRun) continue;
     const int source = CopySource(plan, static_cast<int>(j), states, options);
@@ -427,12 +437,18 @@ BatchSummary ExecuteBatch(const BatchPlan& plan, const BatchOptions& options, Re
                           BatchObserver& observer) {
   BatchSummary summary;
   std::vector<JobState> states = PredictStates(plan, options);
-  std::vector<int> to_execute, queue, copies;
+  std::vector<int> to_execute, queue;
+  std::map<int, int> copies;  // copy -> source
   for (size_t j = 0; j < plan.jobs.size(); ++j) {
     const bool run = plan.jobs[j].kind == JobKind::kRun;
     if (WillExecute(plan, j, states, options)) {
       to_execute.push_back(j);
-      if (run) (CopySource(plan, j, states, options) >= 0 ? copies : queue).push_back(j);
+      const int source = run ? CopySource(plan, j, states, options) : -1;
+      if (source >= 0) {
+        copies[j] = source;
+      } else if (run) {
+        queue.push_back(j);
+      }
     } else if (run) {
       ++summary.skipped;
     }

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <csignal>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -37,8 +38,9 @@ class BatchObserver {
  public:
   virtual ~BatchObserver() = default;
   /// Before anything starts: the jobs that will execute (plan indices, in order), and
-  /// those of them that are runs copied from an identical run rather than computed.
-  virtual void OnPlan(const std::vector<int>& to_execute, const std::vector<int>& copies) {}
+  /// those of them that are runs copied from an identical run rather than computed
+  /// (copy -> source).
+  virtual void OnPlan(const std::vector<int>& to_execute, const std::map<int, int>& copies) {}
   virtual void OnJobStart(int job) {}
   /// `ok` false when the job failed; `message` says why.
   virtual void OnJobEnd(int job, bool ok, const std::string& message) {}
@@ -80,10 +82,11 @@ bool WillExecute(const BatchPlan& plan, int job, const std::vector<JobState>& st
                  const BatchOptions& options);
 
 /// The run job that run job `job` is copied from in such a batch, or -1 when it is not
-/// copied. A run that is not done yet is copied from its `same_as` source when the source is
-/// done (fresh, or failed and not retried) and the run is selected or the batch aggregates,
-/// or when the run is selected and its source is computed by this batch. A selected run
-/// whose source is neither is computed itself (the results are the same either way).
+/// copied. Runs with the same key (Job::same_as) are twins. A run that is not done yet is
+/// copied from a twin that is done (fresh, or failed and not retried; the first in plan
+/// order) when the run is selected or the batch aggregates; otherwise from the first twin
+/// when the run is selected and this batch computes the first. A selected run with neither
+/// is computed itself (the results are the same either way).
 int CopySource(const BatchPlan& plan, int job, const std::vector<JobState>& states,
                const BatchOptions& options);
 

@@ -334,6 +334,12 @@ TEST_F(BatchCliTest, RunsIdenticalToAnotherExperimentsAreCopiedNotComputedAgain)
             std::string::npos);
   r = Srl("batch exp --out res");
   EXPECT_NE(r.err.find("srl batch: 0 jobs executed, 17 up to date"), std::string::npos) << r.err;
+  // The first run of a key, lost, comes back from a twin that is done.
+  fs::remove_all(runs / "one/a/seed-0");
+  r = Srl("batch exp --out res");
+  EXPECT_NE(r.err.find("run one/a/seed-0 copied from three/a/seed-0\n"), std::string::npos)
+      << r.err;
+  EXPECT_EQ(Starts()["one/a/seed-0"], 0);
 
   // Shards compute the runs that are no copy, each once; the aggregating batch copies.
   for (int k = 1; k <= 3; ++k) {

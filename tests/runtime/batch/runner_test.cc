@@ -340,6 +340,25 @@ TEST_F(CopyTest, ShardsCopyNothingAndAnyAggregatingBatchCopies) {
   EXPECT_TRUE(summary.failures.empty());
 }
 
+TEST_F(CopyTest, FirstRunOfAKeyIsCopiedFromALaterTwinThatIsDone) {
+  const BatchPlan plan = MakeTwinPlan();
+  for (int j = 4; j < 8; ++j)  // s's runs were computed before r repeated them
+    WriteCompletedRun(*plan.jobs[j].run, plan.jobs[j].outputs.front(), 10.0 * j);
+  options_.aggregate = false;
+  options_.selected_runs = ShardRunJobs(plan, 1, 1);  // a shard: r's runs only
+  BatchSummary summary = Execute(plan);
+  EXPECT_TRUE(summary.failures.empty());
+  EXPECT_EQ(observer_.started, (std::vector<int>{0, 1, 2, 3}));  // copies, no worker
+  for (int j = 0; j < 4; ++j)
+    EXPECT_EQ(Read(plan.jobs[j], "curve.csv"), Read(plan.jobs[j + 4], "curve.csv"));
+  std::string error;
+  EXPECT_EQ(ParseManifestJson(Read(plan.jobs[2], "manifest.json"), &error)->copied_from,
+            "s/b/seed-0");
+  options_.aggregate = true;
+  options_.selected_runs = plan.RunJobs();
+  EXPECT_EQ(Execute(plan).executed, 3);  // the tables and the index
+}
+
 TEST_F(CopyTest, CopyOnlyOfASourceThatIsDoneOrComputedInTheSameBatch) {
   const BatchPlan plan = MakeTwinPlan();
   options_.aggregate = false;
