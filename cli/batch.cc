@@ -353,7 +353,8 @@ int RunBatch(const Invocation& in) {
     return kExitBadInput;
   }
   if (emit) {
-    const int tasks = std::max<int>(1, static_cast<int>(plan.RunJobs().size()));
+    // One task per run that is computed: copies of identical runs are made by the aggregation.
+    const int tasks = std::max<int>(1, static_cast<int>(batch::ShardRunJobs(plan, 1, 1).size()));
     const std::string arguments = EmitArguments(flags->positional, out, flags->Has("quick"));
     in.out << batch::SlurmScript({SelfPath(), arguments, out, tasks});
     return kExitOk;
