@@ -405,6 +405,8 @@ void ExpectNoCorruptFile(const fs::path& folder) {
 using BatchCrashSlowTest = BatchCliTest;
 
 TEST_F(BatchCrashSlowTest, KilledAtRandomMomentsThenResumedGivesTheUninterruptedResults) {
+  // three repeats one: its runs are copied, and copies are killed part-way too.
+  WriteFileAtomically((scratch_ / "exp/three.srl").string(), Experiment("three", 3));
   ASSERT_EQ(Srl("batch exp --out reference -j 2 --quiet").exit_code, 0);
   srl::runtime::Rng rng = srl::runtime::MakeStream(20261214, "kill moments");
   for (int kill = 0; kill < 10; ++kill) {
