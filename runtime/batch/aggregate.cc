@@ -178,9 +178,10 @@ void ReportRenderer::Curves(const lang::ComponentSpec& figure,
     const GroupCurves& group = groups[g];
     if (!group.failed_runs.empty()) {
       // What the failed runs learned before they failed, in the group's colour, no bars.
+      const size_t failed = group.failed_runs.size();
       CurveSeries partial = SeriesFromRuns(
-          group.label + " (" + std::to_string(group.failed_runs.size()) +
-              " failed runs, until they failed)",
+          group.label + " (" + std::to_string(failed) +
+              (failed == 1 ? " failed run, until it failed)" : " failed runs, until they failed)"),
           group.failed_runs);
       partial.style = {static_cast<int>(g), false, false};
       chart.series.push_back(std::move(partial));

@@ -41,7 +41,7 @@ JobState RunJobState(const lang::RunSpec& run, const std::string& folder);
 std::string RunResultStatus(const JobState& state);
 
 /// Bumped when tables, figures or the index are drawn differently for the same inputs.
-inline constexpr const char* kRendererVersion = "3";
+inline constexpr const char* kRendererVersion = "4";
 
 /// The key of a table, figure or index job: a hash of its block (every field), the key and
 /// status of each input run (`run_states` indexed like plan.jobs), and kRendererVersion.
