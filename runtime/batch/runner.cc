@@ -156,6 +156,7 @@ class Executor {
   void Reap();
   void Forward(int signal);
   void Copy(int job, int source);
+  void NotCopied(int job, int source);
   void CopyWaitingOn(int source);
 
   const BatchPlan& plan_;
@@ -210,21 +211,20 @@ void Executor::RunAll(std::vector<int> queue, const std::map<int, int>& copies,
     if (!running_.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   // Sources that were stopped or never started leave their copies undone.
-  for (const auto& [copy, source] : copies_) {
-    pending_[copy] = false;
-    failures_[copy] = "not copied: " + plan_.jobs[source].name + " did not complete";
-  }
+  for (const auto& [copy, source] : copies_) NotCopied(copy, source);
   copies_.clear();
 }
 
-void Executor::Copy(int job, int source) {
+void Executor::NotCopied(int job, int source) {
   pending_[job] = false;
+  failures_[job] = "not copied: " + plan_.jobs[source].name + " did not complete";
+}
+
+void Executor::Copy(int job, int source) {
   const Job& run = plan_.jobs[job];
   const Freshness done = states_[source].freshness;
-  if (done != Freshness::kFresh && done != Freshness::kFailed) {
-    failures_[job] = "not copied: " + plan_.jobs[source].name + " did not complete";
-    return;
-  }
+  if (done != Freshness::kFresh && done != Freshness::kFailed) return NotCopied(job, source);
+  pending_[job] = false;
   observer_.OnJobStart(job);
   ++summary_.executed;
   try {
@@ -441,14 +441,13 @@ BatchSummary ExecuteBatch(const BatchPlan& plan, const BatchOptions& options, Re
   std::map<int, int> copies;  // copy -> source
   for (size_t j = 0; j < plan.jobs.size(); ++j) {
     const bool run = plan.jobs[j].kind == JobKind::kRun;
-    if (WillExecute(plan, j, states, options)) {
+    const int source = CopySource(plan, j, states, options);
+    if (source >= 0) {
       to_execute.push_back(j);
-      const int source = run ? CopySource(plan, j, states, options) : -1;
-      if (source >= 0) {
-        copies[j] = source;
-      } else if (run) {
-        queue.push_back(j);
-      }
+      copies[j] = source;
+    } else if (WillExecute(plan, j, states, options)) {
+      to_execute.push_back(j);
+      if (run) queue.push_back(j);
     } else if (run) {
       ++summary.skipped;
     }
