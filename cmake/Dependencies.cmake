@@ -4,6 +4,23 @@ find_package(PkgConfig REQUIRED)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
+# Eigen's large products and factorisations through the system BLAS/LAPACK. Debian's
+# alternatives point libblas.so.3/liblapack.so.3 at OpenBLAS when it is installed (scripts/setup
+# installs it), at the reference build otherwise; Ipopt's MUMPS loads the same library.
+# Every file that includes Eigen must see the same definitions, so they travel with srl_eigen.
+option(SRL_EIGEN_BLAS "Eigen calls the system BLAS/LAPACK for large operations" ON)
+add_library(srl_eigen INTERFACE)
+target_link_libraries(srl_eigen INTERFACE Eigen3::Eigen)
+if(SRL_EIGEN_BLAS)
+  # The generic libblas/liblapack, the same files Ipopt's MUMPS links: one BLAS in the process.
+  set(BLA_VENDOR Generic)
+  find_package(BLAS REQUIRED)
+  find_package(LAPACK REQUIRED)
+  pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
+  target_compile_definitions(srl_eigen INTERFACE EIGEN_USE_BLAS EIGEN_USE_LAPACKE)
+  target_link_libraries(srl_eigen INTERFACE PkgConfig::LAPACKE ${LAPACK_LIBRARIES} ${BLAS_LIBRARIES})
+endif()
+
 # Ipopt 3.11 has no CMake config; its .pc file carries the mandatory -DHAVE_CSTDDEF.
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 

@@ -1,2 +1,5 @@
 # Shared value types and interfaces of the run-time stages: RNG streams, images, components.
-srl_add_module(NAME srl_core DEPS Eigen3::Eigen)
+srl_add_module(NAME srl_core DEPS srl_eigen)
+# blas.cc sets OpenBLAS to one thread before main: pull it into every program that links srl_core.
+target_link_options(srl_core INTERFACE "LINKER:--undefined=srl_blas_one_thread_anchor")
+target_link_libraries(srl_core PRIVATE ${CMAKE_DL_LIBS})

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "runtime/core/atomic_file.h"
+#include "runtime/core/blas.h"
 #include "runtime/core/errors.h"
 #include "runtime/learn/library_versions.h"
 #include "runtime/learn/npreps.h"
@@ -81,7 +82,7 @@ void RunLoop::StartManifest() {
   manifest_.algorithm_version = kAlgorithmVersion;
   manifest_.libraries = {{"eigen", EigenVersion()},     {"ipopt", IpoptVersion()},
                          {"sundials", SundialsVersion()}, {"opencv", OpenCvVersion()},
-                         {"bullet", BulletVersion()}};
+                         {"bullet", BulletVersion()}, {"blas", LoadedBlas()}};
   manifest_.host = HostName();
   manifest_.started_at = UtcNowIso8601();
   WriteFileAtomically(Path("manifest.json"), ManifestJson(manifest_));

@@ -154,7 +154,9 @@ TEST(RffPolicyTest, EachRowDrawsFromItsOwnStream) {
   std::vector<Rng> rngs{Rng(1), Rng(2), Rng(3)};
   const Eigen::MatrixXd all = policy.Act(states, rngs, true);
   std::vector<Rng> one{Rng(2)};
-  EXPECT_EQ(policy.Act(states.row(1), one, true)(0, 0), all(1, 0));
+  // Equal up to rounding: a one-row product and a many-row product may sum in another order
+  // (BLAS gemv vs gemm); another stream would give a different draw altogether.
+  EXPECT_NEAR(policy.Act(states.row(1), one, true)(0, 0), all(1, 0), 1e-12 * std::abs(all(1, 0)));
   std::vector<Rng> none;
   EXPECT_EQ(policy.Act(states, none, false), policy.Mean(states));
   EXPECT_THROW(policy.Act(states, none, true), std::invalid_argument);
