@@ -25,6 +25,7 @@
 #include "runtime/core/errors.h"
 #include "runtime/core/random.h"
 #include "runtime/learn/dual.h"
+#include "runtime/learn/dual_subspace.h"
 #include "runtime/learn/embedding.h"
 #include "runtime/learn/kernels.h"
 #include "runtime/learn/npreps.h"
@@ -163,6 +164,8 @@ void RunUpdate(benchmark::State& state, const SampleBatch& batch, HessianMode mo
   state.counters["violation"] = last.max_feature_violation;
   state.counters["lambda"] = last.lambda;
   state.counters["accepted"] = last.dual_accepted ? 1 : 0;
+  state.counters["cv_evaluations"] = last.cv_evaluations;
+  state.counters["policy_evaluations"] = last.policy.evaluations;
 }
 
 void BM_NpRepsUpdateLatent(benchmark::State& state) {
@@ -202,6 +205,8 @@ void BM_Dual(benchmark::State& state) {
   options.hessian = static_cast<HessianMode>(state.range(0));
   // L-BFGS needs thousands of iterations on kernel duals; allow them, to compare at equal g*.
   options.max_iterations = 5000;
+  options.subspace_power_iterations = static_cast<int>(state.range(1));
+  options.subspace_width = static_cast<int>(state.range(2));
   DualSolution s;
   for (auto _ : state) {
     try {
@@ -217,6 +222,21 @@ void BM_Dual(benchmark::State& state) {
   state.counters["kl"] = s.kl;
   state.counters["violation"] = s.max_feature_violation;
   state.counters["accepted"] = s.accepted ? 1 : 0;
+  state.counters["rank"] = s.subspace_rank;
+  state.counters["gap_bound"] = s.subspace_gap_bound;
+}
+
+// The subspace of alpha alone: a randomised range finder of D's row space (docs/learner.md).
+void BM_RowSpaceBasis(benchmark::State& state) {
+  const DualProblem& problem = LatentDual();
+  internal::RowSpaceBasis basis;
+  for (auto _ : state) {
+    basis = internal::ComputeRowSpaceBasis(problem.bellman, 1e-7, static_cast<int>(state.range(0)),
+                                           static_cast<int>(state.range(1)));
+    benchmark::DoNotOptimize(basis.v.data());
+  }
+  state.counters["rank"] = static_cast<double>(basis.v.cols());
+  state.counters["width"] = basis.sketch_width;
 }
 
 // Reference: one n x n x n product, 2 n^3 flops.
@@ -236,9 +256,13 @@ void BM_Dgemm(benchmark::State& state) {
 }
 
 BENCHMARK(BM_Dgemm)->Arg(1500)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RowSpaceBasis)->ArgsProduct({{256, 384, 512}, {0, 1, 2}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Dual)
-    ->Arg(static_cast<int>(HessianMode::kExact))
-    ->Arg(static_cast<int>(HessianMode::kLimitedMemory))
+    ->Args({static_cast<int>(HessianMode::kExact), 0, 384})
+    ->Args({static_cast<int>(HessianMode::kExact), 1, 384})
+    ->Args({static_cast<int>(HessianMode::kExact), 2, 384})
+    ->Args({static_cast<int>(HessianMode::kExact), 0, 512})
+    ->Args({static_cast<int>(HessianMode::kLimitedMemory), 2, 384})
     ->Unit(benchmark::kSecond)
     ->Iterations(1)
     ->Repetitions(3);

@@ -7,6 +7,7 @@
 #include "runtime/core/errors.h"
 #include "runtime/learn/dual_ipopt.h"
 #include "runtime/learn/dual_newton.h"
+#include "runtime/learn/dual_subspace.h"
 
 namespace srl::runtime::learn {
 namespace {
@@ -159,6 +160,63 @@ DualSolution Describe(const DualProblem& problem, const DualProblem& scaled, dou
 
 }  // namespace
 
+namespace {
+
+// One solve of the scaled problem's (possibly restricted) form `reduced`: Ipopt, then the
+// damped-Newton fall-back when Ipopt's point fails the acceptance test on the full problem.
+// `lift` maps the reduced variables to the full alpha.
+struct ReducedSolve {
+  DualSolution described;
+  Eigen::VectorXd reduced_alpha;  // on the scaled problem
+  double eta = 0.0;               // on the scaled problem
+  std::string ipopt_status;
+  int ipopt_iterations = 0;
+  bool converged = false;
+};
+
+template <typename Lift>
+ReducedSolve SolveReduced(const DualProblem& problem, const DualProblem& scaled,
+                          const DualProblem& reduced, double scale, double shift, double eta_start,
+                          const Eigen::VectorXd& alpha_start, double eta_min, double eta_max,
+                          const DualSolverOptions& options, Lift lift) {
+  const internal::IpoptDualOutcome run =
+      internal::RunIpoptDual(reduced, eta_start, alpha_start, eta_min, eta_max, options);
+  ReducedSolve out;
+  out.described = Describe(problem, scaled, scale, shift, {run.eta, lift(run.alpha)}, eta_min,
+                           options);
+  out.described.solver_status = run.status;
+  out.described.solver_iterations = run.iterations;
+  out.reduced_alpha = run.alpha;
+  out.eta = run.eta;
+  out.ipopt_status = run.status;
+  out.ipopt_iterations = run.iterations;
+  out.converged = run.converged;
+  if (out.described.accepted || options.fallback_iterations <= 0) return out;
+  const bool ipopt_point_usable = std::isfinite(out.described.dual_value) && run.alpha.allFinite();
+  const internal::NewtonDualOutcome newton = internal::RunDampedNewtonDual(
+      reduced, ipopt_point_usable ? run.eta : eta_start,
+      ipopt_point_usable ? run.alpha : alpha_start, eta_min, eta_max, options.tolerance,
+      options.fallback_iterations);
+  DualSolution fallback = Describe(problem, scaled, scale, shift,
+                                   {newton.eta, lift(newton.alpha)}, eta_min, options);
+  if (std::isfinite(out.described.dual_value) &&
+      !(fallback.dual_value <= out.described.dual_value)) {
+    return out;
+  }
+  fallback.solver_status = run.status + (newton.converged ? "+newton_converged"
+                                         : newton.stalled ? "+newton_stalled"
+                                                          : "+newton_stopped");
+  fallback.solver_iterations = run.iterations + newton.iterations;
+  fallback.used_fallback = true;
+  out.described = std::move(fallback);
+  out.reduced_alpha = newton.alpha;
+  out.eta = newton.eta;
+  out.converged = newton.converged;
+  return out;
+}
+
+}  // namespace
+
 DualSolution SolveDual(const DualProblem& problem, const DualSolverOptions& options) {
   CheckFinite(problem);
   // Work on (r - mean)/s: p is unchanged, g = s g_scaled + mean, eta = s eta_scaled,
@@ -171,44 +229,64 @@ DualSolution SolveDual(const DualProblem& problem, const DualSolverOptions& opti
   scaled.ridge = problem.ridge * scale;
   const double eta_min = options.eta_min / scale, eta_max = options.eta_max / scale;
   const double start = SolveEtaForKl(scaled.rewards, problem.epsilon, eta_min, eta_max);
-  const internal::IpoptDualOutcome run =
-      internal::RunIpoptDual(scaled, start, eta_min, eta_max, options);
+  const Eigen::Index m = problem.bellman.cols();
 
-  DualSolution out =
-      Describe(problem, scaled, scale, shift, {run.eta, run.alpha}, eta_min, options);
-  out.solver_status = run.status;
-  out.solver_iterations = run.iterations;
-  bool converged = run.converged;
-  if (!out.accepted && options.fallback_iterations > 0) {
-    const bool ipopt_point_usable = std::isfinite(out.dual_value) && run.alpha.allFinite();
-    const internal::NewtonDualOutcome newton = internal::RunDampedNewtonDual(
-        scaled, ipopt_point_usable ? run.eta : start,
-        ipopt_point_usable ? run.alpha : Eigen::VectorXd::Zero(problem.bellman.cols()),
-        eta_min, eta_max, options.tolerance, options.fallback_iterations);
-    DualSolution fallback =
-        Describe(problem, scaled, scale, shift, {newton.eta, newton.alpha}, eta_min, options);
-    if (!std::isfinite(out.dual_value) || fallback.dual_value <= out.dual_value) {
-      fallback.solver_status =
-          run.status + (newton.converged ? "+newton_converged"
-                        : newton.stalled ? "+newton_stalled"
-                                         : "+newton_stopped");
-      fallback.solver_iterations = run.iterations + newton.iterations;
-      fallback.used_fallback = true;
-      out = std::move(fallback);
-      converged = newton.converged;
+  ReducedSolve solve;
+  int rank = static_cast<int>(m);
+  double gap_bound = 0.0;
+  const bool subspace = options.subspace_tolerance > 0.0 && scaled.ridge > 0.0 && m > 1;
+  if (!subspace) {
+    solve = SolveReduced(problem, scaled, scaled, scale, shift, start, Eigen::VectorXd::Zero(m),
+                         eta_min, eta_max, options, [](const Eigen::VectorXd& a) { return a; });
+  } else {
+    internal::RowSpaceBasis basis = internal::ComputeRowSpaceBasis(
+        scaled.bellman, options.subspace_tolerance, options.subspace_width,
+        options.subspace_power_iterations);
+    double eta_start = start;
+    Eigen::VectorXd beta_start = Eigen::VectorXd::Zero(basis.v.cols());
+    int ipopt_iterations = 0;
+    for (int extension = 0;; ++extension) {
+      DualProblem reduced;
+      reduced.bellman = basis.dv;
+      reduced.rewards = scaled.rewards;
+      reduced.epsilon = scaled.epsilon;
+      reduced.ridge = scaled.ridge;
+      solve = SolveReduced(problem, scaled, reduced, scale, shift, eta_start, beta_start, eta_min,
+                           eta_max, options,
+                           [&](const Eigen::VectorXd& beta) { return Eigen::VectorXd(basis.v * beta); });
+      ipopt_iterations += solve.described.solver_iterations;
+      // g_restricted - g* <= ||grad_alpha g||^2 / (2 rho), the gradient taken in all of R^m.
+      const Eigen::VectorXd alpha = basis.v * solve.reduced_alpha;
+      const DualEvaluation at = EvaluateDual(scaled, solve.eta, alpha, false);
+      const Eigen::VectorXd grad = at.gradient.tail(m);
+      gap_bound = grad.squaredNorm() / (2.0 * scaled.ridge);
+      rank = static_cast<int>(basis.v.cols());
+      if (gap_bound <= options.subspace_gap_tolerance * (1.0 + std::abs(at.value)) ||
+          extension >= options.subspace_extensions || !std::isfinite(gap_bound) ||
+          !internal::ExtendRowSpaceBasis(scaled.bellman, grad, basis)) {
+        break;
+      }
+      eta_start = solve.eta;
+      beta_start.resize(basis.v.cols());
+      beta_start << solve.reduced_alpha, 0.0;
     }
+    solve.described.solver_iterations = ipopt_iterations;
   }
+  DualSolution out = std::move(solve.described);
   out.start_eta = start * scale;
-  if (!out.accepted && !converged) {
+  out.subspace_rank = rank;
+  out.subspace_gap_bound = gap_bound * scale;
+  if (!out.accepted && !solve.converged) {
     std::ostringstream message;
-    message << "Ipopt returned " << run.status << " after " << run.iterations << " iterations";
+    message << "Ipopt returned " << solve.ipopt_status << " after " << solve.ipopt_iterations
+            << " iterations";
     if (out.used_fallback) {
       message << ", the damped-Newton fall-back did not converge (" << out.solver_status << ", "
               << out.solver_iterations << " iterations in all)";
     }
     message << ", and the solution fails the acceptance test (KL = "
             << out.kl << " for epsilon = " << problem.epsilon << ", eta = " << out.eta
-            << (run.eta <= eta_min * (1.0 + 1e-6) ? " at its lower bound" : "")
+            << (solve.eta <= eta_min * (1.0 + 1e-6) ? " at its lower bound" : "")
             << ", max stationarity violation = " << out.max_stationarity_violation << ")";
     throw NumericalError("learn.dual", message.str());
   }

@@ -58,6 +58,19 @@ struct DualSolverOptions {
   /// near-unbounded directions of a small ridge (docs/learner.md).
   int max_iterations = 50;
   double tolerance = 1e-9;
+  /// Ipopt's first variable is log eta (true) or eta.
+  bool log_eta = true;
+  /// Subspace solve: alpha = V beta for the right singular vectors of D with singular value
+  /// above subspace_tolerance * s_1 (0: solve in all m variables). The restriction's excess
+  /// over the full dual's minimum is at most ||D^T p + rho alpha||^2 / (2 rho) (rho-strong
+  /// convexity in alpha); while that bound exceeds subspace_gap_tolerance (1 + |g|) on the
+  /// reward-scaled problem the basis gains that gradient's direction and the solve resumes
+  /// from its last point, at most subspace_extensions times.
+  double subspace_tolerance = 1e-7;
+  int subspace_width = 384;
+  int subspace_power_iterations = 0;
+  double subspace_gap_tolerance = 1e-9;
+  int subspace_extensions = 20;
   /// Steps of the damped-Newton fall-back, run from Ipopt's last point when Ipopt's result
   /// fails the acceptance test.
   int fallback_iterations = 200;
@@ -92,6 +105,10 @@ struct DualSolution {
   bool used_fallback = false;
   /// Start point: eta from the KL bisection at alpha = 0.
   double start_eta = 0.0;
+  /// Dimension of alpha's subspace (m when solved in all variables) and the bound on how far
+  /// the restricted minimum can lie above the full one, in reward units.
+  int subspace_rank = 0;
+  double subspace_gap_bound = 0.0;
   /// Whether the acceptance test passed.
   bool accepted = false;
 };

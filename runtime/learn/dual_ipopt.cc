@@ -5,6 +5,7 @@
 #include <coin/IpIpoptApplication.hpp>
 #include <coin/IpSolveStatistics.hpp>
 #include <coin/IpTNLP.hpp>
+#include <cmath>
 #include <mutex>
 
 namespace srl::runtime::learn::internal {
@@ -59,16 +60,20 @@ std::string StatusName(Ipopt::ApplicationReturnStatus status) {
 
 class DualTnlp : public Ipopt::TNLP {
  public:
-  DualTnlp(const DualProblem& problem, double eta_start, double eta_min, double eta_max,
-           bool exact_hessian)
+  // With log_eta the first variable is t = log eta: eta spans orders of magnitude between a
+  // window's start and its optimum, and a box on t keeps the barrier term away from eta's scale.
+  DualTnlp(const DualProblem& problem, double eta_start, const Eigen::VectorXd& alpha_start,
+           double eta_min, double eta_max, bool exact_hessian, bool log_eta)
       : problem_(problem),
         m_(static_cast<Index>(problem.bellman.cols())),
         eta_start_(eta_start),
+        alpha_start_(alpha_start),
         eta_min_(eta_min),
         eta_max_(eta_max),
-        exact_hessian_(exact_hessian) {
+        exact_hessian_(exact_hessian),
+        log_eta_(log_eta) {
     result_eta_ = eta_start;
-    result_alpha_ = Eigen::VectorXd::Zero(m_);
+    result_alpha_ = alpha_start;
   }
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
@@ -82,8 +87,8 @@ class DualTnlp : public Ipopt::TNLP {
   }
 
   bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index, Number*, Number*) override {
-    x_l[0] = eta_min_;
-    x_u[0] = eta_max_;
+    x_l[0] = log_eta_ ? std::log(eta_min_) : eta_min_;
+    x_u[0] = log_eta_ ? std::log(eta_max_) : eta_max_;
     for (Index k = 1; k < n; ++k) {
       x_l[k] = -2e19;  // Ipopt's default nlp_lower_bound_inf is -1e19
       x_u[k] = 2e19;
@@ -93,8 +98,8 @@ class DualTnlp : public Ipopt::TNLP {
 
   bool get_starting_point(Index n, bool, Number* x, bool, Number*, Number*, Index, bool,
                           Number*) override {
-    x[0] = eta_start_;
-    for (Index k = 1; k < n; ++k) x[k] = 0.0;
+    x[0] = log_eta_ ? std::log(eta_start_) : eta_start_;
+    for (Index k = 1; k < n; ++k) x[k] = alpha_start_[k - 1];
     return true;
   }
 
@@ -128,7 +133,13 @@ class DualTnlp : public Ipopt::TNLP {
       return true;
     }
     const Eigen::Map<const Eigen::VectorXd> point(x, n);
-    const DualEvaluation full = EvaluateDual(problem_, point[0], point.tail(n - 1), true);
+    const double eta = Eta(point[0]);
+    DualEvaluation full = EvaluateDual(problem_, eta, point.tail(n - 1), true);
+    if (log_eta_) {
+      // d/dt = eta d/deta: H_tt = eta^2 g_ee + eta g_e, H_tj = eta g_ej.
+      full.hessian(0, 0) = eta * eta * full.hessian(0, 0) + eta * full.gradient[0];
+      full.hessian.col(0).tail(n - 1) *= eta;
+    }
     Index k = 0;
     for (Index i = 0; i < n; ++i) {
       for (Index j = 0; j <= i; ++j, ++k) values[k] = obj_factor * full.hessian(i, j);
@@ -140,7 +151,7 @@ class DualTnlp : public Ipopt::TNLP {
                          const Number*, Index, const Number*, const Number*, Number,
                          const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     if (x == nullptr) return;
-    result_eta_ = x[0];
+    result_eta_ = Eta(x[0]);
     result_alpha_ = Eigen::Map<const Eigen::VectorXd>(x + 1, n - 1);
   }
 
@@ -148,19 +159,26 @@ class DualTnlp : public Ipopt::TNLP {
   const Eigen::VectorXd& result_alpha() const { return result_alpha_; }
 
  private:
+  double Eta(double x0) const { return log_eta_ ? std::exp(x0) : x0; }
+
   bool Update(Index n, const Number* x, bool new_x) {
     if (!new_x && has_cache_) return true;
     const Eigen::Map<const Eigen::VectorXd> point(x, n);
-    if (!(point[0] > 0.0)) return false;
-    cached_ = EvaluateDual(problem_, point[0], point.tail(n - 1), false);
+    const double eta = Eta(point[0]);
+    if (!(eta > 0.0)) return false;
+    cached_ = EvaluateDual(problem_, eta, point.tail(n - 1), false);
+    if (log_eta_) cached_.gradient[0] *= eta;
     has_cache_ = true;
     return true;
   }
 
   const DualProblem& problem_;
   Index m_;
-  double eta_start_, eta_min_, eta_max_;
+  double eta_start_;
+  Eigen::VectorXd alpha_start_;
+  double eta_min_, eta_max_;
   bool exact_hessian_;
+  bool log_eta_;
   DualEvaluation cached_;
   bool has_cache_ = false;
   double result_eta_;
@@ -175,10 +193,12 @@ std::mutex& IpoptMutex() {
 
 }  // namespace
 
-IpoptDualOutcome RunIpoptDual(const DualProblem& problem, double eta_start, double eta_min,
-                              double eta_max, const DualSolverOptions& options) {
+IpoptDualOutcome RunIpoptDual(const DualProblem& problem, double eta_start,
+                              const Eigen::VectorXd& alpha_start, double eta_min, double eta_max,
+                              const DualSolverOptions& options) {
   const bool exact = options.hessian == HessianMode::kExact;
-  Ipopt::SmartPtr<DualTnlp> nlp = new DualTnlp(problem, eta_start, eta_min, eta_max, exact);
+  Ipopt::SmartPtr<DualTnlp> nlp = new DualTnlp(problem, eta_start, alpha_start, eta_min, eta_max,
+                                               exact, options.log_eta);
   std::lock_guard<std::mutex> lock(IpoptMutex());
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetStringValue("sb", "yes");

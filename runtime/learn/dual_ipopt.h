@@ -17,8 +17,10 @@ struct IpoptDualOutcome {
   int iterations = 0;
 };
 
-/// One Ipopt solve of min g over (eta in [eta_min, eta_max], alpha) from (eta_start, 0).
-IpoptDualOutcome RunIpoptDual(const DualProblem& problem, double eta_start, double eta_min,
-                              double eta_max, const DualSolverOptions& options);
+/// One Ipopt solve of min g over (eta in [eta_min, eta_max], alpha) from (eta_start,
+/// alpha_start), on eta or on log eta (options.log_eta).
+IpoptDualOutcome RunIpoptDual(const DualProblem& problem, double eta_start,
+                              const Eigen::VectorXd& alpha_start, double eta_min, double eta_max,
+                              const DualSolverOptions& options);
 
 }  // namespace srl::runtime::learn::internal
