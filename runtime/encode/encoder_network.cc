@@ -40,18 +40,18 @@ class NetworkEncoder final : public Encoder {
 
   Eigen::MatrixXd Encode(const Eigen::MatrixXd& obs) const override {
     CheckObservations(obs, config_.input_size, stage());
-    return model_->Encode(params_, obs.cast<Scalar>()).cast<double>();
+    return ToColumns(model_->Encode(params_, ToRows<Scalar>(obs)));
   }
   Eigen::MatrixXd Reconstruct(const Eigen::MatrixXd& obs) const override {
     CheckObservations(obs, config_.input_size, stage());
     const Mat<Scalar> actions = Mat<Scalar>::Zero(obs.rows(), model_->action_size());
-    return model_->Decode(params_, obs.cast<Scalar>(), actions).cast<double>();
+    return ToColumns(model_->Decode(params_, ToRows<Scalar>(obs), actions));
   }
   Eigen::MatrixXd Predict(const Eigen::MatrixXd& obs,
                           const Eigen::MatrixXd& actions) const override {
     if (!uses_transitions()) return Reconstruct(obs);
     CheckObservations(obs, config_.input_size, stage());
-    return model_->Decode(params_, obs.cast<Scalar>(), actions.cast<Scalar>()).cast<double>();
+    return ToColumns(model_->Decode(params_, ToRows<Scalar>(obs), ToRows<Scalar>(actions)));
   }
   TrainSummary Train(const TransitionData& data, const TrainOptions& options, Rng& rng) override {
     return TrainNetwork(*model_, data, options, config_.corruption, stage(), rng, params_);

@@ -19,8 +19,9 @@ template <typename S>
 class Adam {
  public:
   Adam(Eigen::Index parameter_count, const AdamOptions& options);
-  /// params -= lr * m_hat / (sqrt(v_hat) + eps), with bias-corrected moments.
-  void Step(const Vec<S>& gradient, Vec<S>& params);
+  /// params -= lr * m_hat / (sqrt(v_hat) + eps), with bias-corrected moments. Returns false
+  /// when `gradient` has an entry that is not finite (checked in the same pass).
+  bool Step(const Vec<S>& gradient, Vec<S>& params);
   long steps() const { return steps_; }
 
  private:

@@ -35,6 +35,24 @@ Activation DaeNetwork<S>::DecoderActivation(size_t layer) const {
 }
 
 template <typename S>
+std::unique_ptr<NetworkWorkspace> DaeNetwork<S>::MakeWorkspace() const {
+  return std::make_unique<Trace>();
+}
+
+template <typename S>
+typename DaeNetwork<S>::Trace& DaeNetwork<S>::TraceOf(NetworkWorkspace& workspace) {
+  Trace* trace = dynamic_cast<Trace*>(&workspace);
+  if (trace == nullptr) throw std::invalid_argument("encode.dae: workspace of another network");
+  return *trace;
+}
+
+template <typename S>
+const Mat<S>& DaeNetwork<S>::DecoderInput(const Trace& trace, size_t layer) const {
+  if (layer > 0) return trace.decoder_out[layer - 1];
+  return dynamics_ ? trace.code : trace.encoder_out.back();
+}
+
+template <typename S>
 void DaeNetwork<S>::Forward(const Vec<S>& params, const Mat<S>& input, const Mat<S>& actions,
                             Trace& trace) const {
   const size_t n_enc = encoder_.size();
@@ -45,10 +63,6 @@ void DaeNetwork<S>::Forward(const Vec<S>& params, const Mat<S>& input, const Mat
     DenseForward(encoder_[i], params, in, trace.encoder_pre[i]);
     ApplyActivation(hidden_activation_, trace.encoder_pre[i], trace.encoder_out[i]);
   }
-  const size_t n_dec = decoder_.size();
-  trace.decoder_in.resize(n_dec);
-  trace.decoder_pre.resize(n_dec);
-  trace.decoder_out.resize(n_dec);
   if (dynamics_) {
     if (actions.rows() != input.rows() || actions.cols() != action_size_) {
       throw std::invalid_argument("encode.dae: actions must be rows x " +
@@ -56,47 +70,51 @@ void DaeNetwork<S>::Forward(const Vec<S>& params, const Mat<S>& input, const Mat
     }
     trace.dynamics_in.resize(input.rows(), latent_ + action_size_);
     trace.dynamics_in << trace.encoder_out.back(), actions;
-    DenseForward(*dynamics_, params, trace.dynamics_in, trace.decoder_in[0]);
-  } else {
-    trace.decoder_in[0] = trace.encoder_out.back();
+    DenseForward(*dynamics_, params, trace.dynamics_in, trace.code);
   }
+  const size_t n_dec = decoder_.size();
+  trace.decoder_pre.resize(n_dec);
+  trace.decoder_out.resize(n_dec);
   for (size_t j = 0; j < n_dec; ++j) {
-    if (j > 0) trace.decoder_in[j] = trace.decoder_out[j - 1];
-    TiedForward(decoder_[j], params, trace.decoder_in[j], trace.decoder_pre[j]);
+    TiedForward(decoder_[j], params, DecoderInput(trace, j), trace.decoder_pre[j]);
     ApplyActivation(DecoderActivation(j), trace.decoder_pre[j], trace.decoder_out[j]);
   }
 }
 
 template <typename S>
-double DaeNetwork<S>::Loss(const Vec<S>& params, const Batch<S>& batch, Vec<S>* gradient) const {
-  Trace trace;
-  const Mat<S> corrupted =
-      batch.mask.size() == 0 ? batch.input : Mat<S>(batch.input.cwiseProduct(batch.mask));
-  Forward(params, corrupted, batch.actions, trace);
+double DaeNetwork<S>::Loss(const Vec<S>& params, const Batch<S>& batch, Vec<S>* gradient,
+                           NetworkWorkspace& workspace) const {
+  Trace& t = TraceOf(workspace);
+  const bool masked = batch.mask.size() != 0;
+  if (masked) t.corrupted = batch.input.cwiseProduct(batch.mask);
+  const Mat<S>& input = masked ? t.corrupted : batch.input;
+  Forward(params, input, batch.actions, t);
   const Eigen::Index rows = batch.input.rows();
-  const Mat<S> error = trace.decoder_out.back() - batch.target;
-  const Vec<S> per_sample = error.rowwise().squaredNorm() / S(input_size_);
-  const double loss = static_cast<double>(per_sample.dot(batch.weights)) / rows;
+  t.grad_decoder.resize(decoder_.size());
+  t.grad_encoder.resize(encoder_.size());
+  Mat<S>& error = t.grad_decoder.back();
+  error = t.decoder_out.back() - batch.target;
+  t.per_sample = error.rowwise().squaredNorm() / S(input_size_);
+  const double loss = static_cast<double>(t.per_sample.dot(batch.weights)) / rows;
   if (gradient == nullptr) return loss;
 
-  // d/dy of (1 / rows) sum_i w_i |y_i - t_i|^2 / D.
-  Mat<S> grad = error;
-  grad.array().colwise() *= batch.weights.array() * (S(2) / S(rows * input_size_));
-  Mat<S> grad_in;
+  // d/dy of (1 / rows) sum_i w_i |y_i - t_i|^2 / D, in place of the error.
+  error.array().colwise() *= batch.weights.array() * (S(2) / S(rows * input_size_));
   for (size_t j = decoder_.size(); j-- > 0;) {
-    ActivationBackward(DecoderActivation(j), trace.decoder_pre[j], trace.decoder_out[j], grad);
-    TiedBackward(decoder_[j], params, trace.decoder_in[j], grad, *gradient, &grad_in);
-    grad.swap(grad_in);
+    ActivationBackward(DecoderActivation(j), t.decoder_pre[j], t.decoder_out[j],
+                       t.grad_decoder[j]);
+    Mat<S>& grad_in = j > 0 ? t.grad_decoder[j - 1] : dynamics_ ? t.grad_code : t.grad_encoder.back();
+    TiedBackward(decoder_[j], params, DecoderInput(t, j), t.grad_decoder[j], *gradient, &grad_in);
   }
   if (dynamics_) {
-    DenseBackward(*dynamics_, params, trace.dynamics_in, grad, *gradient, &grad_in);
-    grad = grad_in.leftCols(latent_);
+    DenseBackward(*dynamics_, params, t.dynamics_in, t.grad_code, *gradient, &t.grad_dynamics_in);
+    t.grad_encoder.back() = t.grad_dynamics_in.leftCols(latent_);
   }
   for (size_t i = encoder_.size(); i-- > 0;) {
-    ActivationBackward(hidden_activation_, trace.encoder_pre[i], trace.encoder_out[i], grad);
-    const Mat<S>& in = i == 0 ? corrupted : trace.encoder_out[i - 1];
-    DenseBackward(encoder_[i], params, in, grad, *gradient, i == 0 ? nullptr : &grad_in);
-    if (i > 0) grad.swap(grad_in);
+    ActivationBackward(hidden_activation_, t.encoder_pre[i], t.encoder_out[i], t.grad_encoder[i]);
+    const Mat<S>& in = i == 0 ? input : t.encoder_out[i - 1];
+    DenseBackward(encoder_[i], params, in, t.grad_encoder[i], *gradient,
+                  i == 0 ? nullptr : &t.grad_encoder[i - 1]);
   }
   return loss;
 }

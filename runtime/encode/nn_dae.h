@@ -28,19 +28,31 @@ class DaeNetwork final : public NetworkModel<S> {
   bool corrupts_input() const override { return true; }
   bool samples_latent() const override { return false; }
   Vec<S> InitialParameters(Rng& rng) const override;
-  double Loss(const Vec<S>& params, const Batch<S>& batch, Vec<S>* gradient) const override;
+  std::unique_ptr<NetworkWorkspace> MakeWorkspace() const override;
+  using NetworkModel<S>::Loss;
+  double Loss(const Vec<S>& params, const Batch<S>& batch, Vec<S>* gradient,
+              NetworkWorkspace& workspace) const override;
   Mat<S> Encode(const Vec<S>& params, const Mat<S>& input) const override;
   Mat<S> Decode(const Vec<S>& params, const Mat<S>& input, const Mat<S>& actions) const override;
 
  private:
-  // Inputs, pre-activations and outputs of every layer of one forward pass.
-  struct Trace {
+  // Inputs, pre-activations and outputs of every layer of one forward pass, and the
+  // gradients of the backward pass; kept between batches of the same size.
+  struct Trace final : NetworkWorkspace {
+    Mat<S> corrupted;  // the input times the mask
     std::vector<Mat<S>> encoder_pre, encoder_out;
-    Mat<S> dynamics_in;
-    std::vector<Mat<S>> decoder_in, decoder_pre, decoder_out;
+    Mat<S> dynamics_in, code;  // code: the dynamics layer's output
+    std::vector<Mat<S>> decoder_pre, decoder_out;
+    // grad_decoder[j]: d loss / d (pre-activation of decoder layer j), then by its input;
+    // grad_encoder[i]: the same for encoder layer i's output.
+    std::vector<Mat<S>> grad_decoder, grad_encoder;
+    Mat<S> grad_dynamics_in, grad_code;
+    Vec<S> per_sample;
   };
+  static Trace& TraceOf(NetworkWorkspace& workspace);
   void Forward(const Vec<S>& params, const Mat<S>& input, const Mat<S>& actions,
                Trace& trace) const;
+  const Mat<S>& DecoderInput(const Trace& trace, size_t layer) const;
   Activation DecoderActivation(size_t layer) const;
 
   int input_size_;

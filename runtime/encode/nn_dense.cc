@@ -1,8 +1,42 @@
 #include "runtime/encode/nn_dense.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace srl::runtime::encode {
+
+namespace {
+
+// dst = src block by block in kTile x kTile tiles (8 KiB of doubles: both sides stay in L1).
+template <typename Dst, typename Src>
+void CopyTiled(const Src& src, Dst& dst) {
+  constexpr Eigen::Index kTile = 32;
+  dst.resize(src.rows(), src.cols());
+  for (Eigen::Index j = 0; j < src.cols(); j += kTile) {
+    const Eigen::Index width = std::min(kTile, src.cols() - j);
+    for (Eigen::Index i = 0; i < src.rows(); i += kTile) {
+      const Eigen::Index height = std::min(kTile, src.rows() - i);
+      dst.block(i, j, height, width) =
+          src.block(i, j, height, width).template cast<typename Dst::Scalar>();
+    }
+  }
+}
+
+}  // namespace
+
+template <typename S>
+Mat<S> ToRows(const Eigen::MatrixXd& src) {
+  Mat<S> dst;
+  CopyTiled(src, dst);
+  return dst;
+}
+
+template <typename S>
+Eigen::MatrixXd ToColumns(const Mat<S>& src) {
+  Eigen::MatrixXd dst;
+  CopyTiled(src, dst);
+  return dst;
+}
 
 DenseBlock ParameterLayout::AddDense(int in, int out) {
   DenseBlock block;
@@ -30,13 +64,13 @@ Eigen::Index ParameterLayout::AddBlock(Eigen::Index count) {
 namespace {
 
 template <typename S>
-Eigen::Map<const Mat<S>> Weights(const DenseBlock& block, const Vec<S>& params) {
-  return Eigen::Map<const Mat<S>>(params.data() + block.weight_offset, block.in, block.out);
+Eigen::Map<const WeightMat<S>> Weights(const DenseBlock& block, const Vec<S>& params) {
+  return Eigen::Map<const WeightMat<S>>(params.data() + block.weight_offset, block.in, block.out);
 }
 
 template <typename S>
-Eigen::Map<Mat<S>> Weights(const DenseBlock& block, Vec<S>& params) {
-  return Eigen::Map<Mat<S>>(params.data() + block.weight_offset, block.in, block.out);
+Eigen::Map<WeightMat<S>> Weights(const DenseBlock& block, Vec<S>& params) {
+  return Eigen::Map<WeightMat<S>>(params.data() + block.weight_offset, block.in, block.out);
 }
 
 template <typename S>
@@ -60,10 +94,13 @@ void DenseForward(const DenseBlock& block, const Vec<S>& params, const Mat<S>& x
 
 template <typename S>
 void DenseBackward(const DenseBlock& block, const Vec<S>& params, const Mat<S>& x, const Mat<S>& dy,
-                   Vec<S>& grad, Mat<S>* dx) {
+                   Vec<S>& grad, Mat<S>* dx, InputGradient mode) {
   Weights(block, grad).noalias() += x.transpose() * dy;
   Bias(block.bias_offset, block.out, grad) += dy.colwise().sum();
-  if (dx != nullptr) {
+  if (dx == nullptr) return;
+  if (mode == InputGradient::kAdd) {
+    dx->noalias() += dy * Weights(block, params).transpose();
+  } else {
     dx->resize(dy.rows(), block.in);
     dx->noalias() = dy * Weights(block, params).transpose();
   }
@@ -102,9 +139,11 @@ Vec<S> InitialParameters(const ParameterLayout& layout, Rng& rng) {
 }
 
 #define SRL_INSTANTIATE_DENSE(S)                                                                 \
+  template Mat<S> ToRows<S>(const Eigen::MatrixXd&);                                             \
+  template Eigen::MatrixXd ToColumns<S>(const Mat<S>&);                                          \
   template void DenseForward<S>(const DenseBlock&, const Vec<S>&, const Mat<S>&, Mat<S>&);       \
   template void DenseBackward<S>(const DenseBlock&, const Vec<S>&, const Mat<S>&, const Mat<S>&, \
-                                 Vec<S>&, Mat<S>*);                                              \
+                                 Vec<S>&, Mat<S>*, InputGradient);                               \
   template void TiedForward<S>(const TiedBlock&, const Vec<S>&, const Mat<S>&, Mat<S>&);         \
   template void TiedBackward<S>(const TiedBlock&, const Vec<S>&, const Mat<S>&, const Mat<S>&,   \
                                 Vec<S>&, Mat<S>*);                                               \

@@ -7,14 +7,31 @@
 
 #include "runtime/core/random.h"
 
+// Training must be reproducible bit for bit: Eigen's products stay on one thread.
+#if defined(_OPENMP) && !defined(EIGEN_DONT_PARALLELIZE)
+#error "the networks need EIGEN_DONT_PARALLELIZE (or no OpenMP) for bit-identical training"
+#endif
+
 namespace srl::runtime::encode {
 
+/// Activations and their gradients: one sample per row, stored row by row. With this order
+/// Eigen's products read every weight matrix as stored, in both directions (docs/encoders.md).
 template <typename S>
-using Mat = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>;
+using Mat = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+/// A weight matrix as it lies in the parameter vector: column-major, in x out.
+template <typename S>
+using WeightMat = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>;
 template <typename S>
 using Vec = Eigen::Matrix<S, Eigen::Dynamic, 1>;
 template <typename S>
 using RowVec = Eigen::Matrix<S, 1, Eigen::Dynamic>;
+
+/// `src` in S and row-major; `ToColumns` the way back. Tile by tile: a plain assignment
+/// between the two orders strides a whole column apart in one of them for every element.
+template <typename S>
+Mat<S> ToRows(const Eigen::MatrixXd& src);
+template <typename S>
+Eigen::MatrixXd ToColumns(const Mat<S>& src);
 
 /// Where a dense layer y = x W + b (x: batch x in, W: in x out) lives in the parameter vector.
 struct DenseBlock {
@@ -50,10 +67,14 @@ class ParameterLayout {
 template <typename S>
 void DenseForward(const DenseBlock& block, const Vec<S>& params, const Mat<S>& x, Mat<S>& y);
 
-/// Accumulates dW += x^T dy, db += colsum(dy) into `grad`; if `dx` is given, sets dx = dy W^T.
+/// How a backward pass writes the gradient by the layer's input.
+enum class InputGradient { kSet, kAdd };
+
+/// Accumulates dW += x^T dy, db += colsum(dy) into `grad`; if `dx` is given, sets (or, with
+/// kAdd, adds to) dx = dy W^T.
 template <typename S>
 void DenseBackward(const DenseBlock& block, const Vec<S>& params, const Mat<S>& x, const Mat<S>& dy,
-                   Vec<S>& grad, Mat<S>* dx);
+                   Vec<S>& grad, Mat<S>* dx, InputGradient mode = InputGradient::kSet);
 
 /// y = x W^T + c for the tied decoder layer.
 template <typename S>

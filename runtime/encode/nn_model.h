@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <memory>
 
 #include "runtime/encode/nn_dense.h"
 
@@ -19,6 +20,13 @@ struct Batch {
   Mat<S> noise;    // reparameterisation noise eps ~ N(0, I), rows x latent; empty = z = mean
 };
 
+/// The buffers of one forward and backward pass (activations, gradients by them), kept from
+/// one call of Loss to the next so that a training loop allocates them once per batch size.
+class NetworkWorkspace {
+ public:
+  virtual ~NetworkWorkspace() = default;
+};
+
 /// A network with its parameters held outside it, in one flat vector.
 template <typename S>
 class NetworkModel {
@@ -32,8 +40,17 @@ class NetworkModel {
   virtual bool samples_latent() const = 0;
   /// Random weights to start from (biases set to the network's neutral values).
   virtual Vec<S> InitialParameters(Rng& rng) const = 0;
+  /// Empty buffers for Loss; they grow to the first batch's size and are reused after.
+  virtual std::unique_ptr<NetworkWorkspace> MakeWorkspace() const = 0;
   /// (1 / rows) sum_i w_i loss_i. Adds d loss / d params to *gradient when it is not null.
-  virtual double Loss(const Vec<S>& params, const Batch<S>& batch, Vec<S>* gradient) const = 0;
+  /// `workspace` comes from this model's MakeWorkspace (@throws std::invalid_argument if not).
+  virtual double Loss(const Vec<S>& params, const Batch<S>& batch, Vec<S>* gradient,
+                      NetworkWorkspace& workspace) const = 0;
+  /// The same with buffers of its own.
+  double Loss(const Vec<S>& params, const Batch<S>& batch, Vec<S>* gradient) const {
+    const std::unique_ptr<NetworkWorkspace> workspace = MakeWorkspace();
+    return Loss(params, batch, gradient, *workspace);
+  }
   /// The encoder's mean code of each input row.
   virtual Mat<S> Encode(const Vec<S>& params, const Mat<S>& input) const = 0;
   /// The decoder's mean output for the mean code (through the dynamics layer if any).

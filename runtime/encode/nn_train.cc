@@ -1,8 +1,10 @@
 #include "runtime/encode/nn_train.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 
 #include "runtime/core/errors.h"
@@ -30,14 +32,12 @@ Eigen::VectorXd NormalisedWeights(const Eigen::VectorXd& weights, Eigen::Index n
 
 namespace {
 
-// The whole training set in the network's scalar type. Row-major, so that gathering a
-// minibatch copies contiguous samples.
-template <typename S>
-using RowMajorMat = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-
+// The whole training set in the network's scalar type, one sample per (contiguous) row, so
+// that gathering a minibatch copies whole rows. Without dynamics the target is the input and
+// `target` stays empty.
 template <typename S>
 struct Samples {
-  RowMajorMat<S> input, actions, target;
+  Mat<S> input, actions, target;
   Vec<S> weights;
 };
 
@@ -56,36 +56,41 @@ Samples<S> PrepareSamples(const NetworkModel<S>& model, const TransitionData& da
                                 std::to_string(model.input_size()) + " next observations");
   }
   Samples<S> samples;
-  samples.input = data.obs.cast<S>();
-  samples.target = dynamics ? RowMajorMat<S>(data.next_obs.cast<S>()) : samples.input;
-  if (dynamics) samples.actions = data.actions.cast<S>();
+  samples.input = ToRows<S>(data.obs);
+  if (dynamics) {
+    samples.target = ToRows<S>(data.next_obs);
+    samples.actions = ToRows<S>(data.actions);
+  }
   samples.weights = NormalisedWeights(data.weights, n).cast<S>();
   return samples;
 }
 
 template <typename S>
-Mat<S> GatherRows(const RowMajorMat<S>& source, const std::vector<Eigen::Index>& rows) {
-  RowMajorMat<S> gathered(static_cast<Eigen::Index>(rows.size()), source.cols());
-  for (size_t k = 0; k < rows.size(); ++k) gathered.row(k) = source.row(rows[k]);
-  return gathered;
+void GatherRows(const Mat<S>& source, const std::vector<Eigen::Index>& rows, Mat<S>& out) {
+  out.resize(static_cast<Eigen::Index>(rows.size()), source.cols());
+  for (size_t k = 0; k < rows.size(); ++k) out.row(k) = source.row(rows[k]);
 }
 
+// Fills `batch` (reusing its storage) with the samples `rows`.
 template <typename S>
-Batch<S> Gather(const NetworkModel<S>& model, const Samples<S>& samples,
-                const std::vector<Eigen::Index>& rows) {
-  Batch<S> batch;
-  batch.input = GatherRows(samples.input, rows);
-  batch.target = GatherRows(samples.target, rows);
-  if (model.action_size() > 0) batch.actions = GatherRows(samples.actions, rows);
-  batch.weights = samples.weights(rows);
-  return batch;
+void Gather(const NetworkModel<S>& model, const Samples<S>& samples,
+            const std::vector<Eigen::Index>& rows, Batch<S>& batch) {
+  GatherRows(samples.input, rows, batch.input);
+  if (model.action_size() > 0) {
+    GatherRows(samples.target, rows, batch.target);
+    GatherRows(samples.actions, rows, batch.actions);
+  } else {
+    batch.target = batch.input;
+  }
+  batch.weights.resize(static_cast<Eigen::Index>(rows.size()));
+  for (size_t k = 0; k < rows.size(); ++k) batch.weights[k] = samples.weights[rows[k]];
 }
 
 template <typename S>
 void DrawBatchNoise(const NetworkModel<S>& model, double corruption, Rng& rng, Batch<S>& batch) {
   const Eigen::Index rows = batch.input.rows();
   if (model.corrupts_input() && corruption > 0.0) {
-    // Drawn in storage (column-major) order: sequential writes.
+    // Drawn in storage (row-major) order: sequential writes.
     batch.mask.resize(rows, model.input_size());
     S* mask = batch.mask.data();
     for (Eigen::Index k = 0; k < batch.mask.size(); ++k) {
@@ -110,32 +115,48 @@ double ReconstructionError(const NetworkModel<S>& model, const Vec<S>& params,
          static_cast<double>(batch.target.size());
 }
 
+// What the minibatch steps reuse: a batch and a workspace for full minibatches and for the
+// shorter last one (each keeps its size, so nothing is reallocated), and the gradient.
+template <typename S>
+struct StepBuffers {
+  StepBuffers(const NetworkModel<S>& model, Eigen::Index parameter_count)
+      : full_workspace(model.MakeWorkspace()),
+        last_workspace(model.MakeWorkspace()),
+        gradient(parameter_count) {}
+  Batch<S> full, last;
+  std::unique_ptr<NetworkWorkspace> full_workspace, last_workspace;
+  Vec<S> gradient;
+  std::vector<Eigen::Index> rows;
+};
+
 // Runs one epoch of minibatch steps; returns the weighted mean training loss.
 template <typename S>
 double RunEpoch(const NetworkModel<S>& model, const Samples<S>& samples,
                 const std::vector<Eigen::Index>& train_rows, const TrainOptions& options,
                 double corruption, const std::string& stage, int epoch, Rng& rng, Adam<S>& adam,
-                Vec<S>& params) {
+                StepBuffers<S>& buffers, Vec<S>& params) {
   const std::vector<Eigen::Index> order = RandomPermutation(train_rows.size(), rng);
   const Eigen::Index n = static_cast<Eigen::Index>(order.size());
-  Vec<S> gradient(params.size());
   double loss_sum = 0.0;
-  std::vector<Eigen::Index> rows;
   for (Eigen::Index start = 0; start < n; start += options.batch_size) {
     const Eigen::Index end = std::min<Eigen::Index>(n, start + options.batch_size);
-    rows.clear();
-    for (Eigen::Index k = start; k < end; ++k) rows.push_back(train_rows[order[k]]);
-    Batch<S> batch = Gather(model, samples, rows);
+    const bool full = end - start == options.batch_size;
+    Batch<S>& batch = full ? buffers.full : buffers.last;
+    buffers.rows.clear();
+    for (Eigen::Index k = start; k < end; ++k) buffers.rows.push_back(train_rows[order[k]]);
+    Gather(model, samples, buffers.rows, batch);
     DrawBatchNoise(model, corruption, rng, batch);
-    gradient.setZero();
-    const double loss = model.Loss(params, batch, &gradient);
-    if (!std::isfinite(loss) || !gradient.allFinite()) {
+    buffers.gradient.setZero();
+    const double loss = model.Loss(params, batch, &buffers.gradient,
+                                   full ? *buffers.full_workspace : *buffers.last_workspace);
+    // Adam reports a gradient that is not finite while it reads it.
+    const bool finite_gradient = adam.Step(buffers.gradient, params);
+    if (!std::isfinite(loss) || !finite_gradient) {
       throw NumericalError(stage, "training loss or gradient is not finite at epoch " +
                                       std::to_string(epoch) + " (minibatch starting at " +
                                       std::to_string(start) + ", loss " + std::to_string(loss) +
                                       ")");
     }
-    adam.Step(gradient, params);
     loss_sum += loss * static_cast<double>(end - start);
   }
   if (!params.allFinite()) {
@@ -166,8 +187,11 @@ TrainSummary TrainNetwork(const NetworkModel<S>& model, const TransitionData& da
   const std::vector<Eigen::Index> validation_rows(order.begin(), order.begin() + held_out);
   const std::vector<Eigen::Index> train_rows(order.begin() + held_out, order.end());
   // Scored every epoch with the same noise, so that epochs compare fairly.
-  Batch<S> scored = Gather(model, samples, held_out > 0 ? validation_rows : train_rows);
+  Batch<S> scored;
+  Gather(model, samples, held_out > 0 ? validation_rows : train_rows, scored);
   DrawBatchNoise(model, 0.0, rng, scored);
+  const std::unique_ptr<NetworkWorkspace> scored_workspace = model.MakeWorkspace();
+  StepBuffers<S> buffers(model, params.size());
 
   AdamOptions adam_options;
   adam_options.learning_rate = options.learning_rate;
@@ -177,10 +201,10 @@ TrainSummary TrainNetwork(const NetworkModel<S>& model, const TransitionData& da
   Vec<S> best_params = params;
   int since_best = 0;
   for (int epoch = 1; epoch <= options.epochs; ++epoch) {
-    summary.training_loss =
-        RunEpoch(model, samples, train_rows, options, corruption, stage, epoch, rng, adam, params);
+    summary.training_loss = RunEpoch(model, samples, train_rows, options, corruption, stage, epoch,
+                                     rng, adam, buffers, params);
     summary.epochs_run = epoch;
-    const double loss = model.Loss(params, scored, nullptr);
+    const double loss = model.Loss(params, scored, nullptr, *scored_workspace);
     if (!std::isfinite(loss)) {
       throw NumericalError(stage, "held-out loss is not finite at epoch " + std::to_string(epoch));
     }
@@ -195,7 +219,7 @@ TrainSummary TrainNetwork(const NetworkModel<S>& model, const TransitionData& da
     }
   }
   params = best_params;
-  summary.validation_loss = model.Loss(params, scored, nullptr);
+  summary.validation_loss = model.Loss(params, scored, nullptr, *scored_workspace);
   summary.reconstruction_error = ReconstructionError(model, params, scored);
   summary.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();

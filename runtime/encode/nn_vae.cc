@@ -60,6 +60,18 @@ Vec<S> VaeNetwork<S>::InitialParameters(Rng& rng) const {
 }
 
 template <typename S>
+std::unique_ptr<NetworkWorkspace> VaeNetwork<S>::MakeWorkspace() const {
+  return std::make_unique<Trace>();
+}
+
+template <typename S>
+typename VaeNetwork<S>::Trace& VaeNetwork<S>::TraceOf(NetworkWorkspace& workspace) {
+  Trace* trace = dynamic_cast<Trace*>(&workspace);
+  if (trace == nullptr) throw std::invalid_argument("encode.vae: workspace of another network");
+  return *trace;
+}
+
+template <typename S>
 void VaeNetwork<S>::Forward(const Vec<S>& params, const Mat<S>& input, const Mat<S>& actions,
                             const Mat<S>& noise, Trace& trace) const {
   trace.encoder_pre.resize(encoder_.size());
@@ -75,7 +87,11 @@ void VaeNetwork<S>::Forward(const Vec<S>& params, const Mat<S>& input, const Mat
   ApplyActivation(Activation::kSquare, trace.sigma_pre, trace.sigma);
   trace.sigma = trace.sigma.cwiseMax(static_cast<S>(kMinEncoderSigma));
   // Reparameterisation: z = mu + sigma * eps.
-  trace.z = noise.size() == 0 ? trace.mu : Mat<S>(trace.mu + trace.sigma.cwiseProduct(noise));
+  if (noise.size() == 0) {
+    trace.z = trace.mu;
+  } else {
+    trace.z = trace.mu + trace.sigma.cwiseProduct(noise);
+  }
   if (dynamics_) {
     if (actions.rows() != input.rows() || actions.cols() != action_size_) {
       throw std::invalid_argument("encode.vae: actions must be rows x " +
@@ -108,118 +124,119 @@ void VaeNetwork<S>::Forward(const Vec<S>& params, const Mat<S>& input, const Mat
 }
 
 template <typename S>
-Vec<S> VaeNetwork<S>::NegativeLogLikelihood(const Trace& trace, const Mat<S>& target) const {
-  // -log N(t; m, sigma^2) = 0.5 (log 2 pi + log sigma^2 + (t - m)^2 / sigma^2), summed over D.
+void VaeNetwork<S>::OutputLayer(const Mat<S>& target, bool with_gradient, Trace& t) const {
+  // -log N(t; m, sigma^2) = 0.5 (log 2 pi + lv + r^2 e^-lv) summed over D, r = m - t;
+  // d/dm = r e^-lv, d/dlv = 0.5 (1 - r^2 e^-lv), each times the sample's scale w_i / rows.
+  // Row by row, so that the row's residual and precision stay in L1 between the terms.
   const S log_two_pi = static_cast<S>(std::log(2.0 * std::numbers::pi));
-  const auto squared = (target - trace.mean).array().square();
-  if (log_variance_head_) {
-    const auto& lv = trace.log_variance.array();
-    return (S(0.5) * (log_two_pi + lv + squared * (-lv).exp())).matrix().rowwise().sum();
+  const Eigen::Index rows = target.rows();
+  t.nll.resize(rows);
+  if (with_gradient) {
+    t.grad_mean.resize(rows, input_size_);
+    if (log_variance_head_) t.grad_log_variance.resize(rows, input_size_);
   }
-  const S lv = trace.log_variance(0, 0);
-  const Vec<S> sum_squared = squared.matrix().rowwise().sum();
-  return (S(0.5) * (S(input_size_) * (log_two_pi + lv) + sum_squared.array() * std::exp(-lv)))
-      .matrix();
+  if (log_variance_head_) {
+    const S floor = MinLogVariance<S>();
+    for (Eigen::Index i = 0; i < rows; ++i) {
+      const auto lv = t.log_variance.row(i).array();
+      t.residual = t.mean.row(i) - target.row(i);
+      t.precision = (-lv).exp().matrix();
+      const auto r = t.residual.array();
+      const auto p = t.precision.array();
+      t.nll[i] = S(0.5) * (log_two_pi + lv + r.square() * p).sum();
+      if (!with_gradient) continue;
+      const S scale = t.scale[i];
+      t.grad_mean.row(i).array() = r * p * scale;
+      // Clamped entries (exactly at the floor) pass no gradient to the head.
+      t.grad_log_variance.row(i).array() =
+          (lv > floor).select(S(0.5) * (S(1) - r.square() * p) * scale, S(0));
+    }
+    return;
+  }
+  const S lv = t.log_variance(0, 0);
+  const S precision = std::exp(-lv);
+  S weighted_squares = 0;  // sum_i scale_i |r_i|^2
+  for (Eigen::Index i = 0; i < rows; ++i) {
+    t.residual = t.mean.row(i) - target.row(i);
+    const S squares = t.residual.squaredNorm();
+    t.nll[i] = S(0.5) * (S(input_size_) * (log_two_pi + lv) + squares * precision);
+    if (!with_gradient) continue;
+    t.grad_mean.row(i) = t.residual * (precision * t.scale[i]);
+    weighted_squares += t.scale[i] * squares;
+  }
+  if (with_gradient) {
+    // d/d lv of 0.5 sum_i scale_i (D lv + |r_i|^2 e^-lv).
+    t.grad_log_variance.resize(1, 1);
+    t.grad_log_variance(0, 0) =
+        S(0.5) * (S(input_size_) * t.scale.sum() - precision * weighted_squares);
+  }
 }
 
 template <typename S>
-double VaeNetwork<S>::Loss(const Vec<S>& params, const Batch<S>& batch, Vec<S>* gradient) const {
-  Trace trace;
-  Forward(params, batch.input, batch.actions, batch.noise, trace);
+double VaeNetwork<S>::Loss(const Vec<S>& params, const Batch<S>& batch, Vec<S>* gradient,
+                           NetworkWorkspace& workspace) const {
+  Trace& t = TraceOf(workspace);
+  Forward(params, batch.input, batch.actions, batch.noise, t);
   const Eigen::Index rows = batch.input.rows();
-  const Vec<S> per_sample =
-      NegativeLogLikelihood(trace, batch.target) + KlToStandardNormal<S>(trace.mu, trace.sigma);
-  const double loss = static_cast<double>(per_sample.dot(batch.weights)) / rows;
+  t.scale = batch.weights / S(rows);
+  OutputLayer(batch.target, gradient != nullptr, t);
+  const double loss =
+      static_cast<double>((t.nll + KlToStandardNormal<S>(t.mu, t.sigma)).dot(batch.weights)) /
+      rows;
   if (gradient == nullptr) return loss;
 
-  const Vec<S> scale = batch.weights / S(rows);
-  const Mat<S> residual = trace.mean - batch.target;
-  Mat<S> grad_mean, grad_log_variance;
-  if (log_variance_head_) {
-    const Mat<S> precision = (-trace.log_variance.array()).exp().matrix();
-    grad_mean = residual.cwiseProduct(precision);
-    grad_log_variance = (S(0.5) * (S(1) - residual.array().square() * precision.array())).matrix();
-    grad_log_variance.array().colwise() *= scale.array();
-    // Clamped entries (exactly at the floor) pass no gradient to the head.
-    grad_log_variance =
-        (trace.log_variance.array() > MinLogVariance<S>()).select(grad_log_variance, S(0));
-  } else {
-    const S precision = std::exp(-trace.log_variance(0, 0));
-    grad_mean = residual * precision;
-    // d/d lv of 0.5 sum_i w_i / rows (D lv + |r_i|^2 e^-lv).
-    const Vec<S> sum_squared = residual.rowwise().squaredNorm();
-    grad_log_variance.resize(1, 1);
-    grad_log_variance(0, 0) =
-        S(0.5) * (S(input_size_) * scale.sum() - precision * scale.dot(sum_squared));
-  }
-  grad_mean.array().colwise() *= scale.array();
-
-  Mat<S> grad_code;
-  DecoderBackward(params, trace, grad_mean, grad_log_variance, *gradient, grad_code);
-  Mat<S> grad_z;
+  DecoderBackward(params, t, *gradient);
   if (dynamics_) {
-    Mat<S> grad_in;
-    DenseBackward(*dynamics_, params, trace.dynamics_in, grad_code, *gradient, &grad_in);
-    grad_z = grad_in.leftCols(latent_);
+    DenseBackward(*dynamics_, params, t.dynamics_in, t.grad_code, *gradient, &t.grad_dynamics_in);
+    t.grad_z = t.grad_dynamics_in.leftCols(latent_);
   } else {
-    grad_z = grad_code;
+    t.grad_z = t.grad_code;
   }
   // z = mu + sigma eps, plus the KL: d/dmu = mu, d/dsigma = sigma - 1 / sigma.
-  Mat<S> grad_mu = grad_z;
-  Mat<S> grad_sigma = batch.noise.size() == 0 ? Mat<S>(Mat<S>::Zero(rows, latent_))
-                                              : Mat<S>(grad_z.cwiseProduct(batch.noise));
-  Mat<S> kl_mu = trace.mu;
-  Mat<S> kl_sigma = (trace.sigma.array() - trace.sigma.array().inverse()).matrix();
-  kl_mu.array().colwise() *= scale.array();
-  kl_sigma.array().colwise() *= scale.array();
-  grad_mu += kl_mu;
-  grad_sigma += kl_sigma;
-  EncoderBackward(params, batch.input, trace, grad_mu, grad_sigma, *gradient);
+  t.grad_mu = t.grad_z + (t.mu.array().colwise() * t.scale.array()).matrix();
+  t.grad_sigma =
+      ((t.sigma.array() - t.sigma.array().inverse()).colwise() * t.scale.array()).matrix();
+  if (batch.noise.size() != 0) t.grad_sigma += t.grad_z.cwiseProduct(batch.noise);
+  EncoderBackward(params, batch.input, t, *gradient);
   return loss;
 }
 
 template <typename S>
-void VaeNetwork<S>::DecoderBackward(const Vec<S>& params, const Trace& trace,
-                                    const Mat<S>& grad_mean, const Mat<S>& grad_log_variance,
-                                    Vec<S>& gradient, Mat<S>& grad_code) const {
-  const Mat<S>& last = decoder_.empty() ? trace.code : trace.decoder_out.back();
-  Mat<S> grad_h, grad_extra;
-  DenseBackward(mean_head_, params, last, grad_mean, gradient, &grad_h);
+void VaeNetwork<S>::DecoderBackward(const Vec<S>& params, Trace& t, Vec<S>& gradient) const {
+  t.grad_decoder_out.resize(decoder_.size());
+  const Mat<S>& last = decoder_.empty() ? t.code : t.decoder_out.back();
+  Mat<S>& grad_last = decoder_.empty() ? t.grad_code : t.grad_decoder_out.back();
+  DenseBackward(mean_head_, params, last, t.grad_mean, gradient, &grad_last);
   if (log_variance_head_) {
-    DenseBackward(*log_variance_head_, params, last, grad_log_variance, gradient, &grad_extra);
-    grad_h += grad_extra;
+    DenseBackward(*log_variance_head_, params, last, t.grad_log_variance, gradient, &grad_last,
+                  InputGradient::kAdd);
   } else if (variance_ == DecoderVariance::kConstant) {
-    gradient[log_variance_offset_] += grad_log_variance(0, 0);
+    gradient[log_variance_offset_] += t.grad_log_variance(0, 0);
   }
   for (size_t j = decoder_.size(); j-- > 0;) {
-    ActivationBackward(Activation::kRelu, trace.decoder_pre[j], trace.decoder_out[j], grad_h);
-    DenseBackward(decoder_[j], params, j == 0 ? trace.code : trace.decoder_out[j - 1], grad_h,
-                  gradient, &grad_extra);
-    grad_h.swap(grad_extra);
+    ActivationBackward(Activation::kRelu, t.decoder_pre[j], t.decoder_out[j],
+                       t.grad_decoder_out[j]);
+    DenseBackward(decoder_[j], params, j == 0 ? t.code : t.decoder_out[j - 1],
+                  t.grad_decoder_out[j], gradient, j == 0 ? &t.grad_code : &t.grad_decoder_out[j - 1]);
   }
-  grad_code.swap(grad_h);
 }
 
 template <typename S>
-void VaeNetwork<S>::EncoderBackward(const Vec<S>& params, const Mat<S>& input, const Trace& trace,
-                                    const Mat<S>& grad_mu, const Mat<S>& grad_sigma,
+void VaeNetwork<S>::EncoderBackward(const Vec<S>& params, const Mat<S>& input, Trace& t,
                                     Vec<S>& gradient) const {
-  const Mat<S>& features = encoder_.empty() ? input : trace.encoder_out.back();
-  Mat<S> grad_pre =
-      (trace.sigma.array() > static_cast<S>(kMinEncoderSigma)).select(grad_sigma, S(0));
-  ActivationBackward(Activation::kSquare, trace.sigma_pre, trace.sigma, grad_pre);
-  const bool need_input_grad = !encoder_.empty();
-  Mat<S> grad_h, grad_extra;
-  DenseBackward(mu_head_, params, features, grad_mu, gradient, need_input_grad ? &grad_h : nullptr);
-  DenseBackward(sigma_head_, params, features, grad_pre, gradient,
-                need_input_grad ? &grad_extra : nullptr);
-  if (!need_input_grad) return;
-  grad_h += grad_extra;
+  t.grad_encoder_out.resize(encoder_.size());
+  const Mat<S>& features = encoder_.empty() ? input : t.encoder_out.back();
+  t.grad_sigma_pre = (t.sigma.array() > static_cast<S>(kMinEncoderSigma)).select(t.grad_sigma, S(0));
+  ActivationBackward(Activation::kSquare, t.sigma_pre, t.sigma, t.grad_sigma_pre);
+  Mat<S>* grad_features = encoder_.empty() ? nullptr : &t.grad_encoder_out.back();
+  DenseBackward(mu_head_, params, features, t.grad_mu, gradient, grad_features);
+  DenseBackward(sigma_head_, params, features, t.grad_sigma_pre, gradient, grad_features,
+                InputGradient::kAdd);
   for (size_t i = encoder_.size(); i-- > 0;) {
-    ActivationBackward(Activation::kRelu, trace.encoder_pre[i], trace.encoder_out[i], grad_h);
-    DenseBackward(encoder_[i], params, i == 0 ? input : trace.encoder_out[i - 1], grad_h, gradient,
-                  i == 0 ? nullptr : &grad_extra);
-    if (i > 0) grad_h.swap(grad_extra);
+    ActivationBackward(Activation::kRelu, t.encoder_pre[i], t.encoder_out[i],
+                       t.grad_encoder_out[i]);
+    DenseBackward(encoder_[i], params, i == 0 ? input : t.encoder_out[i - 1],
+                  t.grad_encoder_out[i], gradient, i == 0 ? nullptr : &t.grad_encoder_out[i - 1]);
   }
 }
 
@@ -228,10 +245,10 @@ typename VaeNetwork<S>::ElboTerms VaeNetwork<S>::Elbo(const Vec<S>& params,
                                                       const Batch<S>& batch) const {
   Trace trace;
   Forward(params, batch.input, batch.actions, batch.noise, trace);
+  OutputLayer(batch.target, false, trace);
   const double rows = static_cast<double>(batch.input.rows());
   ElboTerms terms;
-  terms.log_likelihood =
-      -static_cast<double>(NegativeLogLikelihood(trace, batch.target).dot(batch.weights)) / rows;
+  terms.log_likelihood = -static_cast<double>(trace.nll.dot(batch.weights)) / rows;
   terms.kl =
       static_cast<double>(KlToStandardNormal<S>(trace.mu, trace.sigma).dot(batch.weights)) / rows;
   return terms;

@@ -52,7 +52,10 @@ class VaeNetwork final : public NetworkModel<S> {
   bool corrupts_input() const override { return false; }
   bool samples_latent() const override { return true; }
   Vec<S> InitialParameters(Rng& rng) const override;
-  double Loss(const Vec<S>& params, const Batch<S>& batch, Vec<S>* gradient) const override;
+  std::unique_ptr<NetworkWorkspace> MakeWorkspace() const override;
+  using NetworkModel<S>::Loss;
+  double Loss(const Vec<S>& params, const Batch<S>& batch, Vec<S>* gradient,
+              NetworkWorkspace& workspace) const override;
   Mat<S> Encode(const Vec<S>& params, const Mat<S>& input) const override;
   Mat<S> Decode(const Vec<S>& params, const Mat<S>& input, const Mat<S>& actions) const override;
   ElboTerms Elbo(const Vec<S>& params, const Batch<S>& batch) const;
@@ -60,20 +63,28 @@ class VaeNetwork final : public NetworkModel<S> {
   Mat<S> EncodeSigma(const Vec<S>& params, const Mat<S>& input) const;
 
  private:
-  struct Trace {
+  // One pass's activations and the gradients by them; every buffer keeps its size between
+  // batches of the same size. grad_*_out[i] is d loss / d (output of hidden layer i).
+  struct Trace final : NetworkWorkspace {
     std::vector<Mat<S>> encoder_pre, encoder_out;
     Mat<S> mu, sigma_pre, sigma, z, dynamics_in, code;
     std::vector<Mat<S>> decoder_pre, decoder_out;
     Mat<S> mean, log_variance;  // log_variance: rows x D for kHead, 1 x 1 otherwise
+    Vec<S> scale, nll;          // w_i / rows; -log p(target_i | z_i)
+    RowVec<S> residual, precision;  // one row of mean - target and of e^-lv
+    Mat<S> grad_mean, grad_log_variance, grad_code, grad_dynamics_in, grad_z;
+    Mat<S> grad_mu, grad_sigma, grad_sigma_pre;
+    std::vector<Mat<S>> grad_encoder_out, grad_decoder_out;
   };
+  static Trace& TraceOf(NetworkWorkspace& workspace);
   void Forward(const Vec<S>& params, const Mat<S>& input, const Mat<S>& actions,
                const Mat<S>& noise, Trace& trace) const;
-  void DecoderBackward(const Vec<S>& params, const Trace& trace, const Mat<S>& grad_mean,
-                       const Mat<S>& grad_log_variance, Vec<S>& gradient, Mat<S>& grad_code) const;
-  void EncoderBackward(const Vec<S>& params, const Mat<S>& input, const Trace& trace,
-                       const Mat<S>& grad_mu, const Mat<S>& grad_sigma, Vec<S>& gradient) const;
-  // Per-sample -log p(target | z) and its derivatives by mean and log-variance.
-  Vec<S> NegativeLogLikelihood(const Trace& trace, const Mat<S>& target) const;
+  // Per-sample -log N(target; mean, sigma^2) into trace.nll; with `with_gradient`, also its
+  // derivatives by mean and log-variance, weighted by trace.scale, into trace.grad_*.
+  void OutputLayer(const Mat<S>& target, bool with_gradient, Trace& trace) const;
+  void DecoderBackward(const Vec<S>& params, Trace& trace, Vec<S>& gradient) const;
+  void EncoderBackward(const Vec<S>& params, const Mat<S>& input, Trace& trace,
+                       Vec<S>& gradient) const;
 
   int input_size_;
   int latent_;

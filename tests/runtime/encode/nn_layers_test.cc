@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "runtime/encode/nn_activation.h"
@@ -17,12 +18,12 @@ namespace {
 using testing::NormalMatrix;
 using testing::NumericalGradient;
 using testing::RelativeError;
-using MatD = Eigen::MatrixXd;
+using MatD = Mat<double>;  // one sample per row, as the layers take them
 using VecD = Eigen::VectorXd;
 
 constexpr double kTolerance = 1e-6;
 
-// Flattens a matrix (column-major) and back, for finite differences over inputs.
+// Flattens a matrix (in storage order) and back, for finite differences over inputs.
 VecD Flat(const MatD& m) { return Eigen::Map<const VecD>(m.data(), m.size()); }
 MatD Unflat(const VecD& v, Eigen::Index rows, Eigen::Index cols) {
   return Eigen::Map<const MatD>(v.data(), rows, cols);
@@ -72,7 +73,7 @@ TEST(DenseLayerTest, TiedLayerUsesTransposeAndAccumulatesIntoSharedWeights) {
   MatD h, y, dh;
   DenseForward<double>(encoder, params, x, h);
   TiedForward<double>(decoder, params, h, y);
-  const Eigen::Map<const MatD> w(params.data() + encoder.weight_offset, 4, 3);
+  const Eigen::Map<const WeightMat<double>> w(params.data() + encoder.weight_offset, 4, 3);
   const Eigen::Map<const Eigen::RowVectorXd> b(params.data() + encoder.bias_offset, 3);
   const Eigen::Map<const Eigen::RowVectorXd> c(params.data() + decoder.bias_offset, 4);
   MatD expected = ((x * w).rowwise() + b) * w.transpose();
@@ -176,6 +177,30 @@ TEST(AdamTest, MinimisesAQuadratic) {
     adam.Step(gradient, params);
   }
   EXPECT_LT((params - target).norm(), 1e-3);
+}
+
+TEST(AdamTest, ReportsAGradientThatIsNotFinite) {
+  // Long enough for several of Step's blocks, with the bad entry in a later one.
+  const Eigen::Index n = 5000;
+  Adam<float> adam(n, AdamOptions{});
+  Vec<float> params = Vec<float>::Zero(n);
+  Vec<float> gradient = Vec<float>::Constant(n, 0.5f);
+  EXPECT_TRUE(adam.Step(gradient, params));
+  gradient[4321] = std::numeric_limits<float>::infinity();
+  EXPECT_FALSE(adam.Step(gradient, params));
+  gradient[4321] = std::nanf("");
+  EXPECT_FALSE(adam.Step(gradient, params));
+}
+
+TEST(LayoutTest, RowsAndColumnsRoundTripExactly) {
+  Rng rng = MakeStream(4, "layout");
+  const Eigen::MatrixXd x = NormalMatrix(rng, 67, 45);  // not a multiple of the tile
+  const Mat<double> rows = ToRows<double>(x);
+  EXPECT_EQ(rows, Mat<double>(x));
+  EXPECT_EQ(ToColumns(rows), x);
+  const Mat<float> single = ToRows<float>(x);
+  EXPECT_EQ(single, Mat<float>(x.cast<float>()));
+  EXPECT_EQ(ToRows<double>(Eigen::MatrixXd(0, 3)).rows(), 0);
 }
 
 }  // namespace

@@ -13,7 +13,7 @@ namespace {
 using testing::NormalMatrix;
 using testing::NumericalGradient;
 using testing::RelativeError;
-using MatD = Eigen::MatrixXd;
+using MatD = Mat<double>;
 using VecD = Eigen::VectorXd;
 
 constexpr double kTolerance = 1e-6;
@@ -169,6 +169,52 @@ TEST(VaeNetworkTest, FloorsKeepTheElboFiniteWhereSigmasCollapse) {
   EXPECT_EQ(gradient.tail(kInput).cwiseAbs().maxCoeff(), 0.0);
   EXPECT_EQ(gradient.segment(sigma_b, 2).cwiseAbs().maxCoeff(), 0.0);
   EXPECT_NEAR(vae.EncodeSigma(params, batch.input)(0, 0), kMinEncoderSigma, 1e-18);
+}
+
+// A workspace reused across batches (of two sizes, as in training) gives exactly what a fresh
+// one gives.
+void ExpectWorkspaceReuseIsExact(const NetworkModel<double>& model, bool mask, bool noise) {
+  Rng rng = MakeStream(30, "workspace");
+  const VecD params = model.InitialParameters(rng);
+  const int latent = model.latent_size(), actions = model.action_size();
+  const Batch<double> first = MakeBatch(rng, latent, actions, mask, noise);
+  Batch<double> shorter = MakeBatch(rng, latent, actions, mask, noise);
+  shorter.input.conservativeResize(kRows - 2, Eigen::NoChange);
+  shorter.target.conservativeResize(kRows - 2, Eigen::NoChange);
+  if (actions > 0) shorter.actions.conservativeResize(kRows - 2, Eigen::NoChange);
+  shorter.weights.conservativeResize(kRows - 2);
+  if (mask) shorter.mask.conservativeResize(kRows - 2, Eigen::NoChange);
+  if (noise) shorter.noise.conservativeResize(kRows - 2, Eigen::NoChange);
+  const auto workspace = model.MakeWorkspace();
+  const Batch<double>& last = shorter;
+  for (const Batch<double>* batch : {&first, &last, &first}) {
+    VecD reused = VecD::Zero(params.size()), fresh = VecD::Zero(params.size());
+    EXPECT_EQ(model.Loss(params, *batch, &reused, *workspace), model.Loss(params, *batch, &fresh));
+    EXPECT_EQ(reused, fresh);
+    EXPECT_EQ(model.Loss(params, *batch, nullptr, *workspace), model.Loss(params, *batch, nullptr));
+  }
+}
+
+TEST(NetworkWorkspaceTest, ReuseGivesTheSameLossAndGradient) {
+  ExpectWorkspaceReuseIsExact(DaeNetwork<double>(kInput, {7, 5}, 3, 0), true, false);
+  ExpectWorkspaceReuseIsExact(DaeNetwork<double>(kInput, {7}, 3, 2), true, false);
+  ExpectWorkspaceReuseIsExact(VaeNetwork<double>(kInput, {8}, 3, 0), false, true);
+  ExpectWorkspaceReuseIsExact(VaeNetwork<double>(kInput, {9, 6}, 3, 2), false, true);
+  ExpectWorkspaceReuseIsExact(VaeNetwork<double>(kInput, {8}, 3, 0, DecoderVariance::kConstant),
+                              false, true);
+}
+
+TEST(NetworkWorkspaceTest, AnotherNetworksWorkspaceIsRejected) {
+  Rng rng = MakeStream(31, "workspace");
+  const DaeNetwork<double> dae(kInput, {7}, 3, 0);
+  const VaeNetwork<double> vae(kInput, {8}, 3, 0);
+  const Batch<double> batch = MakeBatch(rng, 3, 0, false, true);
+  const auto dae_workspace = dae.MakeWorkspace();
+  const auto vae_workspace = vae.MakeWorkspace();
+  EXPECT_THROW(vae.Loss(vae.InitialParameters(rng), batch, nullptr, *dae_workspace),
+               std::invalid_argument);
+  EXPECT_THROW(dae.Loss(dae.InitialParameters(rng), batch, nullptr, *vae_workspace),
+               std::invalid_argument);
 }
 
 }  // namespace
