@@ -147,6 +147,8 @@ EmbeddingCvResult CrossValidateEmbedding(const Eigen::MatrixXd& x, const Eigen::
   NelderMeadOptions nm;
   nm.max_evaluations = options.max_evaluations;
   nm.initial_step = 0.7;
+  nm.value_tolerance = options.value_tolerance;
+  nm.point_tolerance = options.point_tolerance;
   const NelderMeadResult best = MinimiseNelderMead(
       [&](const Eigen::VectorXd& theta) { return objective(theta); }, objective.Start(), nm);
   EmbeddingCvResult result;

@@ -17,6 +17,10 @@ struct EmbeddingCvOptions {
   double lambda_min = 1e-6;
   double lambda_max = 10.0;
   double lambda_start = 1e-2;
+  /// Nelder-Mead stops when the simplex values agree to value_tolerance (relative) and its
+  /// diameter is below point_tolerance (log units; 0.01 = bandwidths and lambda to 1 %).
+  double value_tolerance = 1e-4;
+  double point_tolerance = 1e-2;
   /// Bandwidth multipliers stay within exp(+-bound) of the median rule.
   double log_multiplier_bound = 6.0;
 };

@@ -308,6 +308,8 @@ RffPolicyFit FitRffPolicy(const Eigen::MatrixXd& x, const Eigen::MatrixXd& actio
   NelderMeadOptions nm;
   nm.max_evaluations = options.max_evaluations;
   nm.initial_step = 0.5;
+  nm.value_tolerance = options.value_tolerance;
+  nm.point_tolerance = options.point_tolerance;
   const Eigen::VectorXd start = Eigen::Map<const Eigen::Vector3d>(box.centre.data());
   const NelderMeadResult best = MinimiseNelderMead(objective, start, nm);
   const std::array<double, 3> h = box.Decode(best.point);

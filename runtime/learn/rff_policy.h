@@ -118,6 +118,9 @@ struct RffPolicyOptions {
   int feature_count = 300;
   PolicyFitMethod method = PolicyFitMethod::kHeldOut;
   int max_evaluations = 150;
+  /// Nelder-Mead's stopping rule (see EmbeddingCvOptions).
+  double value_tolerance = 1e-4;
+  double point_tolerance = 1e-2;
   /// sigma_n >= noise_floor_fraction * min_k action_limit_k.
   double noise_floor_fraction = 1e-3;
 };
