@@ -41,6 +41,7 @@ const std::vector<FlagSpec>& BatchFlags() {
       {"quick", "", "a small profile to try the batch in minutes: 1 seed, 1 update, 10 "
                     "evaluation roll-outs per run, into results-quick/ by default"},
       {"quiet", "", "print only failures"},
+      IncludeDirFlag(),
   };
   return flags;
 }
@@ -48,7 +49,7 @@ const std::vector<FlagSpec>& BatchFlags() {
 constexpr const char* kBatchHelp =
     "usage: srl batch DIR|FILE... [--out DIR] [-j N] [--dry-run] [--shard K/N|auto]\n"
     "                 [--emit slurm] [--only TEXT]... [--retry-failed] [--no-runs] [--quick]\n"
-    "                 [--quiet]\n\n"
+    "                 [--quiet] [--include-dir DIR]...\n\n"
     "Regenerates every result of the experiments in DIR (its *.srl files that declare an\n"
     "experiment) or in the files given: each run into OUT/runs/<run name>/ as a separate\n"
     "worker process, then each experiment's tables and figures into OUT/<experiment>/, then\n"
@@ -59,7 +60,8 @@ constexpr const char* kBatchHelp =
     "With --no-runs the tables and figures show what is done so far: runs not yet done are\n"
     "counted (\"m ± s (3 of 5 runs)\", \"n/a (not run yet)\") and left out of curves.\n"
     "--quick runs every experiment with 1 seed, 1 update and 10 evaluation roll-outs into\n"
-    "results-quick/: the whole batch in minutes, to try it; its numbers are not results.\n\n"
+    "results-quick/: the whole batch in minutes, to try it; its numbers are not results.\n"
+    "Workers and the tasks of --emit slurm get the same --include-dir folders.\n\n"
     "examples:\n"
     "  srl batch experiments/ -j 2\n"
     "  srl batch experiments/ --dry-run\n"
@@ -109,12 +111,12 @@ std::vector<std::string> QuickProfile() {
 
 // Loads and checks every file; false when any has an error (all are reported).
 bool LoadAll(const std::vector<std::string>& files, const std::vector<std::string>& overrides,
-             LoadedExperiments& loaded, std::ostream& err) {
+             const lang::IncludeOptions& includes, LoadedExperiments& loaded, std::ostream& err) {
   bool ok = true;
   loaded.experiments.reserve(files.size());
   for (const std::string& path : files) {
     loaded.sources.push_back(std::make_unique<lang::SourceSet>());
-    LoadResult result = LoadAndCompile(path, overrides, *loaded.sources.back(), err);
+    LoadResult result = LoadAndCompile(path, overrides, includes, *loaded.sources.back(), err);
     if (result.experiment)
       loaded.experiments.push_back(std::move(*result.experiment));
     else
@@ -264,10 +266,12 @@ bool SelectRuns(const batch::BatchPlan& plan, const ParsedFlags& flags,
   return true;
 }
 
-std::string EmitArguments(const std::vector<std::string>& positional, const std::string& out,
+std::string EmitArguments(const std::vector<std::string>& positional,
+                          const std::vector<std::string>& include_dirs, const std::string& out,
                           bool quick) {
   std::string arguments;
   for (const std::string& argument : positional) arguments += argument + " ";
+  for (const std::string& dir : include_dirs) arguments += "--include-dir " + dir + " ";
   return arguments + (quick ? "--quick " : "") + "--out " + out;
 }
 
@@ -326,11 +330,16 @@ int RunBatch(const Invocation& in) {
     return kExitBadInput;
   }
   options.parallel = static_cast<int>(*parallel);
+  lang::IncludeOptions includes;
+  if (!ReadIncludeOptions(*flags, "batch", &includes, in.err)) return kExitBadInput;
+  // Absolute, so a worker or a Slurm task started elsewhere reads the same folders.
+  for (const std::string& dir : includes.include_dirs)
+    options.include_dirs.push_back(fs::absolute(dir).lexically_normal().string());
   std::vector<std::string> files;
   LoadedExperiments loaded;
   if (flags->Has("quick")) options.overrides = QuickProfile();
   if (!ExperimentFiles(flags->positional, &files, in.err) ||
-      !LoadAll(files, options.overrides, loaded, in.err))
+      !LoadAll(files, options.overrides, includes, loaded, in.err))
     return kExitBadInput;
   if (files.empty()) {
     in.err << "srl batch: error: no experiment file found\n";
@@ -355,7 +364,8 @@ int RunBatch(const Invocation& in) {
   if (emit) {
     // One task per run that is computed: copies of identical runs are made by the aggregation.
     const int tasks = std::max<int>(1, static_cast<int>(batch::ShardRunJobs(plan, 1, 1).size()));
-    const std::string arguments = EmitArguments(flags->positional, out, flags->Has("quick"));
+    const std::string arguments =
+        EmitArguments(flags->positional, options.include_dirs, out, flags->Has("quick"));
     in.out << batch::SlurmScript({SelfPath(), arguments, out, tasks});
     return kExitOk;
   }

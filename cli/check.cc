@@ -14,12 +14,13 @@ const std::vector<FlagSpec>& CheckFlags() {
   static const std::vector<FlagSpec> flags = {
       {"set", "KEY=VALUE", "override a value, checked like the file's own (repeatable)"},
       {"list", "", "print the expanded runs (name and seed), one per line"},
+      IncludeDirFlag(),
   };
   return flags;
 }
 
 constexpr const char* kCheckHelp =
-    "usage: srl check FILE... [--set KEY=VALUE]... [--list]\n\n"
+    "usage: srl check FILE... [--set KEY=VALUE]... [--list] [--include-dir DIR]...\n\n"
     "Checks experiment files: syntax, keys, units, references, variants and sweeps, and the\n"
     "sizes of the compiled component graph. Prints every diagnostic; exit code 2 if any\n"
     "file has an error, 0 otherwise (warnings do not fail).\n\n"
@@ -45,6 +46,8 @@ int RunCheck(const Invocation& in) {
     in.err << "srl check: error: no experiment file given\n" << kCheckHelp;
     return kExitBadInput;
   }
+  lang::IncludeOptions includes;
+  if (!ReadIncludeOptions(*flags, "check", &includes, in.err)) return kExitBadInput;
   bool failed = false;
   for (const std::string& path : flags->positional) {
     if (!lang::DeclaresExperiment(path)) {
@@ -54,7 +57,7 @@ int RunCheck(const Invocation& in) {
       continue;
     }
     lang::SourceSet sources;
-    LoadResult loaded = LoadAndCompile(path, flags->Values("set"), sources, in.err);
+    LoadResult loaded = LoadAndCompile(path, flags->Values("set"), includes, sources, in.err);
     if (!loaded.experiment) {
       failed = true;
       continue;

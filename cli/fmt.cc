@@ -3,6 +3,7 @@
 
 #include "cli/command.h"
 #include "cli/flags.h"
+#include "cli/load.h"
 #include "lang/diagnostics.h"
 #include "lang/formatter.h"
 #include "lang/source.h"
@@ -15,6 +16,8 @@ const std::vector<FlagSpec>& FmtFlags() {
   static const std::vector<FlagSpec> flags = {
       {"check", "", "print nothing; list files not in canonical layout and exit 1 if any"},
       {"write", "", "rewrite files in place (atomically) instead of printing them"},
+      // Taken so one set of options serves every command; fmt reads only the files named.
+      IncludeDirFlag(),
   };
   return flags;
 }
@@ -23,7 +26,7 @@ constexpr const char* kFmtHelp =
     "usage: srl fmt FILE... [--check | --write]\n\n"
     "Prints each file in the canonical layout (docs/grammar.md): one entry per line, two\n"
     "spaces of indentation, comments kept. Files with syntax errors are reported and left\n"
-    "alone (exit code 2).\n\n"
+    "alone (exit code 2). Includes are not followed: each file is formatted on its own.\n\n"
     "examples:\n"
     "  srl fmt experiments/pendulum.srl\n"
     "  srl fmt --check experiments/*.srl\n"
@@ -46,6 +49,8 @@ int RunFmt(const Invocation& in) {
     in.err << "srl fmt: error: no file given\n" << kFmtHelp;
     return kExitBadInput;
   }
+  lang::IncludeOptions includes;
+  if (!ReadIncludeOptions(*flags, "fmt", &includes, in.err)) return kExitBadInput;
   const bool check = flags->Has("check"), write = flags->Has("write");
   if (check && write) {
     in.err << "srl fmt: error: --check and --write exclude each other\n";

@@ -13,12 +13,13 @@ const std::vector<FlagSpec>& GraphFlags() {
   static const std::vector<FlagSpec> flags = {
       {"set", "KEY=VALUE", "override a value (repeatable)"},
       {"run", "NAME", "the run to draw (see srl check --list); default: the first"},
+      IncludeDirFlag(),
   };
   return flags;
 }
 
 constexpr const char* kGraphHelp =
-    "usage: srl graph FILE [--run NAME] [--set KEY=VALUE]...\n\n"
+    "usage: srl graph FILE [--run NAME] [--set KEY=VALUE]... [--include-dir DIR]...\n\n"
     "Prints the component graph of one run (world -> sensor -> encoder -> learner -> world,\n"
     "plus evaluation) with the size of every port, as Graphviz DOT.\n\n"
     "examples:\n"
@@ -42,8 +43,11 @@ int RunGraph(const Invocation& in) {
     in.err << "srl graph: error: expected exactly one experiment file\n" << kGraphHelp;
     return kExitBadInput;
   }
+  lang::IncludeOptions includes;
+  if (!ReadIncludeOptions(*flags, "graph", &includes, in.err)) return kExitBadInput;
   lang::SourceSet sources;
-  LoadResult loaded = LoadAndCompile(flags->positional[0], flags->Values("set"), sources, in.err);
+  LoadResult loaded =
+      LoadAndCompile(flags->positional[0], flags->Values("set"), includes, sources, in.err);
   if (!loaded.experiment) return kExitBadInput;
   const lang::RunSpec* chosen = nullptr;
   const std::optional<std::string> wanted = flags->Value("run");

@@ -9,12 +9,31 @@
 
 namespace srl::cli {
 
+FlagSpec IncludeDirFlag() {
+  return {"include-dir", "DIR",
+          "let includes also read files in DIR, searched after the including file's folder "
+          "(repeatable)"};
+}
+
+bool ReadIncludeOptions(const ParsedFlags& flags, const std::string& command,
+                        lang::IncludeOptions* options, std::ostream& err) {
+  options->include_dirs = flags.Values("include-dir");
+  for (const std::string& dir : options->include_dirs) {
+    if (auto error = lang::IncludeDirError(dir)) {
+      err << "srl " << command << ": error: " << *error << "\n";
+      return false;
+    }
+  }
+  return true;
+}
+
 LoadResult LoadAndCompile(const std::string& path, const std::vector<std::string>& overrides,
-                          lang::SourceSet& sources, std::ostream& err) {
+                          const lang::IncludeOptions& includes, lang::SourceSet& sources,
+                          std::ostream& err) {
   lang::DiagnosticSink sink;
   LoadResult result;
   std::optional<lang::CheckedExperiment> experiment =
-      lang::LoadExperiment(path, overrides, sources, sink);
+      lang::LoadExperiment(path, overrides, includes, sources, sink);
   if (experiment) {
     // Seeds share a configuration: compile each distinct one once.
     std::set<std::string> compiled;

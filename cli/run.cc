@@ -23,13 +23,14 @@ const std::vector<FlagSpec>& RunFlags() {
       {"run", "NAME", "run only the run named exactly NAME (repeatable)"},
       {"fresh", "", "ignore checkpoints and start every run from the beginning"},
       {"quiet", "", "print only the summary table and failures"},
+      IncludeDirFlag(),
   };
   return flags;
 }
 
 constexpr const char* kRunHelp =
     "usage: srl run FILE [--set KEY=VALUE]... [--out DIR] [--only TEXT]... [--run NAME]...\n"
-    "               [--fresh] [--quiet]\n\n"
+    "               [--fresh] [--quiet] [--include-dir DIR]...\n\n"
     "Trains and evaluates every run of the experiment (variants x sweep points x seeds), one\n"
     "after another, writing DIR/<run name>/ with curve.csv, timings.csv, manifest.json and a\n"
     "checkpoint; a run started again resumes from its checkpoint. Ends with a summary table\n"
@@ -92,8 +93,10 @@ int RunRun(const Invocation& in) {
     return kExitBadInput;
   }
   const std::string& path = flags->positional[0];
+  lang::IncludeOptions includes;
+  if (!ReadIncludeOptions(*flags, "run", &includes, in.err)) return kExitBadInput;
   lang::SourceSet sources;
-  LoadResult loaded = LoadAndCompile(path, flags->Values("set"), sources, in.err);
+  LoadResult loaded = LoadAndCompile(path, flags->Values("set"), includes, sources, in.err);
   if (!loaded.experiment) return kExitBadInput;
   const std::string out = flags->Value("out").value_or("runs");
   const std::vector<std::string> only = flags->Values("only");

@@ -23,6 +23,7 @@ const std::vector<FlagSpec>& SimulateFlags() {
       {"seed", "N", "seed of the streams (default 0)"},
       {"out", "DIR", "output folder (default: simulate/<experiment>)"},
       {"upscale", "N", "pixel size of the upscaled frames (default 10)"},
+      IncludeDirFlag(),
   };
   return flags;
 }
@@ -144,8 +145,11 @@ int RunSimulate(const Invocation& in) {
     in.err << "srl simulate: error: " << error << "\n";
     return kExitBadInput;
   }
+  lang::IncludeOptions includes;
+  if (!ReadIncludeOptions(*flags, "simulate", &includes, in.err)) return kExitBadInput;
   lang::SourceSet sources;
-  LoadResult loaded = LoadAndCompile(flags->positional[0], flags->Values("set"), sources, in.err);
+  LoadResult loaded =
+      LoadAndCompile(flags->positional[0], flags->Values("set"), includes, sources, in.err);
   if (!loaded.experiment) return kExitBadInput;
   const lang::RunSpec& run = loaded.experiment->runs.front();
   const lang::ComponentSpec& world = run.Only("world");

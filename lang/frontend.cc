@@ -16,10 +16,13 @@ namespace fs = std::filesystem;
 // Loads files depth first so that included files come before the files including them.
 class Loader {
  public:
-  Loader(SourceSet& sources, DiagnosticSink& sink) : sources_(sources), sink_(sink) {}
+  Loader(const IncludeResolver& resolver, SourceSet& sources, DiagnosticSink& sink)
+      : resolver_(resolver), sources_(sources), sink_(sink) {}
 
-  void Load(const std::string& name, SourceRange include_range, int depth) {
-    const std::string id = Identity(name);
+  // `name` is what diagnostics show, `real` the path opened (canonical for includes).
+  void Load(const std::string& name, const std::string& real, SourceRange include_range,
+            int depth) {
+    const std::string id = Identity(real);
     for (size_t i = 0; i < stack_.size(); ++i) {
       if (stack_[i].first != id) continue;
       std::string cycle;
@@ -34,7 +37,7 @@ class Loader {
       return;
     }
     std::string error;
-    std::optional<SourceFile> file = SourceFile::Load(name, &error);
+    std::optional<SourceFile> file = SourceFile::LoadAs(real, name, &error);
     if (!file) {
       sink_.Error(include_range, error);  // names the resolved path
       return;
@@ -44,7 +47,13 @@ class Loader {
     if (!tree) return;
     stack_.emplace_back(id, name);
     for (const ast::Include& include : tree->includes) {
-      Load(Resolve(name, include.path.value), include.path.range, depth + 1);
+      // Every step of a chain is checked: an included file's includes are confined too.
+      const IncludeTarget target = resolver_.Resolve(name, real, include.path.value);
+      if (target.refusal != IncludeRefusal::kNone) {
+        Refuse(target.refusal, include.path.value, include.path.range);
+        continue;
+      }
+      Load(target.name, target.real_path, include.path.range, depth + 1);
     }
     stack_.pop_back();
     done_.insert(id);
@@ -64,12 +73,6 @@ class Loader {
   const std::vector<const ast::File*>& overrides() const { return overrides_; }
 
  private:
-  static std::string Resolve(const std::string& including, const std::string& included) {
-    const fs::path path(included);
-    if (path.is_absolute()) return path.lexically_normal().string();
-    return (fs::path(including).parent_path() / path).lexically_normal().string();
-  }
-
   // Two spellings of one file are one file.
   static std::string Identity(const std::string& name) {
     std::error_code error;
@@ -77,6 +80,33 @@ class Loader {
     return error ? name : canonical.string();
   }
 
+  void Refuse(IncludeRefusal refusal, const std::string& written, SourceRange range) {
+    const std::string root = resolver_.RootDisplay();
+    std::string message;
+    switch (refusal) {
+      case IncludeRefusal::kAbsolute:
+        message = StrCat("include path '", written, "' is absolute; includes are relative to ",
+                         "the including file");
+        break;
+      case IncludeRefusal::kSymlinkLeavesRoot:
+        message = StrCat("include path '", written, "' leads outside the experiment root '", root,
+                         "' through a symbolic link");
+        break;
+      case IncludeRefusal::kUnresolvable:
+        message = StrCat("include path '", written, "' cannot be resolved (a symbolic link ",
+                         "loop or a folder that cannot be searched)");
+        break;
+      case IncludeRefusal::kBadCharacter:
+        message = "include path contains a NUL character";
+        break;
+      default:
+        message =
+            StrCat("include path '", written, "' leads outside the experiment root '", root, "'");
+    }
+    sink_.Error(range, std::move(message)).notes.push_back({range, resolver_.RuleNote()});
+  }
+
+  const IncludeResolver& resolver_;
   SourceSet& sources_;
   DiagnosticSink& sink_;
   std::deque<ast::File> trees_;  // stable addresses for the pointers below
@@ -90,9 +120,20 @@ class Loader {
 std::optional<CheckedExperiment> LoadExperiment(const std::string& path,
                                                 const std::vector<std::string>& overrides,
                                                 SourceSet& sources, DiagnosticSink& sink) {
+  return LoadExperiment(path, overrides, IncludeOptions{}, sources, sink);
+}
+
+std::optional<CheckedExperiment> LoadExperiment(const std::string& path,
+                                                const std::vector<std::string>& overrides,
+                                                const IncludeOptions& includes, SourceSet& sources,
+                                                DiagnosticSink& sink) {
   const int errors_before = sink.error_count();
-  Loader loader(sources, sink);
-  loader.Load(path, SourceRange{}, 0);
+  for (const std::string& dir : includes.include_dirs)
+    if (auto error = IncludeDirError(dir)) sink.Error(SourceRange{}, *error);
+  if (sink.error_count() > errors_before) return std::nullopt;
+  const IncludeResolver resolver(path, includes);
+  Loader loader(resolver, sources, sink);
+  loader.Load(path, path, SourceRange{}, 0);
   for (const std::string& text : overrides) loader.LoadOverride(text);
   if (sink.error_count() > errors_before || loader.order().empty()) return std::nullopt;
   CheckInput input;

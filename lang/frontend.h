@@ -8,6 +8,7 @@
 
 #include "lang/diagnostics.h"
 #include "lang/graph_spec.h"
+#include "lang/include_root.h"
 #include "lang/source.h"
 
 namespace srl::lang {
@@ -18,8 +19,15 @@ inline constexpr int kMaxIncludeDepth = 32;
 /// Loads `path` (diagnostics name it as given), resolves `include "x.srl"` relative to the
 /// including file (each file once; cycles and missing files are errors), parses every file,
 /// parses each of `overrides` (`encoder.latent=3`) as a file named `<command line>`, and
-/// checks. Every SourceFile goes into `sources`, which must outlive the result (its ranges
-/// point into it). Returns nullopt if any error was reported.
+/// checks. Includes must stay inside the experiment root or an include folder of `includes`
+/// (include_root.h); any other is refused at its include line and never opened. Every
+/// SourceFile goes into `sources`, which must outlive the result (its ranges point into it).
+/// Returns nullopt if any error was reported.
+std::optional<CheckedExperiment> LoadExperiment(const std::string& path,
+                                                const std::vector<std::string>& overrides,
+                                                const IncludeOptions& includes,
+                                                SourceSet& sources, DiagnosticSink& sink);
+/// The same with no include folders besides the root.
 std::optional<CheckedExperiment> LoadExperiment(const std::string& path,
                                                 const std::vector<std::string>& overrides,
                                                 SourceSet& sources, DiagnosticSink& sink);

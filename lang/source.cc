@@ -36,14 +36,19 @@ SourceFile SourceFile::FromString(std::string name, std::string text) {
 }
 
 std::optional<SourceFile> SourceFile::Load(const std::string& path, std::string* error) {
+  return LoadAs(path, path, error);
+}
+
+std::optional<SourceFile> SourceFile::LoadAs(const std::string& path, const std::string& name,
+                                             std::string* error) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
-    *error = "'" + path + "' is a directory";
+    *error = "'" + name + "' is a directory";
     return std::nullopt;
   }
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (f == nullptr) {
-    *error = "cannot open '" + path + "': " + LowerFirst(std::strerror(errno));
+    *error = "cannot open '" + name + "': " + LowerFirst(std::strerror(errno));
     return std::nullopt;
   }
   std::string text;
@@ -61,14 +66,14 @@ std::optional<SourceFile> SourceFile::Load(const std::string& path, std::string*
   bool read_failed = std::ferror(f) != 0;
   std::fclose(f);
   if (too_large) {
-    *error = "'" + path + "' is larger than 4 MiB; experiment files must be smaller";
+    *error = "'" + name + "' is larger than 4 MiB; experiment files must be smaller";
     return std::nullopt;
   }
   if (read_failed) {
-    *error = "cannot read '" + path + "'";
+    *error = "cannot read '" + name + "'";
     return std::nullopt;
   }
-  return FromString(path, std::move(text));
+  return FromString(name, std::move(text));
 }
 
 SourceFile::Position SourceFile::PositionOf(uint32_t offset) const {

@@ -16,6 +16,10 @@ class SourceFile {
   static SourceFile FromString(std::string name, std::string text);
   /// Reads `path`; on failure returns nullopt and sets *error to a lower-case reason.
   static std::optional<SourceFile> Load(const std::string& path, std::string* error);
+  /// Reads `path` but calls the file `name`, in the file and in *error (an include opened at
+  /// its canonical path, shown as written).
+  static std::optional<SourceFile> LoadAs(const std::string& path, const std::string& name,
+                                          std::string* error);
 
   const std::string& name() const { return name_; }
   std::string_view text() const { return text_; }

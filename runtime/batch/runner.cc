@@ -56,6 +56,10 @@ WorkerLaunch MakeLaunch(const BatchPlan& plan, const Job& job, const BatchOption
     launch.args.push_back("--set");
     launch.args.push_back(set);
   }
+  for (const std::string& dir : options.include_dirs) {
+    launch.args.push_back("--include-dir");
+    launch.args.push_back(dir);
+  }
   if (!resumable) launch.args.push_back("--fresh");
   launch.log_path = (fs::path(job.outputs.front()) / "log.txt").string();
   launch.header = "== " + UtcNowIso8601() + " srl batch started:";

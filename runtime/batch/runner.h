@@ -25,6 +25,9 @@ struct BatchOptions {
   bool aggregate = true;      // false for shards: runs only, never tables or figures
   /// `KEY=VALUE` overrides the plan was loaded with, passed to every worker as --set.
   std::vector<std::string> overrides;
+  /// Folders includes may read besides the experiment root, passed to every worker as
+  /// --include-dir so that it loads the experiment as the plan did.
+  std::vector<std::string> include_dirs;
 };
 
 /// A worker in flight, for progress displays.

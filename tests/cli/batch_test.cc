@@ -484,19 +484,25 @@ TEST_F(BatchCliTest, LatentFigureDrawsTheLatentCsvOfItsVariantsFirstSeed) {
   std::string vae = ReadFile(std::string(SRL_SOURCE_DIR) + "/experiments/tiny/vae.srl");
   const std::string include = "include \"../base.srl\"";
   ASSERT_NE(vae.find(include), std::string::npos);
-  vae.replace(vae.find(include), include.size(),
-              "include \"" + std::string(SRL_SOURCE_DIR) + "/experiments/base.srl\"");
+  // The copy's folder is its root: base.srl comes from the repository through --include-dir,
+  // which the workers must get too.
+  vae.replace(vae.find(include), include.size(), "include \"base.srl\"");
   vae +=
       "variant three {\n  vae.latent = 3\n}\n"
       "figure z {\n  kind = latent\n  latent_of = three\n  title = \"VAE, 3 latent\"\n}\n";
   WriteFileAtomically((scratch_ / "latent/vae.srl").string(), vae);
-  Result r = Srl("batch latent --out res");
+  const std::string include_dir = " --include-dir " + std::string(SRL_SOURCE_DIR) + "/experiments";
+  EXPECT_EQ(Srl("batch latent --out res").exit_code, 2);  // base.srl is outside the root
+  Result r = Srl("batch latent --out res" + include_dir);
   EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(ReadFile((scratch_ / "res/runs/tiny_vae/three/seed-0/log.txt").string())
+                .find(include_dir),
+            std::string::npos);
   EXPECT_TRUE(fs::exists(scratch_ / "res/runs/tiny_vae/three/seed-0/latent.csv"));
   const std::string svg = ReadFile((scratch_ / "res/tiny_vae/z.svg").string());
   EXPECT_NE(svg.find("VAE, 3 latent"), std::string::npos);
   EXPECT_TRUE(fs::exists(scratch_ / "res/tiny_vae/z.png"));
-  r = Srl("batch latent --out res");
+  r = Srl("batch latent --out res" + include_dir);
   EXPECT_NE(r.err.find("0 jobs executed"), std::string::npos) << r.err;
 }
 
@@ -527,6 +533,16 @@ TEST_F(BatchCliTest, EmitSlurmScriptSubmitsAnArrayWhoseTasksShareTheRuns) {
   const Result aggregate = Srl("batch exp --out res");
   EXPECT_EQ(aggregate.exit_code, 0) << aggregate.err;
   EXPECT_NE(aggregate.err.find("4 jobs executed, 8 up to date"), std::string::npos);
+}
+
+TEST_F(BatchCliTest, EmitSlurmPassesIncludeDirsToTheTasks) {
+  fs::create_directories(scratch_ / "shared");
+  const Result r = Srl("batch exp --out res --emit slurm --include-dir shared");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  // Absolute, so that a task started in another folder reads the same one.
+  const std::string shared = (fs::canonical(scratch_) / "shared").string();
+  EXPECT_NE(r.out.find("batch exp --include-dir " + shared + " --out res"), std::string::npos)
+      << r.out;
 }
 
 }  // namespace
