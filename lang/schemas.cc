@@ -257,6 +257,10 @@ std::vector<FieldSchema> TrainingKeys() {
       Key("window", "iterations of data used by each_iteration")
           .Integer(3, Dimension::Iterations())
           .Min(1),
+      Key("retrain_from",
+          "previous (each retraining continues from the last weights) or scratch (from the "
+          "initial weights every time)")
+          .Enum({"previous", "scratch"}),
       Key("recency_weights", "loss weights of the newest iterations, newest first (all_data)")
           .NumberList({3.0, 2.0, 1.0})
           .NonNegative(),

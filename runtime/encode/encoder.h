@@ -43,6 +43,9 @@ struct TrainOptions {
   int batch_size = 100;
   double validation_fraction = 0.1;  // held out for early stopping and the summary's errors
   int patience = 10;  // epochs without a better held-out loss before stopping; 0 = never
+  /// Networks: start every training from the encoder's initial weights (the language's
+  /// retrain_from = scratch) instead of the weights the last training left.
+  bool from_scratch = false;
 };
 
 struct TrainSummary {
@@ -114,7 +117,8 @@ class Encoder {
   /// Prediction of x_{t+1} from x_t and a_t with latent dynamics; Reconstruct otherwise.
   virtual Eigen::MatrixXd Predict(const Eigen::MatrixXd& obs,
                                   const Eigen::MatrixXd& actions) const = 0;
-  /// Fits to `data`, starting from the current weights. Draws the validation split, minibatch
+  /// Fits to `data`, starting from the current weights (the initial ones with
+  /// options.from_scratch). Draws the validation split, minibatch
   /// order, corruption masks and reparameterisation noise from `rng`, in that order.
   /// @throws NumericalError("encode.<kind>", ...) naming the epoch when the loss or weights
   ///         stop being finite; std::invalid_argument on wrong sizes.

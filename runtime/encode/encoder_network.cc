@@ -28,9 +28,15 @@ std::unique_ptr<NetworkModel<Scalar>> MakeModel(const EncoderConfig& config) {
 class NetworkEncoder final : public Encoder {
  public:
   NetworkEncoder(const EncoderConfig& config, Rng& init)
-      : config_(config), model_(MakeModel(config)), params_(model_->InitialParameters(init)) {}
+      : config_(config),
+        model_(MakeModel(config)),
+        initial_params_(model_->InitialParameters(init)),
+        params_(initial_params_) {}
   NetworkEncoder(const NetworkEncoder& other)
-      : config_(other.config_), model_(MakeModel(other.config_)), params_(other.params_) {}
+      : config_(other.config_),
+        model_(MakeModel(other.config_)),
+        initial_params_(other.initial_params_),
+        params_(other.params_) {}
 
   EncoderKind kind() const override { return config_.kind; }
   const EncoderConfig& config() const override { return config_; }
@@ -54,6 +60,7 @@ class NetworkEncoder final : public Encoder {
     return ToColumns(model_->Decode(params_, ToRows<Scalar>(obs), ToRows<Scalar>(actions)));
   }
   TrainSummary Train(const TransitionData& data, const TrainOptions& options, Rng& rng) override {
+    if (options.from_scratch) params_ = initial_params_;
     return TrainNetwork(*model_, data, options, config_.corruption, stage(), rng, params_);
   }
   std::unique_ptr<Encoder> Clone() const override {
@@ -82,6 +89,7 @@ class NetworkEncoder final : public Encoder {
 
   EncoderConfig config_;
   std::unique_ptr<NetworkModel<Scalar>> model_;
+  Vec<Scalar> initial_params_;  // drawn once from the init stream; from_scratch returns here
   Vec<Scalar> params_;
 };
 

@@ -89,6 +89,7 @@ EncoderSetup MakeEncoderSetup(const lang::ComponentSpec& spec, int input_size, i
     c.training.batch_size = static_cast<int>(spec.Integer("batch_size"));
     c.training.validation_fraction = spec.Number("validation");
     c.training.patience = static_cast<int>(spec.Integer("patience"));
+    c.training.from_scratch = spec.Symbol("retrain_from") == "scratch";
     setup.schedule.schedule = *encode::ParseRetrainSchedule(spec.Symbol("retrain"));
     setup.schedule.window_iterations = static_cast<int>(spec.Integer("window"));
     setup.schedule.recency_weights = spec.NumberList("recency_weights");

@@ -39,9 +39,9 @@ TEST(SchemaDocsTest, ReferenceShowsUnitsDefaultsAndRanges) {
 }
 
 TEST(SchemaDocsTest, KeysAreTheAgreedList) {
-  const std::vector<std::string> training = {"learning_rate", "epochs",          "batch_size",
-                                             "validation",    "patience",        "retrain",
-                                             "window",        "recency_weights", "shared"};
+  const std::vector<std::string> training = {
+      "learning_rate", "epochs",       "batch_size",      "validation", "patience",
+      "retrain",       "window",       "retrain_from",    "recency_weights", "shared"};
   auto with_training = [&](std::vector<std::string> keys) {
     keys.insert(keys.end(), training.begin(), training.end());
     return keys;

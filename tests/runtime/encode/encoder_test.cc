@@ -280,6 +280,31 @@ TEST_F(EncoderTest, TrainWarmStartsFromTheCurrentWeights) {
   EXPECT_LT(score(), first);
 }
 
+TEST_F(EncoderTest, TrainFromScratchStartsAgainFromTheInitialWeights) {
+  for (EncoderKind kind : {EncoderKind::kDae, EncoderKind::kVae}) {
+    EncoderConfig config = Config(kind, 2);
+    config.hidden = {16};
+    config.training.from_scratch = true;
+    Rng init = MakeStream(20, "init");
+    auto retrained = MakeEncoder(config, init);
+    Rng first = MakeStream(20, "first");
+    retrained->Train(*train_, config.training, first);
+    // Trained again with a stream: the same as a new encoder trained once with it.
+    Rng again = MakeStream(20, "again");
+    retrained->Train(*train_, config.training, again);
+    Rng same_init = MakeStream(20, "init");
+    auto fresh = MakeEncoder(config, same_init);
+    Rng same = MakeStream(20, "again");
+    fresh->Train(*train_, config.training, same);
+    EXPECT_EQ(retrained->Encode(test_->obs), fresh->Encode(test_->obs)) << ToString(kind);
+    // The default continues from the trained weights instead.
+    config.training.from_scratch = false;
+    Rng warm = MakeStream(20, "again");
+    fresh->Train(*train_, config.training, warm);
+    EXPECT_NE(retrained->Encode(test_->obs), fresh->Encode(test_->obs)) << ToString(kind);
+  }
+}
+
 TEST_F(EncoderTest, NanDuringTrainingIsReportedWithTheEpoch) {
   TransitionData bad = *train_;
   bad.obs(17, 3) = std::nan("");
