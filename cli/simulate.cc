@@ -31,8 +31,9 @@ const std::vector<FlagSpec>& SimulateFlags() {
 constexpr const char* kSimulateHelp =
     "usage: srl simulate FILE [--policy zero|constant|random|sine] [--steps N] [--out DIR]\n\n"
     "Runs the experiment's world and sensor under a simple policy, starting a new roll-out\n"
-    "after each reset, and writes trajectory.csv (time, state, action, reward, end reason)\n"
-    "and pictures. Pendulum: frames/frame-NNNN.png (upscaled camera frames), frames-native/\n"
+    "after each reset, and writes trajectory.csv (time, state, action, reward, end reason;\n"
+    "pendulum: also the torque applied after clipping and control noise) and pictures.\n"
+    "Pendulum: frames/frame-NNNN.png (upscaled camera frames), frames-native/\n"
     "(sensor resolution), contact_sheet.png and difference_sheet.png. Tactile: frames/ (the\n"
     "scene from the side and the front, with the contact force) and electrodes.png (the\n"
     "readings over time; the sine policy moves the finger on a circle).\n\n"

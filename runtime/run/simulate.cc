@@ -44,16 +44,19 @@ void CheckOptions(const SimulateOptions& options) {
   }
 }
 
+// `applied_torque` is what the plant was integrated with over the step (the clipped action
+// plus the control noise), so the next row of the same roll-out can be checked against any
+// integrator of the documented dynamics.
 std::string TrajectoryCsv(const std::vector<Rollout>& rollouts, double dt_s) {
-  std::string csv = "step,time_s,rollout,theta,thetadot,action,reward,end_reason\n";
+  std::string csv = "step,time_s,rollout,theta,thetadot,action,applied_torque,reward,end_reason\n";
   char line[256];
   long step = 0;
   for (const Rollout& r : rollouts) {
     for (int t = 0; t < r.steps(); ++t, ++step) {
       const EndReason reason = t + 1 == r.steps() ? r.end_reason : EndReason::kNone;
-      std::snprintf(line, sizeof line, "%ld,%.6f,%llu,%.10g,%.10g,%.10g,%.10g,%s\n", step,
+      std::snprintf(line, sizeof line, "%ld,%.6f,%llu,%.10g,%.10g,%.10g,%.10g,%.10g,%s\n", step,
                     step * dt_s, static_cast<unsigned long long>(r.index), r.states(t, 0),
-                    r.states(t, 1), r.actions(t, 0), r.rewards[t],
+                    r.states(t, 1), r.actions(t, 0), r.executed_actions(t, 0), r.rewards[t],
                     std::string(ToString(reason)).c_str());
       csv += line;
     }

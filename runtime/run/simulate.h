@@ -61,8 +61,10 @@ std::string FrameName(long step, long steps);
 /// Runs `steps` control steps of the pendulum seen by its camera. When the reset coin ends a
 /// roll-out a new one starts (roll-out indices 0, 1, ... with the streams of RolloutStreams);
 /// the last one is cut at the remaining steps. Writes into options.output_dir:
-///   trajectory.csv     step,time_s,rollout,theta,thetadot,action,reward,end_reason: one row
-///                      per step with the state at its start and the clipped action;
+///   trajectory.csv     step,time_s,rollout,theta,thetadot,action,applied_torque,reward,
+///                      end_reason: one row per step with the state at its start, the clipped
+///                      commanded action and the torque the plant was integrated with (the
+///                      clipped action plus the control noise, held over the step);
 ///   frames/frame-NNNN.png  the image part of the observation at the start of each step,
 ///                      upscaled; frames-native/frame-NNNN.png the same at sensor resolution;
 ///   contact_sheet.png  all those frames in a grid;
