@@ -71,7 +71,8 @@ constexpr const char* kBatchHelp =
 // The experiment files named by the arguments: folders give their *.srl files (not
 // recursive) that declare an experiment. A file that declares none is an include whose
 // syntax must still be sound (ParsesCleanly), or a broken experiment file would be skipped
-// silently. False on a missing path or an unparsable file.
+// silently. A file of a folder that links to outside it is not read. False on a missing
+// path, an unparsable file or such a link.
 bool ExperimentFiles(const std::vector<std::string>& arguments, std::vector<std::string>* files,
                      std::ostream& err) {
   bool ok = true;
@@ -82,9 +83,20 @@ bool ExperimentFiles(const std::vector<std::string>& arguments, std::vector<std:
       continue;
     }
     std::vector<std::string> found;
+    const fs::path folder = fs::canonical(argument, ec);
     for (const fs::directory_entry& entry : fs::directory_iterator(argument, ec)) {
-      if (entry.is_regular_file() && entry.path().extension() == ".srl")
-        found.push_back(entry.path().string());
+      if (!entry.is_regular_file() || entry.path().extension() != ".srl") continue;
+      // A shared folder must not read files elsewhere through a symbolic link, as an
+      // include may not (docs/language.md).
+      std::error_code resolve_error;
+      const fs::path target = fs::canonical(entry.path(), resolve_error);
+      if (resolve_error || !lang::IsInside(target, folder)) {
+        err << "srl batch: error: '" << entry.path().string() << "' is a symbolic link to outside '"
+            << argument << "'; not read\n";
+        ok = false;
+        continue;
+      }
+      found.push_back(entry.path().string());
     }
     std::sort(found.begin(), found.end());
     for (const std::string& path : found) {

@@ -545,4 +545,17 @@ TEST_F(BatchCliTest, EmitSlurmPassesIncludeDirsToTheTasks) {
       << r.out;
 }
 
+TEST_F(BatchCliTest, FileOfTheFolderLinkingOutsideIsNotRead) {
+  const std::string secret = "SECRET_c4e8_MUST_NOT_LEAK";
+  WriteFileAtomically((scratch_ / "outside/secret.srl").string(), secret + " {{{\n");
+  fs::create_symlink(scratch_ / "outside/secret.srl", scratch_ / "exp/linked.srl");
+  const Result r = Srl("batch exp --out res");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("exp/linked.srl' is a symbolic link to outside 'exp'; not read"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ((r.out + r.err).find(secret), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(scratch_ / "res"));
+}
+
 }  // namespace
