@@ -5,6 +5,7 @@
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include <algorithm>
 #include <array>
@@ -16,6 +17,7 @@
 #include <stdexcept>
 
 #include "runtime/core/errors.h"
+#include "runtime/world/small_nvector.h"
 
 namespace srl::runtime {
 namespace {
@@ -61,20 +63,35 @@ int Jacobian(sunrealtype /*t*/, N_Vector y, N_Vector /*fy*/, SUNMatrix jac, void
   return 0;
 }
 
-// CVODE memory with its vector, dense matrix and dense solver. Creating one costs several
-// times an integration step (see bench/world), so each thread keeps one per method and
-// re-initialises it for every control step. CVodeReInit discards all history (order, step
-// size, Jacobian), so results do not depend on what the workspace integrated before.
+// CVODE memory with its vector and nonlinear solver. Creating one costs several times an
+// integration step (see bench/world), so each thread keeps one per method and re-initialises
+// it for every control step. CVodeReInit discards all history (order, step size, Jacobian), so
+// results do not depend on what the workspace integrated before.
+// BDF, the stiff family, solves its implicit equations by Newton with the analytic Jacobian;
+// Adams, for non-stiff problems like this one, by fixed-point iteration, which needs neither
+// the Jacobian nor a linear solve: it contracts while h |lambda| stays well below 1, and the
+// Jacobian's eigenvalues are at most sqrt(3 g / l) = 7.7 rad/s at the default constants
+// against steps of at most dt = 0.05 s. (CVODE shrinks the step if an iteration diverges.)
 class CvodeWorkspace {
  public:
   explicit CvodeWorkspace(IntegrationMethod method) {
     if (SUNContext_Create(nullptr, &context_) != 0) Fail("SUNContext_Create");
     state_ = N_VNew_Serial(2, context_);
+    if (state_ == nullptr) Fail("N_VNew_Serial");
+    // Before CVodeInit, so that CVODE's own vectors (clones of this one) share the kernels.
+    UseLeanSerialKernels(state_);
     memory_ = CVodeCreate(method == IntegrationMethod::kBdf ? CV_BDF : CV_ADAMS, context_);
-    if (state_ == nullptr || memory_ == nullptr) Fail("CVodeCreate");
+    if (memory_ == nullptr) Fail("CVodeCreate");
     CVodeSetErrFile(memory_, nullptr);  // failures are reported as NumericalError instead
     N_VConst(0.0, state_);
     if (CVodeInit(memory_, RightHandSide, 0.0, state_) != CV_SUCCESS) Fail("CVodeInit");
+    if (method == IntegrationMethod::kAdams) {
+      nonlinear_ = SUNNonlinSol_FixedPoint(state_, 0, context_);
+      if (nonlinear_ == nullptr || CVodeSetNonlinearSolver(memory_, nonlinear_) != CV_SUCCESS) {
+        Fail("CVodeSetNonlinearSolver");
+      }
+      return;
+    }
     matrix_ = SUNDenseMatrix(2, 2, context_);
     solver_ = SUNLinSol_Dense(state_, matrix_, context_);
     if (matrix_ == nullptr || solver_ == nullptr ||
@@ -87,6 +104,7 @@ class CvodeWorkspace {
   CvodeWorkspace& operator=(const CvodeWorkspace&) = delete;
   ~CvodeWorkspace() {
     if (memory_ != nullptr) CVodeFree(&memory_);
+    if (nonlinear_ != nullptr) SUNNonlinSolFree(nonlinear_);
     if (solver_ != nullptr) SUNLinSolFree(solver_);
     if (matrix_ != nullptr) SUNMatDestroy(matrix_);
     if (state_ != nullptr) N_VDestroy(state_);
@@ -105,6 +123,7 @@ class CvodeWorkspace {
   N_Vector state_ = nullptr;
   SUNMatrix matrix_ = nullptr;
   SUNLinearSolver solver_ = nullptr;
+  SUNNonlinearSolver nonlinear_ = nullptr;
   void* memory_ = nullptr;
 };
 

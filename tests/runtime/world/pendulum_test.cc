@@ -199,6 +199,40 @@ TEST(PendulumTest, CvodeAgreesWithIndependentRk4) {
   EXPECT_LT(WorstDifferenceFromRk4(PendulumConfig{}, IntegrationMethod::kBdf), 1e-3);
 }
 
+TEST(PendulumTest, AdamsAtDefaultTolerancesAgreesWithRk4) {
+  // Adams iterates to a fixed point instead of Newton; at rtol 1e-8 it stays within about
+  // 2e-5 of the reference over 2 s of random torques.
+  EXPECT_LT(WorstDifferenceFromRk4(PendulumConfig{}, IntegrationMethod::kAdams), 1e-4);
+}
+
+TEST(PendulumTest, BothMethodsAreBitIdenticalWhateverTheWorkspaceIntegratedBefore) {
+  for (const IntegrationMethod method : {IntegrationMethod::kBdf, IntegrationMethod::kAdams}) {
+    PendulumConfig config;
+    config.method = method;
+    const Pendulum pendulum(config);
+    PendulumConfig other_config = config;
+    other_config.rtol = 1e-5;  // same thread workspace, other tolerances
+    const Pendulum other(other_config);
+    auto trajectory = [](const Pendulum& p, uint64_t seed) {
+      Rng rng(seed);
+      Eigen::VectorXd state = p.SampleInitialState(rng);
+      std::vector<double> out;
+      for (int step = 0; step < 200; ++step) {
+        const double action = UniformReal(rng, -30.0, 30.0);
+        state = p.Step(state, Eigen::VectorXd::Constant(1, action), rng).next_state;
+        out.insert(out.end(), {state[0], state[1]});
+      }
+      return out;
+    };
+    const std::vector<double> first = trajectory(pendulum, 5);
+    trajectory(other, 6);
+    EXPECT_EQ(trajectory(pendulum, 5), first) << ToString(method);
+    std::vector<double> fresh;
+    std::thread([&] { fresh = trajectory(pendulum, 5); }).join();
+    EXPECT_EQ(fresh, first) << ToString(method);
+  }
+}
+
 TEST(PendulumTest, StepClipsActionAndRewardsTheStartState) {
   PendulumConfig config;
   const Pendulum pendulum(config);
