@@ -1,11 +1,33 @@
 #include "runtime/sense/camera.h"
 
+#include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
+
+// glibc's vector math library (libmvec, x86-64 since glibc 2.35 for erfc) evaluates exp and
+// erfc on 4 (AVX2) or 2 (SSE2) doubles at once, within 4 ulp; linked through libm.
+#if defined(__x86_64__) && defined(__GLIBC__) && \
+    (__GLIBC__ > 2 || (__GLIBC__ == 2 && __GLIBC_MINOR__ >= 35))
+#include <immintrin.h>
+#define SRL_CAMERA_LIBMVEC 1
+extern "C" {
+#if defined(__AVX2__)
+__m256d _ZGVdN4v_exp(__m256d);
+__m256d _ZGVdN4v_erfc(__m256d);
+#else
+__m128d _ZGVbN2v_exp(__m128d);
+__m128d _ZGVbN2v_erfc(__m128d);
+#endif
+}
+#endif
 
 #include "runtime/core/config_problems.h"
 
@@ -31,6 +53,123 @@ cv::Point ToDrawPoint(double x, double y) {
   return {static_cast<int>(std::lround((x - 0.5) * kScale)),
           static_cast<int>(std::lround((y - 0.5) * kScale))};
 }
+
+// Pixels per batch of the closed-form renderer: a multiple of every vector width.
+constexpr int kBatch = 64;
+
+// x[i] = exp(x[i]) and erfc(x[i]) for i < kBatch.
+void ExpBatch(double* x) {
+#if defined(SRL_CAMERA_LIBMVEC) && defined(__AVX2__)
+  for (int i = 0; i < kBatch; i += 4) _mm256_storeu_pd(x + i, _ZGVdN4v_exp(_mm256_loadu_pd(x + i)));
+#elif defined(SRL_CAMERA_LIBMVEC)
+  for (int i = 0; i < kBatch; i += 2) _mm_storeu_pd(x + i, _ZGVbN2v_exp(_mm_loadu_pd(x + i)));
+#else
+  for (int i = 0; i < kBatch; ++i) x[i] = std::exp(x[i]);
+#endif
+}
+
+void ErfcBatch(double* x) {
+#if defined(SRL_CAMERA_LIBMVEC) && defined(__AVX2__)
+  for (int i = 0; i < kBatch; i += 4) {
+    _mm256_storeu_pd(x + i, _ZGVdN4v_erfc(_mm256_loadu_pd(x + i)));
+  }
+#elif defined(SRL_CAMERA_LIBMVEC)
+  for (int i = 0; i < kBatch; i += 2) _mm_storeu_pd(x + i, _ZGVbN2v_erfc(_mm_loadu_pd(x + i)));
+#else
+  for (int i = 0; i < kBatch; ++i) x[i] = std::erfc(x[i]);
+#endif
+}
+
+// The closed form of RenderPendulumAnalytic into out[0, rows * cols), row-major. The pixels go
+// through in batches so that exp and erfc run on vectors; Phi(x) = erfc(-x / sqrt 2) / 2.
+void RenderAnalyticInto(const CameraConfig& config, double theta, double* out) {
+  const int rows = config.resolution_rows;
+  const int cols = config.resolution_cols;
+  const double sigma = config.blur_fraction * cols;
+  const double length = config.rod_length_fraction * cols;
+  const double inv_sigma = 1.0 / sigma;
+  const double inv_scale = 1.0 / PendulumImageScale(config);
+  const double along_x = std::sin(theta);
+  const double along_y = std::cos(theta);
+  const long total = static_cast<long>(rows) * cols;
+  std::array<double, kBatch> across, far_end, near_end;
+  int r = 0, c = 0;
+  for (long first = 0; first < total; first += kBatch) {
+    const int count = static_cast<int>(std::min<long>(kBatch, total - first));
+    for (int i = 0; i < count; ++i) {
+      // Pixel centre relative to the pivot, y pointing up.
+      const double y = 0.5 * rows - (r + 0.5);
+      const double x = (c + 0.5) - 0.5 * cols;
+      const double u = x * along_x + y * along_y;
+      const double v = x * along_y - y * along_x;
+      across[i] = -0.5 * v * v * inv_sigma * inv_sigma;
+      far_end[i] = -((length - u) * inv_sigma) / std::numbers::sqrt2;
+      near_end[i] = -(-u * inv_sigma) / std::numbers::sqrt2;
+      if (++c == cols) {
+        c = 0;
+        ++r;
+      }
+    }
+    for (int i = count; i < kBatch; ++i) across[i] = far_end[i] = near_end[i] = 0.0;  // unused
+    ExpBatch(across.data());
+    ErfcBatch(far_end.data());
+    ErfcBatch(near_end.data());
+    for (int i = 0; i < count; ++i) {
+      const double span = 0.5 * far_end[i] - 0.5 * near_end[i];
+      out[first + i] = across[i] * span * inv_scale;
+    }
+  }
+}
+
+// Whether two configurations draw the same picture (noise and difference do not matter).
+bool SamePicture(const CameraConfig& a, const CameraConfig& b) {
+  return a.resolution_rows == b.resolution_rows && a.resolution_cols == b.resolution_cols &&
+         a.blur_fraction == b.blur_fraction && a.rod_length_fraction == b.rod_length_fraction &&
+         a.supersample == b.supersample && a.renderer == b.renderer;
+}
+
+// Noise-free images recently rendered on this thread, by angle. An observation needs the image
+// of the previous state, which the step before rendered as its current image; 100 roll-outs
+// collected in lockstep come back to an angle after 100 other images, hence a few hundred
+// slots. An image is a pure function of the angle and the picture settings, so a hit is
+// bit-identical to rendering again.
+class ImageCache {
+ public:
+  static constexpr int kSlots = 256;
+  static constexpr long kMaxPixels = 2048;  // 256 slots of at most 16 KiB
+
+  // The cached pixels of `theta`, or nullptr.
+  const double* Find(const CameraConfig& config, double theta) const {
+    const Slot& slot = slots_[Index(theta)];
+    if (!slot.used || slot.theta_bits != std::bit_cast<uint64_t>(theta) ||
+        !SamePicture(slot.config, config)) {
+      return nullptr;
+    }
+    return slot.pixels.data();
+  }
+  void Store(const CameraConfig& config, double theta, const double* pixels, long count) {
+    Slot& slot = slots_[Index(theta)];
+    slot.used = true;
+    slot.theta_bits = std::bit_cast<uint64_t>(theta);
+    slot.config = config;
+    slot.pixels.assign(pixels, pixels + count);
+  }
+
+ private:
+  struct Slot {
+    bool used = false;
+    uint64_t theta_bits = 0;
+    CameraConfig config;
+    std::vector<double> pixels;
+  };
+  static int Index(double theta) {
+    uint64_t h = std::bit_cast<uint64_t>(theta);  // splitmix64's finaliser
+    h = (h ^ (h >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    h = (h ^ (h >> 27)) * 0x94d049bb133111ebULL;
+    return static_cast<int>((h ^ (h >> 31)) % kSlots);
+  }
+  std::array<Slot, kSlots> slots_;
+};
 
 }  // namespace
 
@@ -58,28 +197,9 @@ double PendulumImageScale(const CameraConfig& config) {
 
 Image RenderPendulumAnalytic(const CameraConfig& config, double theta) {
   ThrowIfInvalid(config);
-  const int rows = config.resolution_rows;
-  const int cols = config.resolution_cols;
-  const double sigma = config.blur_fraction * cols;
-  const double length = config.rod_length_fraction * cols;
-  const double inv_sigma = 1.0 / sigma;
-  const double inv_scale = 1.0 / PendulumImageScale(config);
-  const double along_x = std::sin(theta);
-  const double along_y = std::cos(theta);
   Image image;
-  image.pixels.resize(rows, cols);
-  for (int r = 0; r < rows; ++r) {
-    // Pixel centre relative to the pivot, y pointing up.
-    const double y = 0.5 * rows - (r + 0.5);
-    for (int c = 0; c < cols; ++c) {
-      const double x = (c + 0.5) - 0.5 * cols;
-      const double u = x * along_x + y * along_y;
-      const double v = x * along_y - y * along_x;
-      const double across = std::exp(-0.5 * v * v * inv_sigma * inv_sigma);
-      const double span = NormalCdf((length - u) * inv_sigma) - NormalCdf(-u * inv_sigma);
-      image.pixels(r, c) = across * span * inv_scale;
-    }
-  }
+  image.pixels.resize(config.resolution_rows, config.resolution_cols);
+  RenderAnalyticInto(config, theta, image.pixels.data());
   return image;
 }
 
@@ -137,15 +257,28 @@ Image Camera::Render(double theta) const {
                                                      : RenderPendulumAnalytic(config_, theta);
 }
 
-Eigen::VectorXd Camera::NoisyImage(double theta, Rng& noise) const {
-  Eigen::VectorXd pixels = Render(theta).Flatten();
-  if (config_.pixel_noise_fraction > 0.0) {
-    // The maximum intensity is 1 by construction of the normalisation.
-    for (Eigen::Index i = 0; i < pixels.size(); ++i) {
-      pixels[i] += Normal(noise, 0.0, config_.pixel_noise_fraction);
-    }
+void Camera::RenderInto(double theta, double* out) const {
+  const long count = static_cast<long>(config_.resolution_rows) * config_.resolution_cols;
+  thread_local ImageCache cache;
+  const bool cacheable = count <= ImageCache::kMaxPixels;
+  if (const double* cached = cacheable ? cache.Find(config_, theta) : nullptr) {
+    std::copy(cached, cached + count, out);
+    return;
   }
-  return pixels;
+  if (config_.renderer == CameraRenderer::kOpenCv) {
+    const Image image = RenderPendulum(config_, theta);
+    std::copy(image.pixels.data(), image.pixels.data() + count, out);
+  } else {
+    RenderAnalyticInto(config_, theta, out);
+  }
+  if (cacheable) cache.Store(config_, theta, out, count);
+}
+
+void Camera::AddPixelNoise(double* pixels, Rng& noise) const {
+  if (config_.pixel_noise_fraction <= 0.0) return;
+  // The maximum intensity is 1 by construction of the normalisation.
+  const long count = static_cast<long>(config_.resolution_rows) * config_.resolution_cols;
+  for (long i = 0; i < count; ++i) pixels[i] += Normal(noise, 0.0, config_.pixel_noise_fraction);
 }
 
 Eigen::VectorXd Camera::Observe(const Eigen::Ref<const Eigen::VectorXd>& now,
@@ -155,9 +288,15 @@ Eigen::VectorXd Camera::Observe(const Eigen::Ref<const Eigen::VectorXd>& now,
   }
   const Eigen::Index pixels = config_.resolution_rows * config_.resolution_cols;
   Eigen::VectorXd observation(observation_size());
-  observation.head(pixels) = NoisyImage(now[0], noise);
+  double* image = observation.data();
+  RenderInto(now[0], image);
+  AddPixelNoise(image, noise);
   if (config_.difference) {
-    observation.tail(pixels) = observation.head(pixels) - NoisyImage(before[0], noise);
+    // The noisy previous image goes into the difference half, then is subtracted in place.
+    double* difference = image + pixels;
+    RenderInto(before[0], difference);
+    AddPixelNoise(difference, noise);
+    for (Eigen::Index i = 0; i < pixels; ++i) difference[i] = image[i] - difference[i];
   }
   return observation;
 }

@@ -32,6 +32,8 @@ Image RenderPendulumAnalytic(const CameraConfig& config, double theta);
 /// Camera on the pendulum (state[0] = theta). Observation: vec(I(now)) followed, when
 /// `difference` is set, by vec(I(now)) - vec(I(before)), both row-major. Pixel noise
 /// N(0, pixel_noise^2) is added to each rendered image before differencing; `now` draws first.
+/// Each thread keeps the noise-free images it rendered last (up to 256 angles, images of at
+/// most 2048 pixels), so the image of `before` is usually not drawn a second time.
 class Camera : public Sensor {
  public:
   /// @throws std::invalid_argument if config.Validate() reports problems.
@@ -51,7 +53,10 @@ class Camera : public Sensor {
   const CameraConfig& config() const { return config_; }
 
  private:
-  Eigen::VectorXd NoisyImage(double theta, Rng& noise) const;
+  // The noise-free image, row-major, into out[0, rows * cols); from the thread's cache if
+  // this angle was drawn with the same picture settings.
+  void RenderInto(double theta, double* out) const;
+  void AddPixelNoise(double* pixels, Rng& noise) const;
 
   CameraConfig config_;
 };

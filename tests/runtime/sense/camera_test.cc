@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <thread>
 
 namespace srl::runtime {
 namespace {
@@ -174,6 +175,84 @@ TEST(CameraTest, SameSeedGivesIdenticalObservations) {
   const Eigen::VectorXd first = camera.Observe(now, before, a);
   EXPECT_EQ(first, camera.Observe(now, before, b));
   EXPECT_NE(first, camera.Observe(now, before, c));
+}
+
+// The closed form pixel by pixel with the scalar exp and erfc, as documented in camera.h.
+Image ScalarClosedForm(const CameraConfig& config, double theta) {
+  const int rows = config.resolution_rows, cols = config.resolution_cols;
+  const double sigma = config.blur_fraction * cols;
+  const double length = config.rod_length_fraction * cols;
+  auto phi = [](double x) { return 0.5 * std::erfc(-x / std::numbers::sqrt2); };
+  Image image;
+  image.pixels.resize(rows, cols);
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      const double x = (c + 0.5) - 0.5 * cols, y = 0.5 * rows - (r + 0.5);
+      const double u = x * std::sin(theta) + y * std::cos(theta);
+      const double v = x * std::cos(theta) - y * std::sin(theta);
+      image.pixels(r, c) = std::exp(-0.5 * v * v / (sigma * sigma)) *
+                           (phi((length - u) / sigma) - phi(-u / sigma)) /
+                           PendulumImageScale(config);
+    }
+  }
+  return image;
+}
+
+TEST(CameraTest, VectorisedClosedFormMatchesTheScalarFormula) {
+  // Sizes around the renderer's batch of 64 pixels, and one too large for the image cache.
+  for (const auto& [rows, cols] : {std::pair{20, 20}, {7, 13}, {1, 1}, {8, 8}, {60, 50}}) {
+    CameraConfig config;
+    config.resolution_rows = rows;
+    config.resolution_cols = cols;
+    const Camera camera(config);
+    for (const double theta : {0.0, 0.3, kPi, -2.0, 40.0}) {
+      const Image expected = ScalarClosedForm(config, theta);
+      const Image image = RenderPendulumAnalytic(config, theta);
+      EXPECT_LT((image.pixels - expected.pixels).abs().maxCoeff(), 1e-14)
+          << rows << " x " << cols << " at " << theta;
+      Rng rng(1);
+      EXPECT_EQ(camera.Observe(Eigen::Vector2d(theta, 0.0), Eigen::Vector2d(theta, 0.0), rng)
+                    .head(rows * cols),
+                image.Flatten());
+    }
+  }
+}
+
+TEST(CameraTest, ObservationsDoNotDependOnTheImageCache) {
+  CameraConfig config;
+  config.pixel_noise_fraction = 0.02;
+  const Camera camera(config);
+  CameraConfig blurrier = config;
+  blurrier.blur_fraction = 0.3;  // same angles, another picture
+  const Camera other(blurrier);
+  CameraConfig drawn = config;
+  drawn.renderer = CameraRenderer::kOpenCv;
+  drawn.supersample = 2;
+  drawn.pixel_noise_fraction = 0.0;
+  const Camera opencv(drawn);
+  // A roll-out's observations: each step compares the new angle with the previous one.
+  auto observe = [](const Camera& c, int steps, double offset) {
+    Rng rng(3);
+    std::vector<Eigen::VectorXd> out;
+    for (int k = 0; k < steps; ++k) {
+      out.push_back(c.Observe(Eigen::Vector2d(offset + 0.01 * (k + 1), 0.0),
+                              Eigen::Vector2d(offset + 0.01 * k, 0.0), rng));
+    }
+    return out;
+  };
+  std::vector<Eigen::VectorXd> fresh;
+  std::thread([&] { fresh = observe(camera, 40, 1.0); }).join();  // a thread's empty cache
+  observe(other, 40, 1.0);
+  observe(opencv, 40, 1.0);
+  observe(camera, 1000, -5.0);  // fills every slot with other angles
+  EXPECT_EQ(observe(camera, 40, 1.0), fresh);
+  observe(other, 40, 1.0);
+  EXPECT_EQ(observe(camera, 40, 1.0), fresh);
+  // The OpenCV route's cached images are its renderings.
+  const Eigen::VectorXd last = observe(opencv, 3, 1.0).back();
+  const Eigen::VectorXd now = RenderPendulum(drawn, 1.0 + 0.01 * 3).Flatten();
+  EXPECT_EQ(last.head(400), now);
+  EXPECT_EQ(last.tail(400), now - RenderPendulum(drawn, 1.0 + 0.01 * 2).Flatten());
 }
 
 TEST(CameraTest, InvalidConfigurationIsRejected) {
