@@ -1,7 +1,22 @@
 // Cost of one environment step of the visual pendulum, broken down: CVODE dynamics, one
 // rendered image by either route, a full camera observation (two images and their
-// difference), and whole roll-outs collected alone or 100 in lockstep.
-// Items are environment steps (or images for the rendering benchmarks).
+// difference), dynamics and observation together, and whole roll-outs collected alone or 100
+// in lockstep. Items are environment steps (or images for the rendering benchmarks).
+//
+// Cost model of one step at the defaults (rtol 1e-8, atol 1e-10, dt 0.05 s):
+// - Dynamics: CVodeReInit on the thread's workspace (nothing is allocated), then CVODE from a
+//   cold start at order 1, as the torque jump requires. Raising the order one step at a time
+//   (an order is kept q + 1 steps) to the 4 or 5 that the tolerance asks for takes about 19
+//   internal steps (Adams) or 36 (BDF, order <= 5, smaller steps) per control step, plus 3
+//   error-test failures, about 40 right-hand sides; each internal step is about 5000
+//   instructions of CVODE bookkeeping and 2-vector operations. The initial step size (from
+//   CVODE's own estimate, from physics or fixed) and the step-growth limits change the count
+//   by less than one step, so they stay at CVODE's defaults. Adams iterates to a fixed point
+//   (no Jacobian, no linear solve); BDF uses Newton with the analytic Jacobian, about 13
+//   dense 2 x 2 factorisations per control step.
+// - Observation: one closed-form image of 400 pixels, each an exp and two erfc, evaluated 4 at
+//   a time (libmvec); the previous state's image comes from the thread's image cache. Pixel
+//   noise (off by default) adds 800 normals.
 #include <benchmark/benchmark.h>
 
 #include <numbers>
@@ -35,6 +50,26 @@ void BM_PendulumStep(benchmark::State& state) {
   state.SetLabel(state.range(0) == 0 ? "bdf" : "adams");
 }
 BENCHMARK(BM_PendulumStep)->Arg(0)->Arg(1);
+
+// One environment step as a roll-out takes it: dynamics, then the camera observation of the
+// new state against the old one. Argument: method (0 BDF, 1 Adams).
+void BM_StepAndObserve(benchmark::State& state) {
+  const Pendulum pendulum(WithMethod(static_cast<int>(state.range(0))));
+  const Camera camera{CameraConfig{}};
+  Rng rng(1);
+  Eigen::VectorXd s = pendulum.SampleInitialState(rng);
+  Eigen::VectorXd action(1);
+  for (auto _ : state) {
+    action[0] = UniformReal(rng, -30.0, 30.0);
+    Eigen::VectorXd next = pendulum.Step(s, action, rng).next_state;
+    Eigen::VectorXd observation = camera.Observe(next, s, rng);
+    benchmark::DoNotOptimize(observation.data());
+    s = std::move(next);
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(state.range(0) == 0 ? "bdf" : "adams");
+}
+BENCHMARK(BM_StepAndObserve)->Arg(0)->Arg(1);
 
 // One 20 x 20 image by the closed form.
 void BM_RenderAnalytic(benchmark::State& state) {
