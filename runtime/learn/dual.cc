@@ -1,5 +1,6 @@
 #include "runtime/learn/dual.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -155,6 +156,7 @@ DualSolution Describe(const DualProblem& problem, const DualProblem& scaled, dou
                      (out.kl < problem.epsilon && point.eta <= eta_min * (1.0 + 1e-6));
   out.accepted = kl_ok && out.max_stationarity_violation <= options.feature_tolerance &&
                  std::isfinite(out.dual_value);
+  out.kl_slack = out.kl < problem.epsilon && point.eta <= eta_min * (1.0 + 1e-6);
   return out;
 }
 
@@ -227,22 +229,32 @@ DualSolution SolveDual(const DualProblem& problem, const DualSolverOptions& opti
   DualProblem scaled = problem;
   scaled.rewards = (problem.rewards.array() - shift).matrix() / scale;
   scaled.ridge = problem.ridge * scale;
-  const double eta_min = options.eta_min / scale, eta_max = options.eta_max / scale;
-  const double start = SolveEtaForKl(scaled.rewards, problem.epsilon, eta_min, eta_max);
+  const double eta_max = options.eta_max / scale;
   const Eigen::Index m = problem.bellman.cols();
-
-  ReducedSolve solve;
-  int rank = static_cast<int>(m);
-  double gap_bound = 0.0;
   const bool subspace = options.subspace_tolerance > 0.0 && scaled.ridge > 0.0 && m > 1;
-  if (!subspace) {
-    solve = SolveReduced(problem, scaled, scaled, scale, shift, start, Eigen::VectorXd::Zero(m),
-                         eta_min, eta_max, options, [](const Eigen::VectorXd& a) { return a; });
-  } else {
-    internal::RowSpaceBasis basis = internal::ComputeRowSpaceBasis(
-        scaled.bellman, options.subspace_tolerance, options.subspace_width,
-        options.subspace_power_iterations);
-    double eta_start = start;
+  internal::RowSpaceBasis basis;
+  if (subspace) {
+    basis = internal::ComputeRowSpaceBasis(scaled.bellman, options.subspace_tolerance,
+                                           options.subspace_width,
+                                           options.subspace_power_iterations);
+  }
+  struct Attempt {
+    ReducedSolve solve;
+    int rank = 0;
+    double gap_bound = 0.0;
+    double start = 0.0;
+  };
+  auto solve_with = [&](double eta_min) {
+    Attempt a;
+    a.start = SolveEtaForKl(scaled.rewards, problem.epsilon, eta_min, eta_max);
+    a.rank = static_cast<int>(m);
+    if (!subspace) {
+      a.solve = SolveReduced(problem, scaled, scaled, scale, shift, a.start,
+                             Eigen::VectorXd::Zero(m), eta_min, eta_max, options,
+                             [](const Eigen::VectorXd& alpha) { return alpha; });
+      return a;
+    }
+    double eta_start = a.start;
     Eigen::VectorXd beta_start = Eigen::VectorXd::Zero(basis.v.cols());
     int ipopt_iterations = 0;
     for (int extension = 0;; ++extension) {
@@ -251,28 +263,45 @@ DualSolution SolveDual(const DualProblem& problem, const DualSolverOptions& opti
       reduced.rewards = scaled.rewards;
       reduced.epsilon = scaled.epsilon;
       reduced.ridge = scaled.ridge;
-      solve = SolveReduced(problem, scaled, reduced, scale, shift, eta_start, beta_start, eta_min,
-                           eta_max, options,
-                           [&](const Eigen::VectorXd& beta) { return Eigen::VectorXd(basis.v * beta); });
-      ipopt_iterations += solve.described.solver_iterations;
+      a.solve = SolveReduced(
+          problem, scaled, reduced, scale, shift, eta_start, beta_start, eta_min, eta_max, options,
+          [&](const Eigen::VectorXd& beta) { return Eigen::VectorXd(basis.v * beta); });
+      ipopt_iterations += a.solve.described.solver_iterations;
       // g_restricted - g* <= ||grad_alpha g||^2 / (2 rho), the gradient taken in all of R^m.
-      const Eigen::VectorXd alpha = basis.v * solve.reduced_alpha;
-      const DualEvaluation at = EvaluateDual(scaled, solve.eta, alpha, false);
+      const Eigen::VectorXd alpha = basis.v * a.solve.reduced_alpha;
+      const DualEvaluation at = EvaluateDual(scaled, a.solve.eta, alpha, false);
       const Eigen::VectorXd grad = at.gradient.tail(m);
-      gap_bound = grad.squaredNorm() / (2.0 * scaled.ridge);
-      rank = static_cast<int>(basis.v.cols());
-      if (gap_bound <= options.subspace_gap_tolerance * (1.0 + std::abs(at.value)) ||
-          extension >= options.subspace_extensions || !std::isfinite(gap_bound) ||
+      a.gap_bound = grad.squaredNorm() / (2.0 * scaled.ridge);
+      a.rank = static_cast<int>(basis.v.cols());
+      if (a.gap_bound <= options.subspace_gap_tolerance * (1.0 + std::abs(at.value)) ||
+          extension >= options.subspace_extensions || !std::isfinite(a.gap_bound) ||
           !internal::ExtendRowSpaceBasis(scaled.bellman, grad, basis)) {
         break;
       }
-      eta_start = solve.eta;
+      eta_start = a.solve.eta;
       beta_start.resize(basis.v.cols());
-      beta_start << solve.reduced_alpha, 0.0;
+      beta_start << a.solve.reduced_alpha, 0.0;
     }
-    solve.described.solver_iterations = ipopt_iterations;
+    a.solve.described.solver_iterations = ipopt_iterations;
+    return a;
+  };
+  double eta_min = std::max(options.eta_min / scale, options.eta_min_relative);
+  Attempt attempt = solve_with(eta_min);
+  // A slack KL bound puts the optimum at eta's lower bound, where g sharpens towards a max as
+  // the bound falls. Where the solve could not reach stationarity there, the bound rises
+  // tenfold (at most to eta_min_relative_max std(r)) until it can: each such answer is a
+  // valid step, with KL below epsilon.
+  while (!attempt.solve.described.accepted && attempt.solve.described.kl_slack &&
+         10.0 * eta_min <= options.eta_min_relative_max * (1.0 + 1e-9)) {
+    eta_min *= 10.0;
+    attempt = solve_with(eta_min);
   }
+  ReducedSolve& solve = attempt.solve;
+  const double start = attempt.start;
+  const int rank = attempt.rank;
+  const double gap_bound = attempt.gap_bound;
   DualSolution out = std::move(solve.described);
+  if (out.kl_slack) out.solver_status += "+kl_slack";
   out.start_eta = start * scale;
   out.subspace_rank = rank;
   out.subspace_gap_bound = gap_bound * scale;

@@ -51,8 +51,17 @@ enum class HessianMode {
 
 struct DualSolverOptions {
   HessianMode hessian = HessianMode::kExact;
+  /// eta's bounds in reward units; the lower one is also at least eta_min_relative std(r).
+  /// When the KL bound is slack (KL < epsilon however small eta is, as when D has full row
+  /// rank and the values can absorb the rewards), the optimum is at the lower bound, and there
+  /// g is a log-sum-exp at temperature eta: a bound relative to the reward spread keeps that
+  /// problem smooth, so it is solved to stationarity like any other (docs/learner.md).
   double eta_min = 1e-8;
   double eta_max = 1e8;
+  double eta_min_relative = 1e-4;
+  /// When the KL bound is slack and the solve at the lower bound does not reach stationarity,
+  /// the lower bound rises tenfold at a time up to eta_min_relative_max std(r).
+  double eta_min_relative_max = 1e-1;
   /// Ipopt's max_iter and tol (on the reward-scaled problem). Well-posed pendulum duals take
   /// 10-45 iterations; the bound stops Ipopt's line search from creeping along the
   /// near-unbounded directions of a small ridge (docs/learner.md).
@@ -111,6 +120,8 @@ struct DualSolution {
   double subspace_gap_bound = 0.0;
   /// Whether the acceptance test passed.
   bool accepted = false;
+  /// eta at its lower bound with KL < epsilon: the KL bound does not bind (a valid optimum).
+  bool kl_slack = false;
 };
 
 /// max_j |(D^T p)_j| / std_j(D), std over the rows of D (columns of zero spread are skipped).

@@ -53,17 +53,7 @@ TEST(NpRepsTest, UpdateMeetsKlBoundAndReportsEveryStage) {
 TEST(NpRepsTest, IpoptAgreesWithReferenceOnKernelDual) {
   const SampleBatch batch = LinearBatch(2, 6, 15);
   const UpdateReport r = NpRepsUpdate(SmallConfig(), batch, kLimit, 7).report;
-  const Rollouts rollouts = SplitRollouts(batch.rollout_id);
-  const Eigen::MatrixXd reps =
-      RepresenterStates(batch.x, batch.x_next, rollouts, RepresenterSet::kAll);
-  const BellmanBlocks blocks =
-      ComputeBellmanBlocks(batch.x, batch.x_next, rollouts, reps,
-                           ExpandGroupLengths(batch.layout, 2, r.state_kernel_lengths));
-  const TransitionEmbedding embedding(
-      batch.x, batch.actions, {r.embedding_state_lengths, r.embedding_action_lengths, r.lambda});
-  DualProblem problem;
-  problem.bellman = BellmanErrorMatrix(embedding, blocks, batch.gamma);
-  problem.rewards = batch.rewards;
+  const DualProblem problem = testing::KernelDualOf(batch, r);
   const testing::ReferenceSolution reference = testing::SolveReference(problem);
   EXPECT_NEAR(r.dual_value, reference.value, 1e-6 * std::abs(reference.value));
 }

@@ -54,4 +54,23 @@ inline SampleBatch LinearBatch(uint64_t seed, int rollouts, int steps,
   return batch;
 }
 
+/// The dual that an update of `batch` solved: D from the update's own k_s bandwidths, k_sa
+/// bandwidths and lambda, and the batch's rewards.
+inline DualProblem KernelDualOf(const SampleBatch& batch, const UpdateReport& report) {
+  const Rollouts rollouts = SplitRollouts(batch.rollout_id);
+  const Eigen::MatrixXd reps =
+      RepresenterStates(batch.x, batch.x_next, rollouts, RepresenterSet::kAll);
+  const BellmanBlocks blocks = ComputeBellmanBlocks(
+      batch.x, batch.x_next, rollouts, reps,
+      ExpandGroupLengths(batch.layout, static_cast<int>(batch.x.cols()),
+                         report.state_kernel_lengths));
+  const TransitionEmbedding embedding(
+      batch.x, batch.actions,
+      {report.embedding_state_lengths, report.embedding_action_lengths, report.lambda});
+  DualProblem problem;
+  problem.bellman = BellmanErrorMatrix(embedding, blocks, batch.gamma);
+  problem.rewards = batch.rewards;
+  return problem;
+}
+
 }  // namespace srl::runtime::learn::testing
