@@ -127,8 +127,23 @@ void BM_BackwardProducts(benchmark::State& state) {
 }
 BENCHMARK(BM_BackwardProducts)->Unit(benchmark::kMicrosecond);
 
+// Adam on each block as the backward pass finishes it, as in training.
+class AdamOnBlocks final : public GradientSink {
+ public:
+  AdamOnBlocks(Adam<float>& adam, Vec<float>& gradient, Vec<float>& params)
+      : adam_(adam), gradient_(gradient), params_(params) {}
+  void BlockReady(Eigen::Index offset, Eigen::Index count) override {
+    adam_.Update(offset, count, gradient_, params_);
+  }
+
+ private:
+  Adam<float>& adam_;
+  Vec<float>& gradient_;
+  Vec<float>& params_;
+};
+
 // One epoch of minibatch steps (loss, gradient, Adam) over pre-drawn batches and noise, with
-// one workspace as in training.
+// one workspace and Adam interleaved with the backward pass, as in training.
 template <typename Network>
 void RunEpochs(benchmark::State& state, const Network& network, double flops) {
   Rng rng = MakeStream(3, "bench");
@@ -148,13 +163,14 @@ void RunEpochs(benchmark::State& state, const Network& network, double flops) {
     batches.push_back(std::move(batch));
   }
   Adam<float> adam(params.size(), AdamOptions{});
-  Vec<float> gradient(params.size());
+  Vec<float> gradient = Vec<float>::Zero(params.size());
   const auto workspace = network.MakeWorkspace();
+  AdamOnBlocks step(adam, gradient, params);
   for (auto _ : state) {
     for (const Batch<float>& batch : batches) {
-      gradient.setZero();
-      benchmark::DoNotOptimize(network.Loss(params, batch, &gradient, *workspace));
-      benchmark::DoNotOptimize(adam.Step(gradient, params));
+      adam.Begin();
+      benchmark::DoNotOptimize(network.Loss(params, batch, &gradient, *workspace, &step));
+      benchmark::DoNotOptimize(adam.End());
     }
   }
   SetRates(state, flops, kSamples);
@@ -170,7 +186,8 @@ void BM_DaeTrainingEpoch(benchmark::State& state) {
 }
 BENCHMARK(BM_DaeTrainingEpoch)->Unit(benchmark::kMillisecond);
 
-// Adam alone on the VAE's 1,236,480 parameters: one step per minibatch, 15 per epoch.
+// Adam alone on the VAE's 1,236,480 parameters, all in cache (in training it runs on each
+// block as the backward pass finishes it): one step per minibatch, 15 per epoch.
 void BM_AdamStepVae(benchmark::State& state) {
   const Eigen::Index n = 1'236'480;
   Vec<float> params = Inputs<Vec<float>>(n, 1, 1);

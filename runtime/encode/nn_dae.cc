@@ -83,7 +83,7 @@ void DaeNetwork<S>::Forward(const Vec<S>& params, const Mat<S>& input, const Mat
 
 template <typename S>
 double DaeNetwork<S>::Loss(const Vec<S>& params, const Batch<S>& batch, Vec<S>* gradient,
-                           NetworkWorkspace& workspace) const {
+                           NetworkWorkspace& workspace, GradientSink* sink) const {
   Trace& t = TraceOf(workspace);
   const bool masked = batch.mask.size() != 0;
   if (masked) t.corrupted = batch.input.cwiseProduct(batch.mask);
@@ -105,9 +105,12 @@ double DaeNetwork<S>::Loss(const Vec<S>& params, const Batch<S>& batch, Vec<S>* 
                        t.grad_decoder[j]);
     Mat<S>& grad_in = j > 0 ? t.grad_decoder[j - 1] : dynamics_ ? t.grad_code : t.grad_encoder.back();
     TiedBackward(decoder_[j], params, DecoderInput(t, j), t.grad_decoder[j], *gradient, &grad_in);
+    // Its own bias is final; the shared weights get the encoder's part below.
+    BlockReady(sink, decoder_[j].bias_offset, decoder_[j].tied.in);
   }
   if (dynamics_) {
     DenseBackward(*dynamics_, params, t.dynamics_in, t.grad_code, *gradient, &t.grad_dynamics_in);
+    BlockReady(sink, *dynamics_);
     t.grad_encoder.back() = t.grad_dynamics_in.leftCols(latent_);
   }
   for (size_t i = encoder_.size(); i-- > 0;) {
@@ -115,6 +118,7 @@ double DaeNetwork<S>::Loss(const Vec<S>& params, const Batch<S>& batch, Vec<S>* 
     const Mat<S>& in = i == 0 ? input : t.encoder_out[i - 1];
     DenseBackward(encoder_[i], params, in, t.grad_encoder[i], *gradient,
                   i == 0 ? nullptr : &t.grad_encoder[i - 1]);
+    BlockReady(sink, encoder_[i]);
   }
   return loss;
 }

@@ -31,7 +31,7 @@ class DaeNetwork final : public NetworkModel<S> {
   std::unique_ptr<NetworkWorkspace> MakeWorkspace() const override;
   using NetworkModel<S>::Loss;
   double Loss(const Vec<S>& params, const Batch<S>& batch, Vec<S>* gradient,
-              NetworkWorkspace& workspace) const override;
+              NetworkWorkspace& workspace, GradientSink* sink) const override;
   Mat<S> Encode(const Vec<S>& params, const Mat<S>& input) const override;
   Mat<S> Decode(const Vec<S>& params, const Mat<S>& input, const Mat<S>& actions) const override;
 

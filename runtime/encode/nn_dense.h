@@ -38,7 +38,7 @@ struct DenseBlock {
   int in = 0;
   int out = 0;
   Eigen::Index weight_offset = 0;  // W, column-major in x out
-  Eigen::Index bias_offset = 0;    // b, out entries
+  Eigen::Index bias_offset = 0;    // b, out entries, right after W
 };
 
 /// A decoder layer y = x W^T + c sharing W with `tied` and owning its bias c.

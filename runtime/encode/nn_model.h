@@ -27,6 +27,24 @@ class NetworkWorkspace {
   virtual ~NetworkWorkspace() = default;
 };
 
+/// Told by Loss when a block of the gradient is final and the pass reads that block's parameters
+/// no more: an optimiser may then update them in place while both are still in cache.
+class GradientSink {
+ public:
+  virtual ~GradientSink() = default;
+  virtual void BlockReady(Eigen::Index offset, Eigen::Index count) = 0;
+};
+
+/// Hands a dense layer's block (weights, then its bias) or a free block to `sink`, if any.
+inline void BlockReady(GradientSink* sink, const DenseBlock& block) {
+  if (sink != nullptr) {
+    sink->BlockReady(block.weight_offset, static_cast<Eigen::Index>(block.in) * block.out + block.out);
+  }
+}
+inline void BlockReady(GradientSink* sink, Eigen::Index offset, Eigen::Index count) {
+  if (sink != nullptr) sink->BlockReady(offset, count);
+}
+
 /// A network with its parameters held outside it, in one flat vector.
 template <typename S>
 class NetworkModel {
@@ -42,14 +60,19 @@ class NetworkModel {
   virtual Vec<S> InitialParameters(Rng& rng) const = 0;
   /// Empty buffers for Loss; they grow to the first batch's size and are reused after.
   virtual std::unique_ptr<NetworkWorkspace> MakeWorkspace() const = 0;
-  /// (1 / rows) sum_i w_i loss_i. Adds d loss / d params to *gradient when it is not null.
+  /// (1 / rows) sum_i w_i loss_i. Adds d loss / d params to *gradient when it is not null, and
+  /// then tells `sink` (if not null) of each block as it is finished, every parameter once.
   /// `workspace` comes from this model's MakeWorkspace (@throws std::invalid_argument if not).
   virtual double Loss(const Vec<S>& params, const Batch<S>& batch, Vec<S>* gradient,
-                      NetworkWorkspace& workspace) const = 0;
+                      NetworkWorkspace& workspace, GradientSink* sink) const = 0;
+  double Loss(const Vec<S>& params, const Batch<S>& batch, Vec<S>* gradient,
+              NetworkWorkspace& workspace) const {
+    return Loss(params, batch, gradient, workspace, nullptr);
+  }
   /// The same with buffers of its own.
   double Loss(const Vec<S>& params, const Batch<S>& batch, Vec<S>* gradient) const {
     const std::unique_ptr<NetworkWorkspace> workspace = MakeWorkspace();
-    return Loss(params, batch, gradient, *workspace);
+    return Loss(params, batch, gradient, *workspace, nullptr);
   }
   /// The encoder's mean code of each input row.
   virtual Mat<S> Encode(const Vec<S>& params, const Mat<S>& input) const = 0;

@@ -116,17 +116,35 @@ double ReconstructionError(const NetworkModel<S>& model, const Vec<S>& params,
 }
 
 // What the minibatch steps reuse: a batch and a workspace for full minibatches and for the
-// shorter last one (each keeps its size, so nothing is reallocated), and the gradient.
+// shorter last one (each keeps its size, so nothing is reallocated), and the gradient, which
+// Adam leaves zeroed after every step.
 template <typename S>
 struct StepBuffers {
   StepBuffers(const NetworkModel<S>& model, Eigen::Index parameter_count)
       : full_workspace(model.MakeWorkspace()),
         last_workspace(model.MakeWorkspace()),
-        gradient(parameter_count) {}
+        gradient(Vec<S>::Zero(parameter_count)) {}
   Batch<S> full, last;
   std::unique_ptr<NetworkWorkspace> full_workspace, last_workspace;
   Vec<S> gradient;
   std::vector<Eigen::Index> rows;
+};
+
+// Takes Adam's step on each block as soon as the backward pass has finished it, while its
+// gradient and weights are still in cache: the same update as one Adam::Step after the pass.
+template <typename S>
+class AdamAsBlocksFinish final : public GradientSink {
+ public:
+  AdamAsBlocksFinish(Adam<S>& adam, Vec<S>& gradient, Vec<S>& params)
+      : adam_(adam), gradient_(gradient), params_(params) {}
+  void BlockReady(Eigen::Index offset, Eigen::Index count) override {
+    adam_.Update(offset, count, gradient_, params_);
+  }
+
+ private:
+  Adam<S>& adam_;
+  Vec<S>& gradient_;
+  Vec<S>& params_;
 };
 
 // Runs one epoch of minibatch steps; returns the weighted mean training loss.
@@ -146,11 +164,13 @@ double RunEpoch(const NetworkModel<S>& model, const Samples<S>& samples,
     for (Eigen::Index k = start; k < end; ++k) buffers.rows.push_back(train_rows[order[k]]);
     Gather(model, samples, buffers.rows, batch);
     DrawBatchNoise(model, corruption, rng, batch);
-    buffers.gradient.setZero();
-    const double loss = model.Loss(params, batch, &buffers.gradient,
-                                   full ? *buffers.full_workspace : *buffers.last_workspace);
+    adam.Begin();
+    AdamAsBlocksFinish<S> step(adam, buffers.gradient, params);
+    const double loss =
+        model.Loss(params, batch, &buffers.gradient,
+                   full ? *buffers.full_workspace : *buffers.last_workspace, &step);
     // Adam reports a gradient that is not finite while it reads it.
-    const bool finite_gradient = adam.Step(buffers.gradient, params);
+    const bool finite_gradient = adam.End();
     if (!std::isfinite(loss) || !finite_gradient) {
       throw NumericalError(stage, "training loss or gradient is not finite at epoch " +
                                       std::to_string(epoch) + " (minibatch starting at " +

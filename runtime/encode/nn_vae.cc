@@ -174,7 +174,7 @@ void VaeNetwork<S>::OutputLayer(const Mat<S>& target, bool with_gradient, Trace&
 
 template <typename S>
 double VaeNetwork<S>::Loss(const Vec<S>& params, const Batch<S>& batch, Vec<S>* gradient,
-                           NetworkWorkspace& workspace) const {
+                           NetworkWorkspace& workspace, GradientSink* sink) const {
   Trace& t = TraceOf(workspace);
   Forward(params, batch.input, batch.actions, batch.noise, t);
   const Eigen::Index rows = batch.input.rows();
@@ -185,9 +185,10 @@ double VaeNetwork<S>::Loss(const Vec<S>& params, const Batch<S>& batch, Vec<S>* 
       rows;
   if (gradient == nullptr) return loss;
 
-  DecoderBackward(params, t, *gradient);
+  DecoderBackward(params, t, *gradient, sink);
   if (dynamics_) {
     DenseBackward(*dynamics_, params, t.dynamics_in, t.grad_code, *gradient, &t.grad_dynamics_in);
+    BlockReady(sink, *dynamics_);
     t.grad_z = t.grad_dynamics_in.leftCols(latent_);
   } else {
     t.grad_z = t.grad_code;
@@ -197,46 +198,54 @@ double VaeNetwork<S>::Loss(const Vec<S>& params, const Batch<S>& batch, Vec<S>* 
   t.grad_sigma =
       ((t.sigma.array() - t.sigma.array().inverse()).colwise() * t.scale.array()).matrix();
   if (batch.noise.size() != 0) t.grad_sigma += t.grad_z.cwiseProduct(batch.noise);
-  EncoderBackward(params, batch.input, t, *gradient);
+  EncoderBackward(params, batch.input, t, *gradient, sink);
   return loss;
 }
 
 template <typename S>
-void VaeNetwork<S>::DecoderBackward(const Vec<S>& params, Trace& t, Vec<S>& gradient) const {
+void VaeNetwork<S>::DecoderBackward(const Vec<S>& params, Trace& t, Vec<S>& gradient,
+                                    GradientSink* sink) const {
   t.grad_decoder_out.resize(decoder_.size());
   const Mat<S>& last = decoder_.empty() ? t.code : t.decoder_out.back();
   Mat<S>& grad_last = decoder_.empty() ? t.grad_code : t.grad_decoder_out.back();
   DenseBackward(mean_head_, params, last, t.grad_mean, gradient, &grad_last);
+  BlockReady(sink, mean_head_);
   if (log_variance_head_) {
     DenseBackward(*log_variance_head_, params, last, t.grad_log_variance, gradient, &grad_last,
                   InputGradient::kAdd);
+    BlockReady(sink, *log_variance_head_);
   } else if (variance_ == DecoderVariance::kConstant) {
     gradient[log_variance_offset_] += t.grad_log_variance(0, 0);
+    BlockReady(sink, log_variance_offset_, 1);
   }
   for (size_t j = decoder_.size(); j-- > 0;) {
     ActivationBackward(Activation::kRelu, t.decoder_pre[j], t.decoder_out[j],
                        t.grad_decoder_out[j]);
     DenseBackward(decoder_[j], params, j == 0 ? t.code : t.decoder_out[j - 1],
                   t.grad_decoder_out[j], gradient, j == 0 ? &t.grad_code : &t.grad_decoder_out[j - 1]);
+    BlockReady(sink, decoder_[j]);
   }
 }
 
 template <typename S>
 void VaeNetwork<S>::EncoderBackward(const Vec<S>& params, const Mat<S>& input, Trace& t,
-                                    Vec<S>& gradient) const {
+                                    Vec<S>& gradient, GradientSink* sink) const {
   t.grad_encoder_out.resize(encoder_.size());
   const Mat<S>& features = encoder_.empty() ? input : t.encoder_out.back();
   t.grad_sigma_pre = (t.sigma.array() > static_cast<S>(kMinEncoderSigma)).select(t.grad_sigma, S(0));
   ActivationBackward(Activation::kSquare, t.sigma_pre, t.sigma, t.grad_sigma_pre);
   Mat<S>* grad_features = encoder_.empty() ? nullptr : &t.grad_encoder_out.back();
   DenseBackward(mu_head_, params, features, t.grad_mu, gradient, grad_features);
+  BlockReady(sink, mu_head_);
   DenseBackward(sigma_head_, params, features, t.grad_sigma_pre, gradient, grad_features,
                 InputGradient::kAdd);
+  BlockReady(sink, sigma_head_);
   for (size_t i = encoder_.size(); i-- > 0;) {
     ActivationBackward(Activation::kRelu, t.encoder_pre[i], t.encoder_out[i],
                        t.grad_encoder_out[i]);
     DenseBackward(encoder_[i], params, i == 0 ? input : t.encoder_out[i - 1],
                   t.grad_encoder_out[i], gradient, i == 0 ? nullptr : &t.grad_encoder_out[i - 1]);
+    BlockReady(sink, encoder_[i]);
   }
 }
 

@@ -55,7 +55,7 @@ class VaeNetwork final : public NetworkModel<S> {
   std::unique_ptr<NetworkWorkspace> MakeWorkspace() const override;
   using NetworkModel<S>::Loss;
   double Loss(const Vec<S>& params, const Batch<S>& batch, Vec<S>* gradient,
-              NetworkWorkspace& workspace) const override;
+              NetworkWorkspace& workspace, GradientSink* sink) const override;
   Mat<S> Encode(const Vec<S>& params, const Mat<S>& input) const override;
   Mat<S> Decode(const Vec<S>& params, const Mat<S>& input, const Mat<S>& actions) const override;
   ElboTerms Elbo(const Vec<S>& params, const Batch<S>& batch) const;
@@ -82,9 +82,10 @@ class VaeNetwork final : public NetworkModel<S> {
   // Per-sample -log N(target; mean, sigma^2) into trace.nll; with `with_gradient`, also its
   // derivatives by mean and log-variance, weighted by trace.scale, into trace.grad_*.
   void OutputLayer(const Mat<S>& target, bool with_gradient, Trace& trace) const;
-  void DecoderBackward(const Vec<S>& params, Trace& trace, Vec<S>& gradient) const;
-  void EncoderBackward(const Vec<S>& params, const Mat<S>& input, Trace& trace,
-                       Vec<S>& gradient) const;
+  void DecoderBackward(const Vec<S>& params, Trace& trace, Vec<S>& gradient,
+                       GradientSink* sink) const;
+  void EncoderBackward(const Vec<S>& params, const Mat<S>& input, Trace& trace, Vec<S>& gradient,
+                       GradientSink* sink) const;
 
   int input_size_;
   int latent_;

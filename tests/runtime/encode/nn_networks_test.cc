@@ -3,6 +3,7 @@
 // each with and without the linear latent transition.
 #include <gtest/gtest.h>
 
+#include "runtime/encode/nn_adam.h"
 #include "runtime/encode/nn_dae.h"
 #include "runtime/encode/nn_vae.h"
 #include "tests/runtime/encode/gradient_check.h"
@@ -202,6 +203,74 @@ TEST(NetworkWorkspaceTest, ReuseGivesTheSameLossAndGradient) {
   ExpectWorkspaceReuseIsExact(VaeNetwork<double>(kInput, {9, 6}, 3, 2), false, true);
   ExpectWorkspaceReuseIsExact(VaeNetwork<double>(kInput, {8}, 3, 0, DecoderVariance::kConstant),
                               false, true);
+}
+
+// Adam applied block by block while the backward pass runs, as the trainer does.
+class StepAsBlocksFinish final : public GradientSink {
+ public:
+  StepAsBlocksFinish(Adam<double>& adam, VecD& gradient, VecD& params)
+      : adam_(adam), gradient_(gradient), params_(params) {}
+  void BlockReady(Eigen::Index offset, Eigen::Index count) override {
+    adam_.Update(offset, count, gradient_, params_);
+  }
+
+ private:
+  Adam<double>& adam_;
+  VecD& gradient_;
+  VecD& params_;
+};
+
+// Three steps through the sink give the parameters of three whole Adam steps: every block is
+// reported once, after the pass has stopped reading its weights (a stale or missed weight
+// would differ by far more than rounding at this step size).
+void ExpectBlockStepsMatchWholeSteps(const NetworkModel<double>& model, bool mask, bool noise) {
+  Rng rng = MakeStream(32, "blocks");
+  const VecD start = model.InitialParameters(rng);
+  std::vector<Batch<double>> batches;
+  for (int k = 0; k < 3; ++k) {
+    batches.push_back(MakeBatch(rng, model.latent_size(), model.action_size(), mask, noise));
+  }
+  AdamOptions options;
+  options.learning_rate = 0.05;  // large steps, so that a stale weight would show
+  VecD whole = start, blocks = start;
+  Adam<double> whole_adam(start.size(), options), block_adam(start.size(), options);
+  VecD gradient = VecD::Zero(start.size());
+  const auto workspace = model.MakeWorkspace();
+  for (const Batch<double>& batch : batches) {
+    VecD full = VecD::Zero(start.size());
+    model.Loss(whole, batch, &full, *workspace);
+    EXPECT_TRUE(whole_adam.Step(full, whole));
+    block_adam.Begin();
+    StepAsBlocksFinish sink(block_adam, gradient, blocks);
+    model.Loss(blocks, batch, &gradient, *workspace, &sink);
+    EXPECT_TRUE(block_adam.End());
+    EXPECT_EQ(gradient, VecD::Zero(start.size()));  // left zeroed for the next step
+  }
+  // Equal to rounding only: where a block starts or ends off a vector boundary, Eigen updates
+  // those entries on its scalar path, which may contract a multiply-add differently.
+  EXPECT_LT((blocks - whole).norm(), 1e-13 * whole.norm());
+  EXPECT_GT((blocks - start).norm(), 0.01 * start.norm());
+}
+
+TEST(GradientSinkTest, AdamAsBlocksFinishEqualsWholeSteps) {
+  ExpectBlockStepsMatchWholeSteps(DaeNetwork<double>(kInput, {7, 5}, 3, 0), true, false);
+  ExpectBlockStepsMatchWholeSteps(DaeNetwork<double>(kInput, {7}, 3, 2), true, false);
+  ExpectBlockStepsMatchWholeSteps(VaeNetwork<double>(kInput, {8}, 3, 0), false, true);
+  ExpectBlockStepsMatchWholeSteps(VaeNetwork<double>(kInput, {9, 6}, 3, 2), false, true);
+  ExpectBlockStepsMatchWholeSteps(VaeNetwork<double>(kInput, {}, 3, 0), false, true);
+  ExpectBlockStepsMatchWholeSteps(
+      VaeNetwork<double>(kInput, {8}, 3, 2, DecoderVariance::kConstant), false, true);
+  ExpectBlockStepsMatchWholeSteps(VaeNetwork<double>(kInput, {8}, 3, 0, DecoderVariance::kFixed),
+                                  false, true);
+}
+
+TEST(GradientSinkTest, AStepThatMissesParametersIsAnError) {
+  Adam<double> adam(10, AdamOptions{});
+  VecD params = VecD::Zero(10), gradient = VecD::Ones(10);
+  adam.Begin();
+  adam.Update(0, 6, gradient, params);
+  EXPECT_THROW(adam.End(), std::logic_error);
+  EXPECT_THROW(adam.Update(8, 3, gradient, params), std::logic_error);
 }
 
 TEST(NetworkWorkspaceTest, AnotherNetworksWorkspaceIsRejected) {
