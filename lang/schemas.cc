@@ -152,7 +152,7 @@ std::vector<FieldSchema> PendulumKeys() {
       Key("angle_weight", "reward weight of theta^2").Number(10.0).NonNegative(),
       Key("velocity_weight", "reward weight of thetadot^2").Number(0.1).NonNegative(),
       Key("action_weight", "reward weight of a^2").Number(1e-3).NonNegative(),
-      Key("method", "CVODE linear multistep method").Enum({"bdf", "adams"}),
+      Key("method", "CVODE linear multistep method").Enum({"adams", "bdf"}),
       Key("rtol", "CVODE relative tolerance").Number(1e-8).Positive(),
       Key("atol", "CVODE absolute tolerance").Number(1e-10).Positive(),
   };

@@ -22,7 +22,9 @@ enum class AngleWrap {
   kSymmetric,   // [-pi, pi)
 };
 
-/// CVODE's linear multistep family (language key `method`: bdf, adams).
+/// CVODE's linear multistep family (language key `method`: adams, bdf). Adams, for non-stiff
+/// problems like the pendulum, is the default: more accurate at rtol 1e-8 and about half the
+/// cost of BDF per control step (bench/world).
 enum class IntegrationMethod { kBdf, kAdams };
 
 std::string_view ToString(PendulumStart start);
@@ -44,15 +46,15 @@ struct PendulumConfig {
   double control_noise_nm = 4.47213595499958;
   double reset_probability = 0.02;  // reset_probability: chance a roll-out ends after a step
   int max_steps = 1000;             // max_steps: roll-outs are truncated after this many steps
-  PendulumStart start = PendulumStart::kHanging;       // start
-  double start_angle_std_rad = 0.1;                    // start_angle_std
-  AngleWrap wrap = AngleWrap::kAsymmetric;             // wrap
-  double angle_weight = 10.0;                          // angle_weight
-  double velocity_weight = 0.1;                        // velocity_weight
-  double action_weight = 1e-3;                         // action_weight
-  IntegrationMethod method = IntegrationMethod::kBdf;  // method
-  double rtol = 1e-8;                                  // rtol
-  double atol = 1e-10;                                 // atol
+  PendulumStart start = PendulumStart::kHanging;         // start
+  double start_angle_std_rad = 0.1;                      // start_angle_std
+  AngleWrap wrap = AngleWrap::kAsymmetric;               // wrap
+  double angle_weight = 10.0;                            // angle_weight
+  double velocity_weight = 0.1;                          // velocity_weight
+  double action_weight = 1e-3;                           // action_weight
+  IntegrationMethod method = IntegrationMethod::kAdams;  // method
+  double rtol = 1e-8;                                    // rtol
+  double atol = 1e-10;                                   // atol
   /// Not a language key: CVODE's limit on internal steps per control step.
   long max_solver_steps = 5000;
 
