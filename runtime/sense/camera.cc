@@ -56,32 +56,34 @@ cv::Point ToDrawPoint(double x, double y) {
 
 // Pixels per batch of the closed-form renderer: a multiple of every vector width.
 constexpr int kBatch = 64;
+constexpr int kWidth = 4;
 
-// x[i] = exp(x[i]) and erfc(x[i]) for i < kBatch.
-void ExpBatch(double* x) {
+// x[i] = exp(x[i]) and erfc(x[i]) for i < count, a multiple of kWidth.
+void ExpBatch(double* x, int count) {
 #if defined(SRL_CAMERA_LIBMVEC) && defined(__AVX2__)
-  for (int i = 0; i < kBatch; i += 4) _mm256_storeu_pd(x + i, _ZGVdN4v_exp(_mm256_loadu_pd(x + i)));
+  for (int i = 0; i < count; i += 4) _mm256_storeu_pd(x + i, _ZGVdN4v_exp(_mm256_loadu_pd(x + i)));
 #elif defined(SRL_CAMERA_LIBMVEC)
-  for (int i = 0; i < kBatch; i += 2) _mm_storeu_pd(x + i, _ZGVbN2v_exp(_mm_loadu_pd(x + i)));
+  for (int i = 0; i < count; i += 2) _mm_storeu_pd(x + i, _ZGVbN2v_exp(_mm_loadu_pd(x + i)));
 #else
-  for (int i = 0; i < kBatch; ++i) x[i] = std::exp(x[i]);
+  for (int i = 0; i < count; ++i) x[i] = std::exp(x[i]);
 #endif
 }
 
-void ErfcBatch(double* x) {
+void ErfcBatch(double* x, int count) {
 #if defined(SRL_CAMERA_LIBMVEC) && defined(__AVX2__)
-  for (int i = 0; i < kBatch; i += 4) {
+  for (int i = 0; i < count; i += 4) {
     _mm256_storeu_pd(x + i, _ZGVdN4v_erfc(_mm256_loadu_pd(x + i)));
   }
 #elif defined(SRL_CAMERA_LIBMVEC)
-  for (int i = 0; i < kBatch; i += 2) _mm_storeu_pd(x + i, _ZGVbN2v_erfc(_mm_loadu_pd(x + i)));
+  for (int i = 0; i < count; i += 2) _mm_storeu_pd(x + i, _ZGVbN2v_erfc(_mm_loadu_pd(x + i)));
 #else
-  for (int i = 0; i < kBatch; ++i) x[i] = std::erfc(x[i]);
+  for (int i = 0; i < count; ++i) x[i] = std::erfc(x[i]);
 #endif
 }
 
-// The closed form of RenderPendulumAnalytic into out[0, rows * cols), row-major. The pixels go
-// through in batches so that exp and erfc run on vectors; Phi(x) = erfc(-x / sqrt 2) / 2.
+// The closed form of RenderPendulumAnalytic into out[0, rows * cols), row-major. Each row goes
+// through in batches of columns so that exp and erfc run on vectors; Phi(x) = erfc(-x / sqrt 2)
+// / 2.
 void RenderAnalyticInto(const CameraConfig& config, double theta, double* out) {
   const int rows = config.resolution_rows;
   const int cols = config.resolution_cols;
@@ -91,32 +93,30 @@ void RenderAnalyticInto(const CameraConfig& config, double theta, double* out) {
   const double inv_scale = 1.0 / PendulumImageScale(config);
   const double along_x = std::sin(theta);
   const double along_y = std::cos(theta);
-  const long total = static_cast<long>(rows) * cols;
   std::array<double, kBatch> across, far_end, near_end;
-  int r = 0, c = 0;
-  for (long first = 0; first < total; first += kBatch) {
-    const int count = static_cast<int>(std::min<long>(kBatch, total - first));
-    for (int i = 0; i < count; ++i) {
-      // Pixel centre relative to the pivot, y pointing up.
-      const double y = 0.5 * rows - (r + 0.5);
-      const double x = (c + 0.5) - 0.5 * cols;
-      const double u = x * along_x + y * along_y;
-      const double v = x * along_y - y * along_x;
-      across[i] = -0.5 * v * v * inv_sigma * inv_sigma;
-      far_end[i] = -((length - u) * inv_sigma) / std::numbers::sqrt2;
-      near_end[i] = -(-u * inv_sigma) / std::numbers::sqrt2;
-      if (++c == cols) {
-        c = 0;
-        ++r;
+  for (int r = 0; r < rows; ++r) {
+    // Pixel centres relative to the pivot, y pointing up.
+    const double y = 0.5 * rows - (r + 0.5);
+    for (int first = 0; first < cols; first += kBatch) {
+      const int count = std::min(kBatch, cols - first);
+      const int padded = (count + kWidth - 1) / kWidth * kWidth;
+      for (int i = 0; i < count; ++i) {
+        const double x = (first + i + 0.5) - 0.5 * cols;
+        const double u = x * along_x + y * along_y;
+        const double v = x * along_y - y * along_x;
+        across[i] = -0.5 * v * v * inv_sigma * inv_sigma;
+        far_end[i] = -((length - u) * inv_sigma) / std::numbers::sqrt2;
+        near_end[i] = -(-u * inv_sigma) / std::numbers::sqrt2;
       }
-    }
-    for (int i = count; i < kBatch; ++i) across[i] = far_end[i] = near_end[i] = 0.0;  // unused
-    ExpBatch(across.data());
-    ErfcBatch(far_end.data());
-    ErfcBatch(near_end.data());
-    for (int i = 0; i < count; ++i) {
-      const double span = 0.5 * far_end[i] - 0.5 * near_end[i];
-      out[first + i] = across[i] * span * inv_scale;
+      for (int i = count; i < padded; ++i) across[i] = far_end[i] = near_end[i] = 0.0;  // unused
+      ExpBatch(across.data(), padded);
+      ErfcBatch(far_end.data(), padded);
+      ErfcBatch(near_end.data(), padded);
+      double* row = out + static_cast<long>(r) * cols + first;
+      for (int i = 0; i < count; ++i) {
+        const double span = 0.5 * far_end[i] - 0.5 * near_end[i];
+        row[i] = across[i] * span * inv_scale;
+      }
     }
   }
 }

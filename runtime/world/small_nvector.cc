@@ -23,6 +23,20 @@ void LinearSum(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_Vector z)
   const sunrealtype* yd = Data(y);
   sunrealtype* zd = Data(z);
   const bool unit = (a == 1.0 || a == -1.0) || (b == 1.0 || b == -1.0);
+  if (n == 2) {  // the pendulum's size: all loads before the stores, as z may alias x or y
+    const sunrealtype x0 = xd[0], x1 = xd[1], y0 = yd[0], y1 = yd[1];
+    if (!unit && a == b) {
+      zd[0] = a * (x0 + y0);
+      zd[1] = a * (x1 + y1);
+    } else if (!unit && a == -b) {
+      zd[0] = a * (x0 - y0);
+      zd[1] = a * (x1 - y1);
+    } else {
+      zd[0] = a * x0 + b * y0;
+      zd[1] = a * x1 + b * y1;
+    }
+    return;
+  }
   if (!unit && a == b) {
     for (sunindextype i = 0; i < n; ++i) zd[i] = a * (xd[i] + yd[i]);
   } else if (!unit && a == -b) {
@@ -80,6 +94,10 @@ sunrealtype WrmsNorm(N_Vector x, N_Vector w) {
   const sunrealtype* xd = Data(x);
   const sunrealtype* wd = Data(w);
   const sunindextype n = Length(x);
+  if (n == 2) {
+    const sunrealtype p0 = xd[0] * wd[0], p1 = xd[1] * wd[1];
+    return std::sqrt((0.0 + p0 * p0 + p1 * p1) * 0.5);  // / 2 and * 0.5 are both exact
+  }
   sunrealtype sum = 0.0;
   for (sunindextype i = 0; i < n; ++i) {
     const sunrealtype p = xd[i] * wd[i];

@@ -61,11 +61,9 @@ struct Vectors {
   N_Vector x, y, z;
 };
 
-TEST(SmallNVectorTest, KernelsRoundLikeTheLibrary) {
+// Every kernel on the same inputs, lean and stock.
+void CompareKernels(const std::vector<double>& xv, const std::vector<double>& yv) {
   const Context context;
-  const double inf = std::numeric_limits<double>::infinity();
-  const std::vector<double> xv = {0.1, -3.7e-9, 0.0, -0.0, 1e300, 7.25, -inf};
-  const std::vector<double> yv = {0.3, 2.9e-9, -0.0, -0.0, 1e300, -7.25, 2.0};
   Vectors stock(context.get(), false, xv, yv);
   Vectors lean(context.get(), true, xv, yv);
   auto both = [&](auto&& operation) {
@@ -100,9 +98,23 @@ TEST(SmallNVectorTest, KernelsRoundLikeTheLibrary) {
   both([&](Vectors& v) { N_VInv(v.x, v.z); });
   both([&](Vectors& v) {
     N_VConst(N_VMaxNorm(v.x), v.z);
-    NV_Ith_S(v.z, 1) = N_VWrmsNorm(v.y, v.y);
-    NV_Ith_S(v.z, 2) = N_VWrmsNorm(v.x, v.y);
+    NV_Ith_S(v.z, 0) = N_VWrmsNorm(v.y, v.y);
+    NV_Ith_S(v.z, 1) = N_VWrmsNorm(v.x, v.y);
   });
+}
+
+TEST(SmallNVectorTest, KernelsRoundLikeTheLibrary) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const std::vector<double> xv = {0.1, -3.7e-9, 0.0, -0.0, 1e300, 7.25, -inf, 1e-310};
+  const std::vector<double> yv = {0.3, 2.9e-9, -0.0, -0.0, 1e300, -7.25, 2.0, 3e-310};
+  {
+    SCOPED_TRACE("length 8");
+    CompareKernels(xv, yv);
+  }
+  for (size_t i = 0; i + 1 < xv.size(); ++i) {  // the pendulum's length
+    SCOPED_TRACE(testing::Message() << "length 2 from " << i);
+    CompareKernels({xv[i], xv[i + 1]}, {yv[i], yv[i + 1]});
+  }
 }
 
 TEST(SmallNVectorTest, ClonesInheritTheKernels) {
