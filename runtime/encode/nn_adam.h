@@ -39,16 +39,15 @@ class Adam {
   // Sets step_ and epsilon_ for step number steps_.
   void PrepareStep();
   // The update of [offset, offset + count); accumulates the finiteness probe.
-  void UpdateRange(Eigen::Index offset, Eigen::Index count, const Vec<S>& gradient,
-                   Vec<S>& params);
+  void UpdateRange(Eigen::Index offset, Eigen::Index count, const Vec<S>& gradient, Vec<S>& params);
 
   AdamOptions options_;
   Vec<S> first_;
   Vec<S> second_;
   long steps_ = 0;
   S step_ = 0, epsilon_ = 0;
-  S probe_ = 0;                 // g * 0 summed: 0 while every g seen is finite
-  Eigen::Index updated_ = 0;    // parameters updated in the current step
+  S probe_ = 0;               // g * 0 summed: 0 while every g seen is finite
+  Eigen::Index updated_ = 0;  // parameters updated in the current step
 };
 
 }  // namespace srl::runtime::encode

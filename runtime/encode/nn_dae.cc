@@ -101,9 +101,10 @@ double DaeNetwork<S>::Loss(const Vec<S>& params, const Batch<S>& batch, Vec<S>* 
   // d/dy of (1 / rows) sum_i w_i |y_i - t_i|^2 / D, in place of the error.
   error.array().colwise() *= batch.weights.array() * (S(2) / S(rows * input_size_));
   for (size_t j = decoder_.size(); j-- > 0;) {
-    ActivationBackward(DecoderActivation(j), t.decoder_pre[j], t.decoder_out[j],
-                       t.grad_decoder[j]);
-    Mat<S>& grad_in = j > 0 ? t.grad_decoder[j - 1] : dynamics_ ? t.grad_code : t.grad_encoder.back();
+    ActivationBackward(DecoderActivation(j), t.decoder_pre[j], t.decoder_out[j], t.grad_decoder[j]);
+    Mat<S>& grad_in = j > 0       ? t.grad_decoder[j - 1]
+                      : dynamics_ ? t.grad_code
+                                  : t.grad_encoder.back();
     TiedBackward(decoder_[j], params, DecoderInput(t, j), t.grad_decoder[j], *gradient, &grad_in);
     // Its own bias is final; the shared weights get the encoder's part below.
     BlockReady(sink, decoder_[j].bias_offset, decoder_[j].tied.in);

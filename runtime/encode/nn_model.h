@@ -38,7 +38,8 @@ class GradientSink {
 /// Hands a dense layer's block (weights, then its bias) or a free block to `sink`, if any.
 inline void BlockReady(GradientSink* sink, const DenseBlock& block) {
   if (sink != nullptr) {
-    sink->BlockReady(block.weight_offset, static_cast<Eigen::Index>(block.in) * block.out + block.out);
+    sink->BlockReady(block.weight_offset,
+                     static_cast<Eigen::Index>(block.in) * block.out + block.out);
   }
 }
 inline void BlockReady(GradientSink* sink, Eigen::Index offset, Eigen::Index count) {

@@ -166,9 +166,8 @@ double RunEpoch(const NetworkModel<S>& model, const Samples<S>& samples,
     DrawBatchNoise(model, corruption, rng, batch);
     adam.Begin();
     AdamAsBlocksFinish<S> step(adam, buffers.gradient, params);
-    const double loss =
-        model.Loss(params, batch, &buffers.gradient,
-                   full ? *buffers.full_workspace : *buffers.last_workspace, &step);
+    const double loss = model.Loss(params, batch, &buffers.gradient,
+                                   full ? *buffers.full_workspace : *buffers.last_workspace, &step);
     // Adam reports a gradient that is not finite while it reads it.
     const bool finite_gradient = adam.End();
     if (!std::isfinite(loss) || !finite_gradient) {

@@ -181,8 +181,7 @@ double VaeNetwork<S>::Loss(const Vec<S>& params, const Batch<S>& batch, Vec<S>* 
   t.scale = batch.weights / S(rows);
   OutputLayer(batch.target, gradient != nullptr, t);
   const double loss =
-      static_cast<double>((t.nll + KlToStandardNormal<S>(t.mu, t.sigma)).dot(batch.weights)) /
-      rows;
+      static_cast<double>((t.nll + KlToStandardNormal<S>(t.mu, t.sigma)).dot(batch.weights)) / rows;
   if (gradient == nullptr) return loss;
 
   DecoderBackward(params, t, *gradient, sink);
@@ -222,7 +221,8 @@ void VaeNetwork<S>::DecoderBackward(const Vec<S>& params, Trace& t, Vec<S>& grad
     ActivationBackward(Activation::kRelu, t.decoder_pre[j], t.decoder_out[j],
                        t.grad_decoder_out[j]);
     DenseBackward(decoder_[j], params, j == 0 ? t.code : t.decoder_out[j - 1],
-                  t.grad_decoder_out[j], gradient, j == 0 ? &t.grad_code : &t.grad_decoder_out[j - 1]);
+                  t.grad_decoder_out[j], gradient,
+                  j == 0 ? &t.grad_code : &t.grad_decoder_out[j - 1]);
     BlockReady(sink, decoder_[j]);
   }
 }
@@ -232,7 +232,8 @@ void VaeNetwork<S>::EncoderBackward(const Vec<S>& params, const Mat<S>& input, T
                                     Vec<S>& gradient, GradientSink* sink) const {
   t.grad_encoder_out.resize(encoder_.size());
   const Mat<S>& features = encoder_.empty() ? input : t.encoder_out.back();
-  t.grad_sigma_pre = (t.sigma.array() > static_cast<S>(kMinEncoderSigma)).select(t.grad_sigma, S(0));
+  t.grad_sigma_pre =
+      (t.sigma.array() > static_cast<S>(kMinEncoderSigma)).select(t.grad_sigma, S(0));
   ActivationBackward(Activation::kSquare, t.sigma_pre, t.sigma, t.grad_sigma_pre);
   Mat<S>* grad_features = encoder_.empty() ? nullptr : &t.grad_encoder_out.back();
   DenseBackward(mu_head_, params, features, t.grad_mu, gradient, grad_features);
@@ -243,8 +244,8 @@ void VaeNetwork<S>::EncoderBackward(const Vec<S>& params, const Mat<S>& input, T
   for (size_t i = encoder_.size(); i-- > 0;) {
     ActivationBackward(Activation::kRelu, t.encoder_pre[i], t.encoder_out[i],
                        t.grad_encoder_out[i]);
-    DenseBackward(encoder_[i], params, i == 0 ? input : t.encoder_out[i - 1],
-                  t.grad_encoder_out[i], gradient, i == 0 ? nullptr : &t.grad_encoder_out[i - 1]);
+    DenseBackward(encoder_[i], params, i == 0 ? input : t.encoder_out[i - 1], t.grad_encoder_out[i],
+                  gradient, i == 0 ? nullptr : &t.grad_encoder_out[i - 1]);
     BlockReady(sink, encoder_[i]);
   }
 }

@@ -69,8 +69,8 @@ class VaeNetwork final : public NetworkModel<S> {
     std::vector<Mat<S>> encoder_pre, encoder_out;
     Mat<S> mu, sigma_pre, sigma, z, dynamics_in, code;
     std::vector<Mat<S>> decoder_pre, decoder_out;
-    Mat<S> mean, log_variance;  // log_variance: rows x D for kHead, 1 x 1 otherwise
-    Vec<S> scale, nll;          // w_i / rows; -log p(target_i | z_i)
+    Mat<S> mean, log_variance;      // log_variance: rows x D for kHead, 1 x 1 otherwise
+    Vec<S> scale, nll;              // w_i / rows; -log p(target_i | z_i)
     RowVec<S> residual, precision;  // one row of mean - target and of e^-lv
     Mat<S> grad_mean, grad_log_variance, grad_code, grad_dynamics_in, grad_z;
     Mat<S> grad_mu, grad_sigma, grad_sigma_pre;

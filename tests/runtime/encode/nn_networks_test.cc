@@ -258,8 +258,8 @@ TEST(GradientSinkTest, AdamAsBlocksFinishEqualsWholeSteps) {
   ExpectBlockStepsMatchWholeSteps(VaeNetwork<double>(kInput, {8}, 3, 0), false, true);
   ExpectBlockStepsMatchWholeSteps(VaeNetwork<double>(kInput, {9, 6}, 3, 2), false, true);
   ExpectBlockStepsMatchWholeSteps(VaeNetwork<double>(kInput, {}, 3, 0), false, true);
-  ExpectBlockStepsMatchWholeSteps(
-      VaeNetwork<double>(kInput, {8}, 3, 2, DecoderVariance::kConstant), false, true);
+  ExpectBlockStepsMatchWholeSteps(VaeNetwork<double>(kInput, {8}, 3, 2, DecoderVariance::kConstant),
+                                  false, true);
   ExpectBlockStepsMatchWholeSteps(VaeNetwork<double>(kInput, {8}, 3, 0, DecoderVariance::kFixed),
                                   false, true);
 }
