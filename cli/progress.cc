@@ -34,6 +34,12 @@ void ProgressPrinter::OnIteration(const std::string& run, const runtime::Iterati
   char reward[96];
   std::snprintf(reward, sizeof(reward), "reward %.2f (mean policy %.2f)", record.eval_reward,
                 record.eval_mean_policy_reward);
+  // The ETA is the updates' pace: iteration 0 (initial roll-outs, no update) is much cheaper
+  // than an update, so the clock restarts after it and no ETA is promised before an update.
+  if (record.iteration == 0) {
+    run_started_ = Clock::now();
+    first_iteration_ = 1;
+  }
   const double elapsed = std::chrono::duration<double>(Clock::now() - run_started_).count();
   const int done = record.iteration - first_iteration_ + 1;
   const int left = iterations - record.iteration;

@@ -2,11 +2,13 @@
 #include <algorithm>
 #include <filesystem>
 #include <ostream>
+#include <thread>
 
 #include "cli/command.h"
 #include "cli/flags.h"
 #include "cli/load.h"
 #include "cli/progress.h"
+#include "cli/run_workers.h"
 #include "runtime/core/atomic_file.h"
 #include "runtime/report/summary_table.h"
 #include "runtime/run/run_key.h"
@@ -23,6 +25,7 @@ const std::vector<FlagSpec>& RunFlags() {
       {"run", "NAME", "run only the run named exactly NAME (repeatable)"},
       {"fresh", "", "ignore checkpoints and start every run from the beginning"},
       {"quiet", "", "print only the summary table and failures"},
+      {"jobs", "N", "run up to N runs at once, each in its own process (default: the cores)", 'j'},
       IncludeDirFlag(),
   };
   return flags;
@@ -30,9 +33,11 @@ const std::vector<FlagSpec>& RunFlags() {
 
 constexpr const char* kRunHelp =
     "usage: srl run FILE [--set KEY=VALUE]... [--out DIR] [--only TEXT]... [--run NAME]...\n"
-    "               [--fresh] [--quiet] [--include-dir DIR]...\n\n"
-    "Trains and evaluates every run of the experiment (variants x sweep points x seeds), one\n"
-    "after another, writing DIR/<run name>/ with curve.csv, timings.csv, manifest.json and a\n"
+    "               [--fresh] [--quiet] [--include-dir DIR]... [-j N]\n\n"
+    "Trains and evaluates every run of the experiment (variants x sweep points x seeds), up to\n"
+    "N at a time in worker processes (-j, default the number of cores; each run's records are\n"
+    "the same as when it runs alone), writing DIR/<run name>/ with curve.csv, timings.csv,\n"
+    "manifest.json, log.txt (a worker's messages) and a\n"
     "checkpoint; a run started again resumes from its checkpoint. Ends with a summary table\n"
     "(final reward and area under the curve, mean ± std over seeds). Exit code 1 if any run\n"
     "failed (the failure is in its manifest.json), 2 on bad input.\n\n"
@@ -111,10 +116,47 @@ int RunRun(const Invocation& in) {
   const ProgressPrinter::Mode mode = flags->Has("quiet")  ? ProgressPrinter::Mode::kQuiet
                                      : in.err_is_terminal ? ProgressPrinter::Mode::kTerminal
                                                           : ProgressPrinter::Mode::kLines;
-  ProgressPrinter progress(in.err, mode, static_cast<int>(runs.size()));
+  const std::optional<long> jobs = flags->Value("jobs")
+                                       ? ParseCount(*flags->Value("jobs"))
+                                       : std::optional<long>(std::max(1u, std::thread::hardware_concurrency()));
+  if (!jobs || *jobs < 1) {
+    in.err << "srl run: error: -j takes a whole number of at least 1\n";
+    return kExitBadInput;
+  }
   std::vector<runtime::RunResult> results;
   int failures = 0;
-  for (size_t i = 0; i < runs.size(); ++i) {
+  auto report_failure = [&](const std::string& name, const std::optional<runtime::RunFailure>& f) {
+    ++failures;
+    in.err << "srl run: error: " << name << " failed";
+    if (f) {
+      in.err << " in " << f->stage;
+      if (f->iteration >= 0) in.err << " at iteration " << f->iteration;
+      in.err << ": " << f->message;
+    }
+    in.err << "\n";
+  };
+  const bool in_workers = *jobs > 1 && runs.size() > 1;
+  if (in_workers) {
+    WorkerJobOptions job;
+    job.experiment_file = path;
+    job.out = out;
+    job.jobs = static_cast<int>(*jobs);
+    for (const std::string& set : flags->Values("set")) job.worker_flags.insert(job.worker_flags.end(), {"--set", set});
+    for (const std::string& dir : flags->Values("include-dir")) {
+      job.worker_flags.insert(job.worker_flags.end(), {"--include-dir", dir});
+    }
+    if (flags->Has("fresh")) job.worker_flags.push_back("--fresh");
+    job.progress = mode == ProgressPrinter::Mode::kQuiet      ? WorkerJobOptions::Progress::kQuiet
+                   : mode == ProgressPrinter::Mode::kTerminal ? WorkerJobOptions::Progress::kTerminal
+                                                              : WorkerJobOptions::Progress::kLines;
+    const std::vector<WorkerRunOutcome> outcomes = ExecuteRunsInWorkers(runs, job, in.err);
+    for (size_t i = 0; i < runs.size(); ++i) {
+      if (outcomes[i].failed) report_failure(runs[i]->name, outcomes[i].failure);
+      results.push_back({runtime::RunGroup(runs[i]->name), outcomes[i].records, outcomes[i].failed});
+    }
+  }
+  ProgressPrinter progress(in.err, mode, static_cast<int>(runs.size()));
+  for (size_t i = 0; !in_workers && i < runs.size(); ++i) {
     const lang::RunSpec& run = *runs[i];
     runtime::RunOptions options;
     options.folder = (std::filesystem::path(out) / run.name).string();
@@ -133,16 +175,7 @@ int RunRun(const Invocation& in) {
     }
     progress.EndRun();
     const bool failed = outcome.status != runtime::RunStatus::kCompleted;
-    if (failed) {
-      ++failures;
-      in.err << "srl run: error: " << run.name << " failed";
-      if (outcome.failure) {
-        in.err << " in " << outcome.failure->stage;
-        if (outcome.failure->iteration >= 0) in.err << " at iteration " << outcome.failure->iteration;
-        in.err << ": " << outcome.failure->message;
-      }
-      in.err << "\n";
-    }
+    if (failed) report_failure(run.name, outcome.failure);
     results.push_back({runtime::RunGroup(run.name), outcome.records, failed});
   }
   const std::string table = runtime::SummaryMarkdown(runtime::Summarize(results));

@@ -164,12 +164,14 @@ TEST_F(CliTest, GraphReportsASizeMismatchNamingBothEnds) {
   ExpectGolden(r.err, "size_mismatch.golden.stderr");
 }
 
+// The first run goes through two worker processes, the second runs one run after another in
+// this process: the records must not depend on which.
 TEST_F(CliTest, RunWritesRecordsAndASummaryAndIsReproducible) {
   const std::string a = (scratch_ / "a").string(), b = (scratch_ / "b").string();
-  const Result first = Srl("run experiments/tiny/pendulum_state.srl --quiet --out " + a);
+  const Result first = Srl("run experiments/tiny/pendulum_state.srl --quiet -j 2 --out " + a);
   ASSERT_EQ(first.exit_code, 0) << first.err;
   EXPECT_NE(first.out.find("| tiny_pendulum_state | 2 |"), std::string::npos) << first.out;
-  const Result second = Srl("run experiments/tiny/pendulum_state.srl --quiet --out " + b);
+  const Result second = Srl("run experiments/tiny/pendulum_state.srl --quiet -j 1 --out " + b);
   ASSERT_EQ(second.exit_code, 0) << second.err;
   for (const char* seed : {"seed-0", "seed-1"}) {
     const std::string run = std::string("/tiny_pendulum_state/") + seed;
@@ -178,6 +180,20 @@ TEST_F(CliTest, RunWritesRecordsAndASummaryAndIsReproducible) {
     EXPECT_EQ(Slurp(a + run + "/curve.csv"), Slurp(b + run + "/curve.csv"));
   }
   EXPECT_EQ(first.out, second.out);
+  EXPECT_EQ(Slurp(a + "/tiny_pendulum_state/summary.md"), Slurp(b + "/tiny_pendulum_state/summary.md"));
+}
+
+TEST_F(CliTest, ParallelRunPrintsTheWholeJobsProgress) {
+  const Result run =
+      Srl("run experiments/tiny/pendulum_state.srl -j 2 --out " + (scratch_ / "ok").string());
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  // No ETA before an update is done (iteration 0 is no measure of an update's cost); the
+  // last line counts every run and every update.
+  const std::string first_line = run.err.substr(0, run.err.find('\n'));
+  EXPECT_NE(first_line.find("updates 0/4"), std::string::npos) << run.err;
+  EXPECT_NE(first_line.find("ETA ?"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("[2/2 runs done, 0 running] updates 4/4"), std::string::npos) << run.err;
+  EXPECT_TRUE(fs::exists(scratch_ / "ok/tiny_pendulum_state/seed-1/log.txt"));
 }
 
 TEST_F(CliTest, KilledRunResumesToTheSameRecords) {
