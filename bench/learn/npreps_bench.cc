@@ -96,9 +96,9 @@ Eigen::VectorXd ImageFeatures(const Eigen::Vector2d& s, const Eigen::Vector2d& b
 }
 
 template <typename FeatureFn>
-SampleBatch MakeBatch(FeatureFn features, uint64_t seed) {
+SampleBatch MakeBatch(FeatureFn features, uint64_t seed, int rollouts = kRollouts) {
   Rng rng(seed);
-  const int n = kRollouts * kSteps;
+  const int n = rollouts * kSteps;
   const int d = static_cast<int>(features(Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()).size());
   SampleBatch batch;
   batch.x.resize(n, d);
@@ -108,7 +108,7 @@ SampleBatch MakeBatch(FeatureFn features, uint64_t seed) {
   batch.gamma = 0.98;
   if (d == 800) batch.layout.block_sizes = {400, 400};
   int i = 0;
-  for (int r = 0; r < kRollouts; ++r) {
+  for (int r = 0; r < rollouts; ++r) {
     Eigen::Vector2d s(std::numbers::pi + Normal(rng, 0.0, 0.1), 0.0), before = s;
     for (int t = 0; t < kSteps; ++t, ++i) {
       const double torque = std::clamp(Normal(rng, 0.0, kMaxTorque), -kMaxTorque, kMaxTorque);
@@ -126,9 +126,10 @@ SampleBatch MakeBatch(FeatureFn features, uint64_t seed) {
   return batch;
 }
 
-const SampleBatch& LatentBatch() {
+const SampleBatch& LatentBatch(int rollouts = kRollouts) {
   static const SampleBatch batch = MakeBatch(LatentFeatures, 7);
-  return batch;
+  static const SampleBatch twice = MakeBatch(LatentFeatures, 7, 2 * kRollouts);
+  return rollouts == kRollouts ? batch : twice;
 }
 const SampleBatch& ImageBatch() {
   static const SampleBatch batch = MakeBatch(ImageFeatures, 7);
@@ -166,10 +167,16 @@ void RunUpdate(benchmark::State& state, const SampleBatch& batch, HessianMode mo
   state.counters["accepted"] = last.dual_accepted ? 1 : 0;
   state.counters["cv_evaluations"] = last.cv_evaluations;
   state.counters["policy_evaluations"] = last.policy.evaluations;
+  state.counters["n"] = last.n;
+  state.counters["core_s"] = (total.kernels + total.embedding + total.dual) / runs;
+  state.counters["update_s"] =
+      (total.kernels + total.cv + total.embedding + total.dual + total.policy) / runs;
 }
 
+// Arguments: Hessian mode, roll-outs of 50 steps (30: n = 1500; 60: n = 3000).
 void BM_NpRepsUpdateLatent(benchmark::State& state) {
-  RunUpdate(state, LatentBatch(), static_cast<HessianMode>(state.range(0)));
+  RunUpdate(state, LatentBatch(static_cast<int>(state.range(1))),
+            static_cast<HessianMode>(state.range(0)));
 }
 void BM_NpRepsUpdateImage(benchmark::State& state) {
   RunUpdate(state, ImageBatch(), static_cast<HessianMode>(state.range(0)));
@@ -267,7 +274,8 @@ BENCHMARK(BM_Dual)
     ->Iterations(1)
     ->Repetitions(3);
 BENCHMARK(BM_NpRepsUpdateLatent)
-    ->Arg(static_cast<int>(HessianMode::kExact))
+    ->Args({static_cast<int>(HessianMode::kExact), kRollouts})
+    ->Args({static_cast<int>(HessianMode::kExact), 2 * kRollouts})
     ->Unit(benchmark::kSecond)
     ->Iterations(1)
     ->Repetitions(3);
