@@ -38,7 +38,7 @@ std::string LoadedBlas() {
   std::string out = error ? path : real.string();
   using ConfigFn = char* (*)();
   if (auto config = reinterpret_cast<ConfigFn>(dlsym(RTLD_DEFAULT, "openblas_get_config"))) {
-    out += std::string(" (OpenBLAS ") + config() + ")";
+    out += std::string(" (") + config() + ")";
   }
   return out;
 }

@@ -1,7 +1,7 @@
 // The true-state pendulum learns the swing-up (docs/algorithms.md 6, 7): averaged over 5 seeds
 // the evaluation reward per step rises from about -97 to better than -35 within 20 iterations
 // (220 roll-outs), and once the mean curve has flattened no iteration loses more than a few
-// units. One core: about 45 minutes in a -DSRL_NATIVE=ON build, about 2 hours portable.
+// units. One core: about 45 minutes in a native build of the previous learner, about 2 hours portable.
 #include <gtest/gtest.h>
 
 #include "tests/learning/learning_runs.h"

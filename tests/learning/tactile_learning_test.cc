@@ -1,7 +1,7 @@
 // The tactile task learns from the 228 electrode values through the VAE (the paper III-C,
 // Fig. 7 left): averaged over 5 seeds the evaluation reward per step improves clearly and
 // stably, and the final mean policy keeps the pole within 1 degree of the centre in roll-outs
-// of at least 10 steps. One core: about 17 minutes in a -DSRL_NATIVE=ON build, 45 portable.
+// of at least 10 steps. One core: about 17 minutes in a native build of the previous learner, 45 portable.
 #include <gtest/gtest.h>
 
 #include "runtime/core/atomic_file.h"
