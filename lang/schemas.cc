@@ -341,6 +341,14 @@ std::vector<FieldSchema> NprepsKeys() {
       Key("noise_floor", "smallest policy noise std, as a fraction of the action limit")
           .Fraction(0.001, "0.1 %")
           .Unit(),
+      Key("policy_target",
+          "action the policy is regressed on: clipped (what the world executed) or sampled "
+          "(the policy's draw before clipping)")
+          .Enum({"clipped", "sampled"}),
+      Key("policy_weights",
+          "scale of the policy regression's sample weights: mean (w = n p) or max "
+          "(largest weight 1, the papers' exp(delta / eta))")
+          .Enum({"mean", "max"}),
   };
 }
 

@@ -74,6 +74,13 @@ class Policy {
   /// With explore = false the policy returns its mean action and draws nothing.
   virtual Eigen::MatrixXd Act(const Eigen::MatrixXd& features, std::span<Rng> rngs,
                               bool explore) const = 0;
+  /// For a policy that draws each action dimension from an independent Gaussian: its mean and
+  /// std at every feature row (rows x action_size), before any clipping. Draws nothing.
+  /// Returns false, writing nothing, for any other policy.
+  virtual bool Distribution(const Eigen::MatrixXd& /*features*/, Eigen::MatrixXd* /*mean*/,
+                            Eigen::MatrixXd* /*std*/) const {
+    return false;
+  }
 };
 
 }  // namespace srl::runtime

@@ -238,6 +238,14 @@ DualSolution SolveDual(const DualProblem& problem, const DualSolverOptions& opti
                                            options.subspace_width,
                                            options.subspace_power_iterations);
   }
+  double effective_rank = 0.0;
+  if (subspace && basis.singular_values.size() > 0) {
+    const Eigen::ArrayXd power = basis.singular_values.array().square();
+    const Eigen::ArrayXd share = power / power.sum();
+    double entropy = 0.0;
+    for (double q : share) entropy -= q > 0.0 ? q * std::log(q) : 0.0;
+    effective_rank = std::exp(entropy);
+  }
   struct Attempt {
     ReducedSolve solve;
     int rank = 0;
@@ -305,6 +313,7 @@ DualSolution SolveDual(const DualProblem& problem, const DualSolverOptions& opti
   out.start_eta = start * scale;
   out.subspace_rank = rank;
   out.subspace_gap_bound = gap_bound * scale;
+  out.bellman_effective_rank = effective_rank;
   if (!out.accepted && !solve.converged) {
     std::ostringstream message;
     message << "Ipopt returned " << solve.ipopt_status << " after " << solve.ipopt_iterations

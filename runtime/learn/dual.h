@@ -118,6 +118,9 @@ struct DualSolution {
   /// the restricted minimum can lie above the full one, in reward units.
   int subspace_rank = 0;
   double subspace_gap_bound = 0.0;
+  /// exp of the entropy of D's normalised squared singular values s_k^2 / sum s^2 over the
+  /// captured spectrum (0 when solved in all variables): how many directions carry D.
+  double bellman_effective_rank = 0.0;
   /// Whether the acceptance test passed.
   bool accepted = false;
   /// eta at its lower bound with KL < epsilon: the KL bound does not bind (a valid optimum).

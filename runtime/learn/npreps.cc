@@ -66,6 +66,15 @@ void CheckBatch(const NpRepsConfig& config, const SampleBatch& batch,
   CheckFiniteRows(batch.x, "feature in x", "learn.kernels");
   CheckFiniteRows(batch.x_next, "feature in x_next", "learn.kernels");
   CheckFiniteRows(batch.actions, "action", "learn.kernels");
+  if (batch.sampled_actions.size() > 0) {
+    if (batch.sampled_actions.rows() != n || batch.sampled_actions.cols() != batch.actions.cols()) {
+      throw std::invalid_argument("learn: sampled actions are " +
+                                  std::to_string(batch.sampled_actions.rows()) + "x" +
+                                  std::to_string(batch.sampled_actions.cols()) + ", actions " +
+                                  std::to_string(n) + "x" + std::to_string(batch.actions.cols()));
+    }
+    CheckFiniteRows(batch.sampled_actions, "sampled action", "learn.kernels");
+  }
   for (Eigen::Index i = 0; i < n; ++i) {
     if (!std::isfinite(batch.rewards[i])) {
       throw NumericalError("learn.dual", "non-finite reward at transition " + std::to_string(i));
@@ -106,6 +115,8 @@ void RecordDual(const DualSolution& solution, UpdateReport& report) {
   report.solver_iterations = solution.solver_iterations;
   report.dual_accepted = solution.accepted;
   report.weights = solution.weights;
+  report.bellman_rank = solution.subspace_rank;
+  report.bellman_effective_rank = solution.bellman_effective_rank;
 }
 
 }  // namespace
@@ -132,6 +143,23 @@ std::optional<HessianMode> ParseHessianMode(std::string_view text) {
 std::optional<PolicyFitMethod> ParsePolicyFitMethod(std::string_view text) {
   if (text == "heldout") return PolicyFitMethod::kHeldOut;
   if (text == "evidence") return PolicyFitMethod::kEvidence;
+  return std::nullopt;
+}
+
+std::string_view ToString(PolicyTarget target) {
+  return target == PolicyTarget::kSampled ? "sampled" : "clipped";
+}
+std::string_view ToString(PolicyWeightScale scale) {
+  return scale == PolicyWeightScale::kMax ? "max" : "mean";
+}
+std::optional<PolicyTarget> ParsePolicyTarget(std::string_view text) {
+  if (text == "sampled") return PolicyTarget::kSampled;
+  if (text == "clipped") return PolicyTarget::kClipped;
+  return std::nullopt;
+}
+std::optional<PolicyWeightScale> ParsePolicyWeightScale(std::string_view text) {
+  if (text == "max") return PolicyWeightScale::kMax;
+  if (text == "mean") return PolicyWeightScale::kMean;
   return std::nullopt;
 }
 
@@ -215,7 +243,14 @@ UpdateResult NpRepsUpdate(const NpRepsConfig& config, const SampleBatch& batch,
   timer.Lap(report.seconds.dual, report.cpu_seconds.dual);
 
   // Policy.
-  RffPolicyFit fit = FitRffPolicy(batch.x, batch.actions, solution.weights, rollouts, median_state,
+  const bool sampled =
+      config.policy_target == PolicyTarget::kSampled && batch.sampled_actions.size() > 0;
+  const Eigen::MatrixXd& target = sampled ? batch.sampled_actions : batch.actions;
+  const Eigen::VectorXd policy_weights = config.policy_weights == PolicyWeightScale::kMax
+                                             ? Eigen::VectorXd(solution.weights /
+                                                               solution.weights.maxCoeff())
+                                             : solution.weights;
+  RffPolicyFit fit = FitRffPolicy(batch.x, target, policy_weights, rollouts, median_state,
                                   action_limit, PolicyOptions(config), DeriveSeed(seed, "rff"));
   result.policy = std::move(fit.policy);
   report.policy = fit.hyper;

@@ -26,6 +26,11 @@ std::string_view ToString(PolicyFitMethod method);
 std::optional<RepresenterSet> ParseRepresenterSet(std::string_view text);
 std::optional<HessianMode> ParseHessianMode(std::string_view text);
 std::optional<PolicyFitMethod> ParsePolicyFitMethod(std::string_view text);
+/// policy_target = sampled | clipped, policy_weights = max | mean.
+std::string_view ToString(PolicyTarget target);
+std::string_view ToString(PolicyWeightScale scale);
+std::optional<PolicyTarget> ParsePolicyTarget(std::string_view text);
+std::optional<PolicyWeightScale> ParsePolicyWeightScale(std::string_view text);
 
 /// Learner settings; comments name the language key. Defaults: docs/algorithms.md 10.
 struct NpRepsConfig {
@@ -42,6 +47,8 @@ struct NpRepsConfig {
   PolicyFitMethod policy_fit = PolicyFitMethod::kHeldOut;  // policy_fit
   double initial_std_fraction = 1.0;                       // initial_std: sigma0 / u_max
   double noise_floor_fraction = 1e-3;                      // noise_floor: sigma_n floor / u_max
+  PolicyTarget policy_target = PolicyTarget::kClipped;     // policy_target
+  PolicyWeightScale policy_weights = PolicyWeightScale::kMean;  // policy_weights
 
   /// One message per problem ("epsilon = -1: must be > 0"); empty when valid.
   std::vector<std::string> Validate() const;
@@ -62,6 +69,8 @@ struct NpRepsConfig {
     v("policy_fit", policy_fit);
     v("initial_std", initial_std_fraction);
     v("noise_floor", noise_floor_fraction);
+    v("policy_target", policy_target);
+    v("policy_weights", policy_weights);
   }
 };
 
@@ -69,7 +78,10 @@ struct NpRepsConfig {
 struct SampleBatch {
   Eigen::MatrixXd x;        ///< n x d features of s_i
   Eigen::MatrixXd x_next;   ///< n x d features of s'_i
-  Eigen::MatrixXd actions;  ///< n x k clipped commanded actions
+  Eigen::MatrixXd actions;  ///< n x k clipped commanded actions (what k_sa and the reward see)
+  /// n x k actions the policy drew before clipping (the regression target with
+  /// policy_target = sampled); empty = the clipped actions.
+  Eigen::MatrixXd sampled_actions;
   Eigen::VectorXd rewards;  ///< n
   /// Roll-out of each transition; a roll-out's transitions are contiguous and in time order,
   /// so its first transition's x is the roll-out's initial state.
@@ -106,6 +118,9 @@ struct UpdateReport {
   double cv_error = 0.0;
   int cv_evaluations = 0;
   PolicyHyperParameters policy;
+  /// Dimension of the dual's subspace and D's effective rank (DualSolution).
+  int bellman_rank = 0;
+  double bellman_effective_rank = 0.0;
   /// Importance weights w = n p (mean 1).
   Eigen::VectorXd weights;
   int n = 0;

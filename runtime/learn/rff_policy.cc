@@ -251,6 +251,15 @@ Eigen::MatrixXd RffPolicy::Act(const Eigen::MatrixXd& features, std::span<Rng> r
   return DrawGaussian(mean, row_std, Eigen::VectorXd::Ones(mean.cols()), rngs);
 }
 
+bool RffPolicy::Distribution(const Eigen::MatrixXd& features, Eigen::MatrixXd* mean,
+                             Eigen::MatrixXd* std) const {
+  CheckRows(features, features_.input_size(), {}, false);
+  const Eigen::MatrixXd phi = Features(features);
+  *mean = PredictiveMean(fit_, phi);
+  *std = PredictiveVariance(fit_, phi).array().sqrt().matrix().replicate(1, mean->cols());
+  return true;
+}
+
 Eigen::MatrixXd RffPolicy::ActClipped(const Eigen::MatrixXd& features, std::span<Rng> rngs,
                                       bool explore) const {
   return ClipActions(Act(features, rngs, explore), action_limit_);
@@ -268,6 +277,13 @@ Eigen::MatrixXd GaussianInitialPolicy::Act(const Eigen::MatrixXd& features, std:
   const Eigen::MatrixXd zero = Eigen::MatrixXd::Zero(features.rows(), std_.size());
   if (!explore) return zero;
   return DrawGaussian(zero, Eigen::VectorXd::Ones(features.rows()), std_, rngs);
+}
+
+bool GaussianInitialPolicy::Distribution(const Eigen::MatrixXd& features, Eigen::MatrixXd* mean,
+                                         Eigen::MatrixXd* std) const {
+  *mean = Eigen::MatrixXd::Zero(features.rows(), std_.size());
+  *std = std_.transpose().replicate(features.rows(), 1);
+  return true;
 }
 
 Eigen::MatrixXd GaussianInitialPolicy::ActClipped(const Eigen::MatrixXd& features,

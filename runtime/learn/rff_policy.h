@@ -75,6 +75,9 @@ class RffPolicy : public Policy {
   /// Act, then clipped to the action limit.
   Eigen::MatrixXd ActClipped(const Eigen::MatrixXd& features, std::span<Rng> rngs,
                              bool explore) const;
+  /// Mean and predictive std (the same for every dimension) before clipping.
+  bool Distribution(const Eigen::MatrixXd& features, Eigen::MatrixXd* mean,
+                    Eigen::MatrixXd* std) const override;
   Eigen::MatrixXd Mean(const Eigen::MatrixXd& features) const;
   /// Predictive variance, the same for every action dimension.
   Eigen::VectorXd Variance(const Eigen::MatrixXd& features) const;
@@ -102,6 +105,9 @@ class GaussianInitialPolicy : public Policy {
                       bool explore) const override;
   Eigen::MatrixXd ActClipped(const Eigen::MatrixXd& features, std::span<Rng> rngs,
                              bool explore) const;
+  /// Mean 0 and std sigma0 at every row.
+  bool Distribution(const Eigen::MatrixXd& features, Eigen::MatrixXd* mean,
+                    Eigen::MatrixXd* std) const override;
   const Eigen::VectorXd& std() const { return std_; }
 
  private:
@@ -112,6 +118,20 @@ class GaussianInitialPolicy : public Policy {
 enum class PolicyFitMethod {
   kHeldOut,   ///< weighted two-fold held-out log predictive density (default)
   kEvidence,  ///< type-II ML with the exact tempered evidence on all data
+};
+
+/// What the policy is regressed on: the action it drew (before the world clips it, as public
+/// REPS code does) or the clipped action the world executed.
+enum class PolicyTarget {
+  kSampled,
+  kClipped,
+};
+
+/// Scale of the sample weights in the policy regression: largest weight 1 (w_i =
+/// exp(delta_i / eta) with max delta = 0, the papers' form) or mean 1 (w = n p).
+enum class PolicyWeightScale {
+  kMax,
+  kMean,
 };
 
 struct RffPolicyOptions {

@@ -56,6 +56,19 @@ const std::vector<Column>& Columns() {
              }},
       SRL_INT_COLUMN(solver_iterations),
       SRL_DOUBLE_COLUMN(lambda),
+      SRL_DOUBLE_COLUMN(policy_noise_std),
+      SRL_DOUBLE_COLUMN(policy_std_mean),
+      SRL_DOUBLE_COLUMN(policy_std_min),
+      SRL_DOUBLE_COLUMN(policy_std_max),
+      SRL_DOUBLE_COLUMN(at_limit),
+      SRL_DOUBLE_COLUMN(policy_kl),
+      Column{"state_lengths", [](const IterationRecord& r) { return r.state_lengths; },
+             [](const std::string& s, IterationRecord& r) {
+               r.state_lengths = s;
+               return s.find_first_of(",\"\n") == std::string::npos;
+             }},
+      SRL_INT_COLUMN(bellman_rank),
+      SRL_DOUBLE_COLUMN(bellman_effective_rank),
       SRL_DOUBLE_COLUMN(encoder_loss),
       SRL_DOUBLE_COLUMN(encoder_reconstruction),
   };

@@ -25,6 +25,16 @@ struct IterationRecord {
   std::string solver_status;
   int solver_iterations = 0;
   double lambda = 0.0;
+  // Exploration diagnostics of the update (docs/learner.md, "Diagnostics")
+  double policy_noise_std = 0.0;   // sigma_n of the new policy
+  double policy_std_mean = 0.0;    // its predictive std over the window's states
+  double policy_std_min = 0.0;
+  double policy_std_max = 0.0;
+  double at_limit = 0.0;           // fraction of window actions sampled at or past the limit
+  double policy_kl = 0.0;          // mean KL(new || previous) over the previous policy's states
+  std::string state_lengths;       // k_s bandwidths per group, space-separated
+  int bellman_rank = 0;            // dimension of the dual's subspace
+  double bellman_effective_rank = 0.0;
   // Encoder refit (absent when the encoder is not trained at this iteration)
   double encoder_loss = 0.0;
   double encoder_reconstruction = 0.0;

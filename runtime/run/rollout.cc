@@ -18,7 +18,8 @@ struct ActiveRollout {
   RolloutStreams streams;
   Eigen::VectorXd state;
   Eigen::VectorXd observation;
-  std::vector<double> states, observations, actions, executed_actions, rewards;
+  std::vector<double> states, observations, actions, sampled_actions, executed_actions, rewards;
+  std::vector<double> policy_mean, policy_std;
 };
 
 void Append(std::vector<double>& rows, const Eigen::VectorXd& row) {
@@ -42,6 +43,11 @@ Rollout Finish(const ActiveRollout& active, uint64_t index, EndReason reason, co
   rollout.states = ToMatrix(active.states, sizes.state);
   rollout.observations = ToMatrix(active.observations, sizes.observation);
   rollout.actions = ToMatrix(active.actions, sizes.action);
+  rollout.sampled_actions = ToMatrix(active.sampled_actions, sizes.action);
+  if (!active.policy_mean.empty()) {
+    rollout.policy_mean = ToMatrix(active.policy_mean, sizes.action);
+    rollout.policy_std = ToMatrix(active.policy_std, sizes.action);
+  }
   rollout.executed_actions = ToMatrix(active.executed_actions, sizes.action);
   rollout.rewards = Eigen::Map<const Eigen::VectorXd>(
       active.rewards.data(), static_cast<Eigen::Index>(active.rewards.size()));
@@ -80,6 +86,7 @@ EndReason StepOne(const Environment& env, const Sensor& sensor,
   Append(a.states, a.state);
   Append(a.observations, a.observation);
   Append(a.actions, result.clipped_action);
+  Append(a.sampled_actions, action);
   Append(a.executed_actions, result.executed_action);
   a.rewards.push_back(result.reward);
   // The coin is tossed after every step, also the last one allowed, so its stream does not
@@ -138,10 +145,21 @@ std::vector<Rollout> CollectRollouts(const Environment& env, const Sensor& senso
     }
     const Eigen::MatrixXd actions = policy.Act(features, policy_rngs, options.explore);
     CheckRows(actions, n, sizes.action, "policy");
+    Eigen::MatrixXd mean, spread;
+    const bool described =
+        options.record_distribution && policy.Distribution(features, &mean, &spread);
+    if (described) {
+      CheckRows(mean, n, sizes.action, "policy distribution");
+      CheckRows(spread, n, sizes.action, "policy distribution");
+    }
 
     finished.assign(active.size(), false);
     for (size_t i = 0; i < active.size(); ++i) {
       ActiveRollout& a = *active[i];
+      if (described) {
+        Append(a.policy_mean, mean.row(i).transpose());
+        Append(a.policy_std, spread.row(i).transpose());
+      }
       const EndReason reason = StepOne(env, sensor, actions.row(i).transpose(), step, options, a);
       if (reason == EndReason::kNone) continue;
       done[a.slot] = Finish(a, options.first_index + a.slot, reason, sizes);

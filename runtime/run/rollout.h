@@ -33,6 +33,12 @@ struct Rollout {
   Eigen::MatrixXd states;                   // (T+1) x S, true environment state
   Eigen::MatrixXd observations;             // (T+1) x O
   Eigen::MatrixXd actions;                  // T x A, clipped commanded actions
+  Eigen::MatrixXd sampled_actions;          // T x A, the policy's draws before clipping
+  /// T x A mean and std of the policy's action distribution at each step (Policy::
+  /// Distribution), when RolloutOptions::record_distribution was set and the policy is
+  /// Gaussian; 0 x 0 otherwise.
+  Eigen::MatrixXd policy_mean;
+  Eigen::MatrixXd policy_std;
   Eigen::MatrixXd executed_actions;         // T x A, what the plant received (with control noise)
   Eigen::VectorXd rewards;                  // T, reward of (state t, action t)
   EndReason end_reason = EndReason::kNone;  // kReset (the reset coin) or kStepLimit
@@ -54,6 +60,8 @@ struct RolloutOptions {
   /// Append a column with the time since the roll-out started (s) to the features, for
   /// open-loop policies such as SinePolicy.
   bool append_time_feature = false;
+  /// Record the policy's action distribution at every step (Rollout::policy_mean/std).
+  bool record_distribution = false;
 };
 
 /// Collects options.count roll-outs in lockstep: at every step the observations of all active

@@ -12,6 +12,7 @@
 #include "runtime/run/feature_stage.h"
 #include "runtime/run/final_policy.h"
 #include "runtime/run/latent_export.h"
+#include "runtime/run/policy_diagnostics.h"
 #include "runtime/run/run_key.h"
 #include "runtime/run/run_state.h"
 #include "runtime/sense/library_versions.h"
@@ -51,7 +52,12 @@ class RunLoop {
   IterationRecord Evaluate(const Policy& policy, StageTimes& times,
                            std::vector<Rollout>* mean_rollouts = nullptr) const;
   void CollectTraining(const Policy& policy, int iteration, int count, StageTimes& times);
-  learn::SampleBatch WindowBatch(int iteration) const;
+  /// The roll-outs the update of `iteration` learns from.
+  std::vector<const StoredRollout*> Window(int iteration) const;
+  learn::SampleBatch WindowBatch(const std::vector<const StoredRollout*>& window) const;
+  void Diagnose(const Policy& policy, const learn::SampleBatch& batch,
+                const std::vector<const StoredRollout*>& window, int iteration,
+                IterationRecord& record) const;
   /// The roll-outs of the learner's window after the last iteration.
   std::vector<const Rollout*> LastWindow() const;
   void Commit(const IterationRecord& record, const StageTimes& times);
@@ -143,6 +149,7 @@ void RunLoop::CollectTraining(const Policy& policy, int iteration, int count, St
   options.count = count;
   options.explore = true;
   options.max_steps = spec_.Only("world").Integer("max_steps");
+  options.record_distribution = true;
   std::vector<Rollout> rollouts =
       CollectRollouts(*setup_.world, *setup_.sensor, features_.featurizer(), policy, options);
   for (Rollout& r : rollouts) state_.rollouts.push_back({std::move(r), iteration, options.seed});
@@ -157,27 +164,68 @@ std::vector<const Rollout*> RunLoop::LastWindow() const {
   return rollouts;
 }
 
-learn::SampleBatch RunLoop::WindowBatch(int iteration) const {
+std::vector<const StoredRollout*> RunLoop::Window(int iteration) const {
   const int total = static_cast<int>(state_.rollouts.size());
   const int window = iteration == 1 ? total : std::min(total, setup_.loop.window_rollouts());
+  std::vector<const StoredRollout*> rollouts;
+  for (int i = total - window; i < total; ++i) rollouts.push_back(&state_.rollouts[i]);
+  return rollouts;
+}
+
+learn::SampleBatch RunLoop::WindowBatch(const std::vector<const StoredRollout*>& window) const {
   std::vector<const Rollout*> rollouts;
-  for (int i = total - window; i < total; ++i) rollouts.push_back(&state_.rollouts[i].data);
+  for (const StoredRollout* r : window) rollouts.push_back(&r->data);
   const encode::TransitionData transitions = TransitionsOf(rollouts);
   learn::SampleBatch batch;
   batch.x = features_.Features(transitions.obs);
   batch.x_next = features_.Features(transitions.next_obs);
   batch.actions = transitions.actions;
+  batch.sampled_actions.resize(batch.actions.rows(), batch.actions.cols());
   batch.rewards.resize(transitions.obs.rows());
   long row = 0;
   for (size_t r = 0; r < rollouts.size(); ++r) {
     const int steps = rollouts[r]->steps();
     batch.rewards.segment(row, steps) = rollouts[r]->rewards;
+    batch.sampled_actions.middleRows(row, steps) = rollouts[r]->sampled_actions;
     batch.rollout_id.insert(batch.rollout_id.end(), steps, static_cast<int>(r));
     row += steps;
   }
   batch.gamma = 1.0 - setup_.world->reset_probability();
   batch.layout = setup_.layout;
   return batch;
+}
+
+void RunLoop::Diagnose(const Policy& policy, const learn::SampleBatch& batch,
+                       const std::vector<const StoredRollout*>& window, int iteration,
+                       IterationRecord& record) const {
+  // The states the previous policy visited: its roll-outs are the window's newest.
+  long rows = 0;
+  for (const StoredRollout* r : window) rows += r->iteration == iteration - 1 ? r->data.steps() : 0;
+  const Eigen::Index actions = batch.actions.cols();
+  Eigen::MatrixXd x(rows, batch.x.cols()), mean(rows, actions), spread(rows, actions);
+  long row = 0, out = 0;
+  bool described = true;
+  for (const StoredRollout* r : window) {
+    const int steps = r->data.steps();
+    if (r->iteration == iteration - 1) {
+      described = described && r->data.policy_mean.rows() == steps;
+      if (described) {
+        x.middleRows(out, steps) = batch.x.middleRows(row, steps);
+        mean.middleRows(out, steps) = r->data.policy_mean;
+        spread.middleRows(out, steps) = r->data.policy_std;
+      }
+      out += steps;
+    }
+    row += steps;
+  }
+  if (!described) x.resize(0, batch.x.cols());
+  const PolicyDiagnostics d = DiagnosePolicy(policy, batch.x, batch.sampled_actions,
+                                             setup_.world->action_limit(), x, mean, spread);
+  record.policy_std_mean = d.std_mean;
+  record.policy_std_min = d.std_min;
+  record.policy_std_max = d.std_max;
+  record.at_limit = d.at_limit;
+  record.policy_kl = d.kl_from_previous;
 }
 
 void RunLoop::Commit(const IterationRecord& record, const StageTimes& times) {
@@ -219,7 +267,8 @@ void RunLoop::Iteration(int iteration) {
   const Clock::time_point encoder_start = Clock::now();
   const std::optional<encode::TrainSummary> fit = features_.Refit(state_, iteration);
   times.encoder_s = SecondsSince(encoder_start);
-  const learn::SampleBatch batch = WindowBatch(iteration);
+  const std::vector<const StoredRollout*> window = Window(iteration);
+  const learn::SampleBatch batch = WindowBatch(window);
   learn::UpdateResult update = learn::NpRepsUpdate(
       setup_.learner, batch, setup_.world->action_limit(), DeriveSeed(setup_.seed, "learner"));
   const learn::UpdateReport& report = update.report;
@@ -247,6 +296,13 @@ void RunLoop::Iteration(int iteration) {
   record.solver_status = report.solver_status;
   record.solver_iterations = report.solver_iterations;
   record.lambda = report.lambda;
+  record.policy_noise_std = report.policy.noise_std;
+  for (Eigen::Index k = 0; k < report.state_kernel_lengths.size(); ++k) {
+    record.state_lengths += (k ? " " : "") + FormatDouble(report.state_kernel_lengths[k]);
+  }
+  record.bellman_rank = report.bellman_rank;
+  record.bellman_effective_rank = report.bellman_effective_rank;
+  Diagnose(*update.policy, batch, window, iteration, record);
   if (fit) {
     record.encoder_loss = fit->training_loss;
     record.encoder_reconstruction = fit->reconstruction_error;

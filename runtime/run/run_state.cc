@@ -9,7 +9,8 @@ namespace srl::runtime {
 namespace {
 
 constexpr char kMagic[8] = {'S', 'R', 'L', 'C', 'K', 'P', 'T', '1'};
-constexpr uint32_t kFormatVersion = 1;
+// 2: roll-outs carry the sampled (pre-clip) actions and the policy's distribution.
+constexpr uint32_t kFormatVersion = 2;
 
 class Writer {
  public:
@@ -100,6 +101,9 @@ std::string SerializeRunState(const RunState& state, uint64_t config_hash) {
     w.Put<int32_t>(static_cast<int32_t>(r.data.end_reason));
     w.PutMatrix(r.data.states);
     w.PutMatrix(r.data.actions);
+    w.PutMatrix(r.data.sampled_actions);
+    w.PutMatrix(r.data.policy_mean);
+    w.PutMatrix(r.data.policy_std);
     w.PutMatrix(r.data.executed_actions);
     w.PutMatrix(r.data.rewards);
   }
@@ -145,6 +149,9 @@ bool DeserializeRunState(const std::string& bytes, uint64_t config_hash, const S
       s.data.end_reason = static_cast<EndReason>(r.Get<int32_t>());
       s.data.states = r.GetMatrix();
       s.data.actions = r.GetMatrix();
+      s.data.sampled_actions = r.GetMatrix();
+      s.data.policy_mean = r.GetMatrix();
+      s.data.policy_std = r.GetMatrix();
       s.data.executed_actions = r.GetMatrix();
       s.data.rewards = r.GetMatrix();
       s.data.observations =

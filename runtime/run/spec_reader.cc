@@ -36,6 +36,13 @@ bool ParseEnumValue(std::string_view text, learn::PolicyFitMethod& out) {
   return ParseWith(learn::ParsePolicyFitMethod, text, out);
 }
 
+bool ParseEnumValue(std::string_view text, learn::PolicyTarget& out) {
+  return ParseWith(learn::ParsePolicyTarget, text, out);
+}
+bool ParseEnumValue(std::string_view text, learn::PolicyWeightScale& out) {
+  return ParseWith(learn::ParsePolicyWeightScale, text, out);
+}
+
 void SpecReader::operator()(std::string_view key, int& rows, int& cols) {
   const std::vector<int64_t>& dims = Read(key).Dims(key);
   if (dims.size() != 2) {

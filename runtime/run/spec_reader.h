@@ -22,6 +22,8 @@ bool ParseEnumValue(std::string_view text, CameraRenderer& out);
 bool ParseEnumValue(std::string_view text, learn::RepresenterSet& out);
 bool ParseEnumValue(std::string_view text, learn::HessianMode& out);
 bool ParseEnumValue(std::string_view text, learn::PolicyFitMethod& out);
+bool ParseEnumValue(std::string_view text, learn::PolicyTarget& out);
+bool ParseEnumValue(std::string_view text, learn::PolicyWeightScale& out);
 
 /// Visitor for `Config::Visit`: reads each visited key from the spec. Remembers the keys it
 /// read, so tests can compare them with the schema.

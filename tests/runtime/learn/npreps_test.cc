@@ -126,6 +126,36 @@ TEST(NpRepsTest, EvidenceOptionReachesThePolicyStage) {
   EXPECT_GE(evidence.policy.noise_std, 1e-3 * 2.0);
 }
 
+TEST(NpRepsTest, PolicyTargetAndWeightScaleActOnThePolicyFitOnly) {
+  SampleBatch batch = LinearBatch(12, 6, 15);
+  // Draws before clipping: 3 more than what was executed, everywhere.
+  batch.sampled_actions = batch.actions.array() + 3.0;
+  NpRepsConfig config = SmallConfig();
+  config.policy_target = PolicyTarget::kClipped;
+  const UpdateResult clipped = NpRepsUpdate(config, batch, kLimit, 5);
+  config.policy_target = PolicyTarget::kSampled;
+  const UpdateResult sampled = NpRepsUpdate(config, batch, kLimit, 5);
+  // The dual sees the clipped actions either way; the policy follows its target.
+  EXPECT_EQ(sampled.report.dual_value, clipped.report.dual_value);
+  EXPECT_GT(sampled.report.bellman_rank, 0);
+  EXPECT_GE(sampled.report.bellman_effective_rank, 1.0);
+  EXPECT_LE(sampled.report.bellman_effective_rank, sampled.report.bellman_rank);
+  const double shift = (sampled.policy->Mean(batch.x) - clipped.policy->Mean(batch.x)).mean();
+  EXPECT_NEAR(shift, 3.0, 0.3);
+  // Largest weight 1 instead of mean 1: the same samples count n / max(w) times less, so the
+  // posterior is wider.
+  config.policy_weights = PolicyWeightScale::kMax;
+  const UpdateResult max_one = NpRepsUpdate(config, batch, kLimit, 5);
+  EXPECT_EQ(max_one.report.dual_value, sampled.report.dual_value);
+  const RffPolicy& wide = *max_one.policy;
+  const RffPolicy& narrow = *sampled.policy;
+  const Eigen::VectorXd wide_extra =
+      wide.Variance(batch.x).array() - std::pow(wide.fit().noise_std, 2);
+  const Eigen::VectorXd narrow_extra =
+      narrow.Variance(batch.x).array() - std::pow(narrow.fit().noise_std, 2);
+  EXPECT_GT(wide_extra.mean(), narrow_extra.mean());
+}
+
 TEST(NpRepsTest, StatesOnlyRepresenters) {
   NpRepsConfig config = SmallConfig();
   config.representers = RepresenterSet::kStates;
@@ -201,7 +231,11 @@ TEST(NpRepsTest, ConfigValidatesAndNamesParse) {
   EXPECT_EQ(keys, (std::vector<std::string>{"epsilon", "representers", "state_bandwidth",
                                             "cv_representers", "cv_evaluations", "lambda_min",
                                             "lambda_max", "ridge", "hessian", "rff_features",
-                                            "policy_fit", "initial_std", "noise_floor"}));
+                                            "policy_fit", "initial_std", "noise_floor",
+                                            "policy_target", "policy_weights"}));
+  EXPECT_EQ(ParsePolicyTarget(ToString(PolicyTarget::kSampled)), PolicyTarget::kSampled);
+  EXPECT_EQ(ParsePolicyWeightScale(ToString(PolicyWeightScale::kMax)), PolicyWeightScale::kMax);
+  EXPECT_EQ(ParsePolicyTarget("unclipped"), std::nullopt);
 }
 
 }  // namespace

@@ -36,6 +36,15 @@ TEST(IterationRecordTest, CurveCsvRoundTripsEveryField) {
   a.solver_status = "Solve_Succeeded";
   a.solver_iterations = 17;
   a.lambda = 0.01;
+  a.policy_noise_std = 0.03;
+  a.policy_std_mean = 2.5;
+  a.policy_std_min = 0.25;
+  a.policy_std_max = 7.0;
+  a.at_limit = 0.125;
+  a.policy_kl = 0.375;
+  a.state_lengths = "0.5 0.75 2.25";
+  a.bellman_rank = 412;
+  a.bellman_effective_rank = 37.5;
   a.encoder_loss = 3.5;
   a.encoder_reconstruction = 0.125;
   IterationRecord b;
@@ -47,6 +56,9 @@ TEST(IterationRecordTest, CurveCsvRoundTripsEveryField) {
   EXPECT_EQ(CurveCsv(*parsed), csv);
   EXPECT_EQ((*parsed)[0].solver_status, "Solve_Succeeded");
   EXPECT_EQ((*parsed)[0].eval_reward_std, 4.0 / 3.0);
+  EXPECT_EQ((*parsed)[0].state_lengths, "0.5 0.75 2.25");
+  EXPECT_EQ((*parsed)[0].bellman_rank, 412);
+  EXPECT_EQ((*parsed)[0].policy_kl, 0.375);
 }
 
 TEST(IterationRecordTest, ParseRejectsTruncatedRow) {

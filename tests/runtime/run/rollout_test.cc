@@ -2,10 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
 #include "runtime/core/errors.h"
+#include "runtime/learn/rff_policy.h"
 #include "runtime/sense/camera.h"
 #include "runtime/sense/state_sensor.h"
 #include "runtime/world/pendulum.h"
@@ -58,6 +60,9 @@ void ExpectIdentical(const Rollout& a, const Rollout& b) {
   EXPECT_EQ(a.states, b.states);
   EXPECT_EQ(a.observations, b.observations);
   EXPECT_EQ(a.actions, b.actions);
+  EXPECT_EQ(a.sampled_actions, b.sampled_actions);
+  EXPECT_EQ(a.policy_mean, b.policy_mean);
+  EXPECT_EQ(a.policy_std, b.policy_std);
   EXPECT_EQ(a.executed_actions, b.executed_actions);
   EXPECT_EQ(a.rewards, b.rewards);
 }
@@ -116,6 +121,44 @@ TEST(RolloutTest, TransitionsAreRecordedAsObserved) {
           camera.Observe(r.states.row(t + 1).transpose(), r.states.row(t).transpose(), unused);
       EXPECT_EQ(r.observations.row(t + 1).transpose(), expected);
     }
+  }
+}
+
+TEST(RolloutTest, SampledActionsAndThePolicysDistributionAreRecorded) {
+  PendulumConfig world;
+  world.max_steps = 50;
+  const Pendulum pendulum(world);
+  const StateSensor sensor;
+  // sigma0 = 2 u_max: about 62 % of the draws lie beyond the limit.
+  const learn::GaussianInitialPolicy policy(pendulum.action_limit(), 2.0);
+  RolloutOptions options;
+  options.seed = 11;
+  options.count = 20;
+  options.max_steps = world.max_steps;
+  options.record_distribution = true;
+  const std::vector<Rollout> rollouts =
+      CollectRollouts(pendulum, sensor, IdentityFeaturizer(), policy, options);
+  long beyond = 0, steps = 0;
+  for (const Rollout& r : rollouts) {
+    ASSERT_EQ(r.sampled_actions.rows(), r.steps());
+    ASSERT_EQ(r.policy_mean.rows(), r.steps());
+    ASSERT_EQ(r.policy_std.rows(), r.steps());
+    for (int t = 0; t < r.steps(); ++t) {
+      EXPECT_EQ(r.actions(t, 0), std::clamp(r.sampled_actions(t, 0), -30.0, 30.0));
+      EXPECT_EQ(r.policy_mean(t, 0), 0.0);
+      EXPECT_EQ(r.policy_std(t, 0), 60.0);
+      beyond += std::abs(r.sampled_actions(t, 0)) > 30.0;
+    }
+    steps += r.steps();
+  }
+  EXPECT_GT(beyond, steps / 2);
+  // Without the option nothing of the distribution is kept, and the draws are the same.
+  options.record_distribution = false;
+  const std::vector<Rollout> plain =
+      CollectRollouts(pendulum, sensor, IdentityFeaturizer(), policy, options);
+  for (size_t k = 0; k < plain.size(); ++k) {
+    EXPECT_EQ(plain[k].policy_mean.size(), 0);
+    EXPECT_EQ(plain[k].sampled_actions, rollouts[k].sampled_actions);
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -78,6 +79,41 @@ TEST_F(RunLoopTest, SameSeedGivesBitIdenticalCurves) {
   EXPECT_EQ(ReadFile(a + "/curve.csv"), ReadFile(b + "/curve.csv"));
   EXPECT_EQ(first.records.back().rollouts, 4 + 2 * 2);  // N0 + (it - 1) N_it
   EXPECT_GT(first.records.back().samples, 0);
+}
+
+TEST_F(RunLoopTest, EveryUpdateRecordsItsExplorationDiagnostics) {
+  const lang::RunSpec run = LoadRun({"experiment.iterations=3"});
+  NullObserver observer;
+  const RunOutcome outcome = Execute(run, Folder("diagnostics"), observer);
+  ASSERT_EQ(outcome.status, RunStatus::kCompleted);
+  EXPECT_EQ(outcome.records.front().state_lengths, "");  // the initial policy has no update
+  for (size_t k = 1; k < outcome.records.size(); ++k) {
+    const IterationRecord& r = outcome.records[k];
+    EXPECT_GE(r.policy_noise_std, 1e-3 * 30.0);
+    EXPECT_LE(r.policy_noise_std, r.policy_std_min + 1e-12);
+    EXPECT_LE(r.policy_std_min, r.policy_std_mean);
+    EXPECT_LE(r.policy_std_mean, r.policy_std_max);
+    EXPECT_GE(r.at_limit, 0.0);
+    EXPECT_LE(r.at_limit, 1.0);
+    // The KL from the policy that collected the newest roll-outs is finite and positive;
+    // REPS bounds a KL of the same kind (the state-action distribution's) by epsilon = 0.5.
+    EXPECT_TRUE(std::isfinite(r.policy_kl)) << k;
+    EXPECT_GT(r.policy_kl, 0.0);
+    // cos theta, sin theta and thetadot: one bandwidth each.
+    std::istringstream lengths(r.state_lengths);
+    double value;
+    int count = 0;
+    while (lengths >> value) {
+      EXPECT_GT(value, 0.0);
+      ++count;
+    }
+    EXPECT_EQ(count, 3) << r.state_lengths;
+    EXPECT_GT(r.bellman_rank, 0);
+    EXPECT_GE(r.bellman_effective_rank, 1.0);
+  }
+  // The initial policy N(0, 30^2) draws beyond +-30 Nm about a third of the time.
+  EXPECT_GT(outcome.records[1].at_limit, 0.2);
+  EXPECT_LT(outcome.records[1].at_limit, 0.45);
 }
 
 TEST_F(RunLoopTest, FinalPolicyRecordHasEveryMeanPolicyEvaluationRollout) {
