@@ -375,7 +375,11 @@ std::vector<BlockSchema> BuildSchemas() {
        "Rendered, blurred image of the pendulum plus the difference image."},
       {"sensor",
        "state",
-       {Key("sees", "the world it reads").Ref({"world"})},
+       {Key("sees", "the world it reads").Ref({"world"}),
+        Key("angle_kernel",
+            "learner kernels on the angle: separate (one bandwidth each for cos theta and "
+            "sin theta) or periodic (one shared, a periodic kernel on theta as in the papers)")
+            .Enum({"separate", "periodic"})},
        "The true state: (cos theta, sin theta, thetadot) for the pendulum."},
       {"sensor", "tactile_array", TactileArrayKeys(),
        "Fingertip electrode array: a window of samples of every electrode."},

@@ -56,7 +56,12 @@ std::unique_ptr<Sensor> MakeSensor(const lang::ComponentSpec& spec, learn::Featu
                                             : std::vector<int>{pixels};
     return std::make_unique<Camera>(config);
   }
-  if (spec.type == "state") return std::make_unique<StateSensor>();
+  if (spec.type == "state") {
+    // One bandwidth for (cos theta, sin theta) makes every Gaussian kernel on them
+    // exp(-2 sin^2((theta - theta') / 2) / l^2): periodic in theta (docs/learner.md).
+    if (spec.Symbol("angle_kernel") == "periodic") layout->block_sizes = {2, 1};
+    return std::make_unique<StateSensor>();
+  }
   if (spec.type == "tactile_array") {
     const TactileArrayConfig config = ReadConfig<TactileArrayConfig>(spec);
     ThrowIfInvalid(spec, config.Validate());

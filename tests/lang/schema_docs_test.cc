@@ -59,7 +59,7 @@ TEST(SchemaDocsTest, KeysAreTheAgreedList) {
       {"sensor camera",
        {"sees", "resolution", "blur", "difference", "pixel_noise", "rod_length", "supersample",
         "renderer"}},
-      {"sensor state", {"sees"}},
+      {"sensor state", {"sees", "angle_kernel"}},
       {"sensor tactile_array", {"sees", "electrodes", "samples", "noise", "drift"}},
       {"encoder raw", {"input"}},
       {"encoder pca", {"input", "components"}},
