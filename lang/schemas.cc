@@ -342,9 +342,9 @@ std::vector<FieldSchema> NprepsKeys() {
           .Fraction(0.001, "0.1 %")
           .Unit(),
       Key("policy_target",
-          "action the policy is regressed on: clipped (what the world executed) or sampled "
-          "(the policy's draw before clipping)")
-          .Enum({"clipped", "sampled"}),
+          "action the policy is regressed on: sampled (the policy's draw before clipping) or "
+          "clipped (what the world executed)")
+          .Enum({"sampled", "clipped"}),
       Key("policy_weights",
           "scale of the policy regression's sample weights: mean (w = n p) or max "
           "(largest weight 1, the papers' exp(delta / eta))")

@@ -47,7 +47,7 @@ struct NpRepsConfig {
   PolicyFitMethod policy_fit = PolicyFitMethod::kHeldOut;  // policy_fit
   double initial_std_fraction = 1.0;                       // initial_std: sigma0 / u_max
   double noise_floor_fraction = 1e-3;                      // noise_floor: sigma_n floor / u_max
-  PolicyTarget policy_target = PolicyTarget::kClipped;     // policy_target
+  PolicyTarget policy_target = PolicyTarget::kSampled;     // policy_target
   PolicyWeightScale policy_weights = PolicyWeightScale::kMean;  // policy_weights
 
   /// One message per problem ("epsilon = -1: must be > 0"); empty when valid.
