@@ -56,7 +56,9 @@ constexpr const char* kBatchHelp =
     "OUT/README.md. Only jobs whose inputs changed are executed (configuration, seed,\n"
     "algorithm or srl version for runs; the runs read for tables and figures); a run that\n"
     "failed stays failed until --retry-failed. Exit code 1 if any run failed, 2 on bad\n"
-    "input (nothing runs), 130 when interrupted; a shard exits 0 when its runs failed.\n"
+    "input (nothing runs), 4 when the system stopped a job (a file it could not write, a\n"
+    "worker killed by a signal or unable to start: not recorded as failed, the next batch\n"
+    "executes it again), 130 when interrupted; a shard exits 0 when its runs failed.\n"
     "With --no-runs the tables and figures show what is done so far: runs not yet done are\n"
     "counted (\"m ± s (3 of 5 runs)\", \"n/a (not run yet)\") and left out of curves.\n"
     "--quick runs every experiment with 1 seed, 1 update and 10 evaluation roll-outs into\n"
@@ -166,6 +168,7 @@ class BatchProgress : public batch::BatchObserver {
       err_ << "srl batch: " << total_ << " of " << plan_.jobs.size() << " jobs to execute\n";
   }
   void OnJobEnd(int job, bool ok, const std::string& message) override;
+  void OnWarning(int job, const std::string& message) override;
   void OnTick(const std::vector<batch::RunningRun>& running) override;
   void Finish() {
     if (line_open_) err_ << "\n";
@@ -195,9 +198,19 @@ void BatchProgress::OnJobEnd(int job, bool ok, const std::string& message) {
     if (line_open_) err_ << "\r\033[K";
     line_open_ = false;
     const std::string done = copy ? " copied from " + plan_.jobs[copies_.at(job)].name : " done";
+    // What the system stopped ("not done: ...", "not written: ...") is no failure of the job.
+    const bool stopped = message.rfind("not done: ", 0) == 0 || message.rfind("not written: ", 0) == 0;
     err_ << "[" << done_ << "/" << total_ << "] " << batch::JobKindName(j.kind) << " " << j.name
-         << (ok ? done : " FAILED: " + message) << "\n";
+         << (ok ? done : (stopped ? " " : " FAILED: ") + message) << "\n";
   }
+}
+
+void BatchProgress::OnWarning(int job, const std::string& message) {
+  // Even with --quiet: a damaged file is news, though no failure.
+  if (line_open_) err_ << "\r\033[K";
+  line_open_ = false;
+  err_ << "srl batch: warning: " << batch::JobKindName(plan_.jobs[job].kind) << " "
+       << plan_.jobs[job].name << ": " << message << "\n";
 }
 
 std::string BatchProgress::Eta() const {
@@ -311,6 +324,15 @@ int Execute(const batch::BatchPlan& plan, const batch::BatchOptions& options,
   }
   for (const std::string& failure : summary.failures)
     in.err << "srl batch: error: " << failure << "\n";
+  for (const std::string& fault : summary.faults) in.err << "srl batch: error: " << fault << "\n";
+  if (!summary.faults.empty()) {
+    // Not results: a shard must not pass for done either.
+    in.err << "srl batch: " << summary.faults.size()
+           << (summary.faults.size() == 1 ? " job was" : " jobs were")
+           << " stopped by the system, not by the runs (nothing is recorded as failed); run "
+              "srl batch again once the cause is fixed\n";
+    return kExitEnvironmentFault;
+  }
   if (!summary.failures.empty() && !flags.Has("shard")) return kExitRunFailed;
   return kExitOk;
 }

@@ -13,6 +13,9 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitRunFailed = 1;  // one or more runs failed at run time
 inline constexpr int kExitBadInput = 2;   // bad flags or experiment files; nothing ran
 inline constexpr int kExitInternal = 3;   // a broken contract: a bug
+/// The system refused an operation (a file could not be written or read: disk full, no
+/// permission, read-only file system; memory ran out). Nothing is recorded as failed.
+inline constexpr int kExitEnvironmentFault = 4;
 inline constexpr int kExitInterrupted = 130;
 
 struct Invocation {

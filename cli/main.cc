@@ -4,7 +4,9 @@
 #include <csignal>
 #include <exception>
 #include <iostream>
+#include <new>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "cli/command.h"
@@ -77,6 +79,13 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, srl::cli::OnInterrupt);
   try {
     return srl::cli::Main(argc, argv);
+  } catch (const std::system_error& e) {
+    // A file the system refused (disk full, permissions): the message names it and the reason.
+    std::cerr << "srl: error: " << e.what() << "\n";
+    return srl::cli::kExitEnvironmentFault;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "srl: error: out of memory\n";
+    return srl::cli::kExitEnvironmentFault;
   } catch (const std::exception& e) {
     std::cerr << "srl: internal error: " << e.what() << "\n";
     return srl::cli::kExitInternal;

@@ -63,6 +63,13 @@ void ProgressPrinter::OnIteration(const std::string& run, const runtime::Iterati
   }
 }
 
+void ProgressPrinter::OnNotResumed(const std::string& run, const std::string& reason) {
+  if (line_open_) err_ << "\r\033[K";
+  line_open_ = false;
+  err_ << "srl run: warning: " << run << ": not resumed from " << reason
+       << "; starting from the beginning\n";
+}
+
 void ProgressPrinter::EndRun() {
   if (line_open_) err_ << "\n";
   line_open_ = false;

@@ -23,6 +23,8 @@ class ProgressPrinter : public runtime::RunObserver {
   void OnStart(const std::string& run, int iterations, int resumed_at) override;
   void OnIteration(const std::string& run, const runtime::IterationRecord& record,
                    int iterations) override;
+  /// Always printed, even with --quiet: a damaged file is news.
+  void OnNotResumed(const std::string& run, const std::string& reason) override;
 
  private:
   using Clock = std::chrono::steady_clock;

@@ -1,6 +1,7 @@
 // `srl run FILE`: train and evaluate every run of an experiment, then print a summary.
 #include <algorithm>
 #include <filesystem>
+#include <new>
 #include <ostream>
 #include <thread>
 
@@ -9,6 +10,7 @@
 #include "cli/load.h"
 #include "cli/progress.h"
 #include "cli/run_workers.h"
+#include "runtime/batch/worker_report.h"
 #include "runtime/core/atomic_file.h"
 #include "runtime/report/summary_table.h"
 #include "runtime/run/run_key.h"
@@ -16,6 +18,10 @@
 
 namespace srl::cli {
 namespace {
+
+// A worker of `srl batch` is this command: the batch reads these codes.
+static_assert(kExitEnvironmentFault == runtime::batch::kExitEnvironmentFault);
+static_assert(kExitInterrupted == runtime::batch::kExitInterruptedBySignal);
 
 const std::vector<FlagSpec>& RunFlags() {
   static const std::vector<FlagSpec> flags = {
@@ -27,6 +33,7 @@ const std::vector<FlagSpec>& RunFlags() {
       {"quiet", "", "print only the summary table and failures"},
       {"jobs", "N", "run up to N runs at once, each in its own process (default: the cores)", 'j'},
       IncludeDirFlag(),
+      {"status-fd", "N", "report to file descriptor N what stopped a run (used by srl batch)"},
   };
   return flags;
 }
@@ -40,7 +47,9 @@ constexpr const char* kRunHelp =
     "manifest.json, log.txt (a worker's messages) and a\n"
     "checkpoint; a run started again resumes from its checkpoint. Ends with a summary table\n"
     "(final reward and area under the curve, mean ± std over seeds). Exit code 1 if any run\n"
-    "failed (the failure is in its manifest.json), 2 on bad input.\n\n"
+    "failed (the failure is in its manifest.json), 2 on bad input, 4 when the system refused\n"
+    "a file (disk full, no permission, read-only file system: the message names the file and\n"
+    "the reason; the run is not recorded as failed and resumes when started again).\n\n"
     "examples:\n"
     "  srl run experiments/pendulum_state.srl\n"
     "  srl run experiments/pendulum.srl --set experiment.seeds=1 --set experiment.iterations=5\n"
@@ -79,6 +88,26 @@ void WriteSetupFailure(const lang::RunSpec& run, const runtime::RunOptions& opti
   runtime::WriteFileAtomically((std::filesystem::path(options.folder) / "manifest.json").string(),
                                runtime::ManifestJson(manifest));
 }
+
+// Progress, and the worker's report to the batch that started it (runtime/batch/
+// worker_report.h) when --status-fd names one.
+class ReportingPrinter : public ProgressPrinter {
+ public:
+  ReportingPrinter(std::ostream& err, Mode mode, int total_runs, int status_fd)
+      : ProgressPrinter(err, mode, total_runs), status_fd_(status_fd) {}
+  void OnNotResumed(const std::string& run, const std::string& reason) override {
+    ProgressPrinter::OnNotResumed(run, reason);
+    runtime::batch::WriteReport(
+        status_fd_,
+        runtime::batch::WarningLine("not resumed from " + reason + "; starting from the beginning"));
+  }
+  void Fault(const std::string& text) const {
+    runtime::batch::WriteReport(status_fd_, runtime::batch::FaultLine(text));
+  }
+
+ private:
+  int status_fd_;
+};
 
 }  // namespace
 
@@ -123,8 +152,17 @@ int RunRun(const Invocation& in) {
     in.err << "srl run: error: -j takes a whole number of at least 1\n";
     return kExitBadInput;
   }
+  int status_fd = -1;
+  if (const auto fd = flags->Value("status-fd")) {
+    const std::optional<long> parsed = ParseCount(*fd);
+    if (!parsed || *parsed > 1 << 20) {
+      in.err << "srl run: error: --status-fd takes a file descriptor number\n";
+      return kExitBadInput;
+    }
+    status_fd = static_cast<int>(*parsed);
+  }
   std::vector<runtime::RunResult> results;
-  int failures = 0;
+  int failures = 0, faults = 0;
   auto report_failure = [&](const std::string& name, const std::optional<runtime::RunFailure>& f) {
     ++failures;
     in.err << "srl run: error: " << name << " failed";
@@ -151,11 +189,18 @@ int RunRun(const Invocation& in) {
                                                               : WorkerJobOptions::Progress::kLines;
     const std::vector<WorkerRunOutcome> outcomes = ExecuteRunsInWorkers(runs, job, in.err);
     for (size_t i = 0; i < runs.size(); ++i) {
+      if (outcomes[i].stopped) {
+        ++faults;
+        in.err << "srl run: error: " << runs[i]->name << " stopped: "
+               << outcomes[i].failure->message << "\n";
+        results.push_back({runtime::RunGroup(runs[i]->name), {}, false, true});
+        continue;
+      }
       if (outcomes[i].failed) report_failure(runs[i]->name, outcomes[i].failure);
       results.push_back({runtime::RunGroup(runs[i]->name), outcomes[i].records, outcomes[i].failed});
     }
   }
-  ProgressPrinter progress(in.err, mode, static_cast<int>(runs.size()));
+  ReportingPrinter progress(in.err, mode, static_cast<int>(runs.size()), status_fd);
   for (size_t i = 0; !in_workers && i < runs.size(); ++i) {
     const lang::RunSpec& run = *runs[i];
     runtime::RunOptions options;
@@ -165,13 +210,27 @@ int RunRun(const Invocation& in) {
     progress.BeginRun(static_cast<int>(i) + 1);
     runtime::RunOutcome outcome;
     try {
-      outcome = runtime::ExecuteRun(run, options, progress);
-    } catch (const std::invalid_argument& e) {
-      // The run cannot be set up (e.g. a component without an implementation): it fails,
-      // the others go on.
-      outcome.status = runtime::RunStatus::kFailed;
-      outcome.failure = runtime::RunFailure{"setup", e.what(), -1};
-      WriteSetupFailure(run, options, *outcome.failure);
+      try {
+        outcome = runtime::ExecuteRun(run, options, progress);
+      } catch (const std::invalid_argument& e) {
+        // The run cannot be set up (e.g. a component without an implementation): it fails,
+        // the others go on.
+        outcome.status = runtime::RunStatus::kFailed;
+        outcome.failure = runtime::RunFailure{"setup", e.what(), -1};
+        WriteSetupFailure(run, options, *outcome.failure);
+      }
+    } catch (const std::exception& e) {
+      if (!runtime::batch::IsSystemFault(e)) throw;
+      // The system refused a file (or memory): no result of the run, so nothing is recorded
+      // as failed; its folder holds what was written before, which a new start resumes.
+      progress.EndRun();
+      const std::string what =
+          dynamic_cast<const std::bad_alloc*>(&e) ? std::string("out of memory") : e.what();
+      ++faults;
+      in.err << "srl run: error: " << run.name << " stopped: " << what << "\n";
+      progress.Fault(what);
+      results.push_back({runtime::RunGroup(run.name), {}, false, true});
+      continue;
     }
     progress.EndRun();
     const bool failed = outcome.status != runtime::RunStatus::kCompleted;
@@ -185,6 +244,7 @@ int RunRun(const Invocation& in) {
     runtime::WriteFileAtomically(
         (std::filesystem::path(out) / loaded.experiment->name / "summary.md").string(), table);
   }
+  if (faults > 0) return kExitEnvironmentFault;
   return failures > 0 ? kExitRunFailed : kExitOk;
 }
 

@@ -16,6 +16,7 @@
 #include <sstream>
 #include <thread>
 
+#include "cli/command.h"
 #include "cli/progress.h"
 
 namespace srl::cli {
@@ -83,6 +84,7 @@ WorkerRunOutcome ReadOutcome(const fs::path& folder, int wait_status) {
   }
   std::string how = exited ? "exit code " + std::to_string(code)
                            : "signal " + std::to_string(WTERMSIG(wait_status));
+  out.stopped = !exited || code == kExitEnvironmentFault;
   out.failure = runtime::RunFailure{
       "worker", "the worker process ended with " + how + ", see " + (folder / "log.txt").string(),
       -1};
@@ -140,7 +142,7 @@ std::vector<WorkerRunOutcome> ExecuteRunsInWorkers(const std::vector<const lang:
       args.insert(args.end(), options.worker_flags.begin(), options.worker_flags.end());
       const pid_t pid = StartWorker(args, folders[next] / "log.txt");
       if (pid < 0) {
-        outcomes[next].failed = true;
+        outcomes[next].failed = outcomes[next].stopped = true;
         outcomes[next].failure = runtime::RunFailure{"worker", "could not start a worker", -1};
         ++finished;
       } else {

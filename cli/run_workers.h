@@ -24,6 +24,9 @@ struct WorkerJobOptions {
 
 struct WorkerRunOutcome {
   bool failed = false;
+  /// Not a failure of the run: the system stopped its worker (exit code 4: a file it could
+  /// not write; or a signal). Nothing is recorded; the run resumes when started again.
+  bool stopped = false;
   std::optional<runtime::RunFailure> failure;
   std::vector<runtime::IterationRecord> records;
 };
@@ -31,7 +34,7 @@ struct WorkerRunOutcome {
 /// Runs every run of `runs` (in order of start) in at most options.jobs workers at a time and
 /// returns their outcomes in the same order, read back from each run's manifest.json and
 /// curve.csv. A worker that dies without a manifest saying so is a failed run whose message
-/// points at its log.txt.
+/// points at its log.txt, or a stopped one (WorkerRunOutcome::stopped).
 std::vector<WorkerRunOutcome> ExecuteRunsInWorkers(const std::vector<const lang::RunSpec*>& runs,
                                                    const WorkerJobOptions& options,
                                                    std::ostream& err);

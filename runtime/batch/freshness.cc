@@ -9,6 +9,7 @@
 #include "runtime/report/iteration_record.h"
 #include "runtime/report/manifest.h"
 #include "runtime/run/run_key.h"
+#include "runtime/run/run_outputs.h"
 #include "srl/build_info.h"
 
 namespace srl::runtime::batch {
@@ -52,25 +53,39 @@ bool TryRead(const fs::path& path, std::string* text) {
   return !in.bad();
 }
 
-// Checks curve.csv of a run whose manifest says complete; sets the state's reason if not.
-void CheckCurve(const fs::path& folder, int planned, JobState& state) {
+// A folder whose files are damaged: stale, started afresh, and said so.
+JobState Damaged(std::string reason, int iterations_done = 0) {
+  JobState state{Freshness::kStale, std::move(reason), iterations_done};
+  state.damaged = true;
+  return state;
+}
+
+// Checks curve.csv and the recorded checksums of a run whose manifest says complete; sets
+// the state's reason if not.
+void CheckRecords(const fs::path& folder, const Manifest& manifest, JobState& state) {
+  const int planned = manifest.iterations_planned;
   std::string text, error;
   if (!TryRead(folder / "curve.csv", &text)) {
-    state = {Freshness::kStale, "missing curve.csv", 0};
+    state = Damaged("missing curve.csv");
     return;
   }
   const auto records = ParseCurveCsv(text, &error);
   if (!records) {
-    state = {Freshness::kStale, "corrupt curve.csv: " + error, 0};
+    state = Damaged("corrupt curve.csv: " + error);
     return;
   }
   state.iterations_done = static_cast<int>(records->size()) - 1;
   if (static_cast<int>(records->size()) != planned + 1) {
-    state = {Freshness::kStale,
-             "corrupt curve.csv: " + std::to_string(records->size()) + " rows, expected " +
-                 std::to_string(planned + 1),
-             state.iterations_done};
+    state = Damaged("corrupt curve.csv: " + std::to_string(records->size()) +
+                        " rows, expected " + std::to_string(planned + 1),
+                    state.iterations_done);
+    return;
   }
+  // A record that parses may still be cut short or altered: the manifest of a run that
+  // completed knows its bytes (older manifests record none, and their files are taken as
+  // they parse).
+  const std::string mismatch = VerifyRunFiles(folder.string(), manifest.checksums);
+  if (!mismatch.empty()) state = Damaged(mismatch, state.iterations_done);
 }
 
 // Rows of a readable curve.csv, else a count that rules out resuming. An iteration writes
@@ -103,7 +118,7 @@ JobState RunJobState(const lang::RunSpec& run, const std::string& folder) {
   std::string text, error;
   if (!TryRead(fs::path(folder) / "manifest.json", &text)) return {Freshness::kMissing, "", 0};
   const std::optional<Manifest> manifest = ParseManifestJson(text, &error);
-  if (!manifest) return {Freshness::kStale, "corrupt manifest.json: " + error, 0};
+  if (!manifest) return Damaged("corrupt manifest.json: " + error);
   if (RunKey(*manifest) != RunKey(run)) return {Freshness::kStale, KeyMismatch(*manifest, run), 0};
   const int planned = manifest->iterations_planned;
   JobState state{Freshness::kFresh, "", manifest->iterations_completed};
@@ -121,7 +136,7 @@ JobState RunJobState(const lang::RunSpec& run, const std::string& folder) {
     return {Freshness::kStale, Incomplete(manifest->iterations_completed, run.iterations),
             manifest->iterations_completed};
   }
-  CheckCurve(folder, planned, state);
+  CheckRecords(folder, *manifest, state);
   return state;
 }
 

@@ -30,11 +30,16 @@ struct JobState {
   /// manifest and its curve), which its checkpoint continues; any other stale or failed run
   /// starts afresh.
   bool resumable = false;
+  /// Runs: stale because a file of the folder is damaged (a manifest or curve that does not
+  /// parse, a record whose checksum differs from the manifest's), not because it is old.
+  bool damaged = false;
 };
 
 /// The state of `run`'s folder: FRESH iff manifest.json parses, its status is completed, its
-/// RunKey equals the run's, iterations_completed equals the planned count and curve.csv
-/// parses with planned + 1 rows; FAILED when the key matches and the status is failed.
+/// RunKey equals the run's, iterations_completed equals the planned count, curve.csv
+/// parses with planned + 1 rows and every record the manifest has a checksum of
+/// (runtime/run/run_outputs.h) has that checksum; FAILED when the key matches and the status
+/// is failed.
 JobState RunJobState(const lang::RunSpec& run, const std::string& folder);
 
 /// The input status of a run as an aggregate sees it: "completed", "failed" or "unavailable".

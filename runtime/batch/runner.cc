@@ -1,8 +1,6 @@
 #include "runtime/batch/runner.h"
 
 #include <fcntl.h>
-#include <sys/file.h>
-#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -10,7 +8,6 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <functional>
 #include <map>
 #include <optional>
@@ -18,6 +15,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "runtime/batch/worker_process.h"
+#include "runtime/batch/worker_report.h"
 #include "runtime/core/atomic_file.h"
 #include "runtime/report/manifest.h"
 
@@ -28,111 +27,6 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 volatile std::sig_atomic_t g_stop_signal = 0;
-
-// Everything a forked child needs, prepared before fork so the child only calls
-// async-signal-safe functions.
-struct WorkerLaunch {
-  std::vector<std::string> args;
-  std::string log_path;
-  std::string header;
-  int lock_fd = -1;  // the run folder's lock, handed to the worker
-};
-
-WorkerLaunch MakeLaunch(const BatchPlan& plan, const Job& job, const BatchOptions& options,
-                        bool resumable) {
-  WorkerLaunch launch;
-  const lang::CheckedExperiment& experiment = *plan.experiments[job.experiment];
-  launch.args = {options.worker,
-                 "run",
-                 experiment.file,
-                 "--run",
-                 job.name,
-                 "--out",
-                 (fs::path(plan.out) / "runs").string(),
-                 "--quiet"};
-  // A checkpoint is only continued for an interrupted run of the same key; a damaged or
-  // outdated folder is recomputed from the start, so no stale file survives in it.
-  for (const std::string& set : options.overrides) {
-    launch.args.push_back("--set");
-    launch.args.push_back(set);
-  }
-  for (const std::string& dir : options.include_dirs) {
-    launch.args.push_back("--include-dir");
-    launch.args.push_back(dir);
-  }
-  if (!resumable) launch.args.push_back("--fresh");
-  launch.log_path = (fs::path(job.outputs.front()) / "log.txt").string();
-  launch.header = "== " + UtcNowIso8601() + " srl batch started:";
-  for (const std::string& arg : launch.args) launch.header += " " + arg;
-  launch.header += "\n";
-  return launch;
-}
-
-[[noreturn]] void ExecWorker(const WorkerLaunch& launch, const std::vector<char*>& argv,
-                             pid_t parent) {
-  // A worker must not outlive a batch killed with -9: it would race the next batch.
-  prctl(PR_SET_PDEATHSIG, SIGTERM);
-  if (getppid() != parent) _exit(127);
-  const int log = open(launch.log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-  const int null = open("/dev/null", O_RDONLY | O_CLOEXEC);
-  if (log < 0 || null < 0) _exit(127);
-  if (write(log, launch.header.data(), launch.header.size()) < 0) _exit(127);
-  // A copy without close-on-exec: this worker, and no other child, keeps the lock until it
-  // ends, even when the batch dies first.
-  if (dup(launch.lock_fd) < 0) _exit(127);
-  dup2(null, STDIN_FILENO);
-  dup2(log, STDOUT_FILENO);
-  dup2(log, STDERR_FILENO);
-  execv(argv[0], argv.data());
-  _exit(127);
-}
-
-// Takes `<run folder>/batch.lock` so that two batches sharing a results folder never run one
-// run at the same time; -1 when another process holds it. The lock is released by the system
-// when its holders end, however they end.
-int LockRunFolder(const std::string& folder) {
-  const std::string path = (fs::path(folder) / "batch.lock").string();
-  const int fd = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd < 0) throw std::runtime_error("cannot open " + path + ": " + strerror(errno));
-  if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
-    close(fd);
-    return -1;
-  }
-  return fd;
-}
-
-// Starts the worker of `job`; -1 when its folder is locked by another batch.
-pid_t StartWorker(const BatchPlan& plan, const Job& job, const BatchOptions& options,
-                  bool resumable) {
-  fs::create_directories(job.outputs.front());
-  WorkerLaunch launch = MakeLaunch(plan, job, options, resumable);
-  launch.lock_fd = LockRunFolder(job.outputs.front());
-  if (launch.lock_fd < 0) return -1;
-  std::vector<char*> argv;
-  for (const std::string& arg : launch.args) argv.push_back(const_cast<char*>(arg.c_str()));
-  argv.push_back(nullptr);
-  const pid_t parent = getpid();
-  const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error(std::string("cannot start a worker: ") + strerror(errno));
-  if (pid == 0) ExecWorker(launch, argv, parent);
-  close(launch.lock_fd);  // the worker holds it now
-  return pid;
-}
-
-std::string ExitText(int status) {
-  if (WIFEXITED(status)) return "exit code " + std::to_string(WEXITSTATUS(status));
-  if (WIFSIGNALED(status)) return "signal " + std::to_string(WTERMSIG(status));
-  return "status " + std::to_string(status);
-}
-
-// The result of a finished worker, judged from its folder (not from its exit code alone).
-std::string RunFailure(const Job& job, const JobState& state, int status) {
-  if (state.freshness == Freshness::kFailed) return state.reason;
-  std::string reason = "worker ended with " + ExitText(status) + ", see " +
-                       (fs::path(job.outputs.front()) / "log.txt").string();
-  if (!state.reason.empty()) reason += " (" + state.reason + ")";
-  return reason;
-}
 
 // Runs the workers; after each round of reaping, `on_progress` is told which run jobs are
 // still queued or running, so that aggregates whose inputs are all done can be made.
@@ -152,24 +46,32 @@ class Executor {
   /// each as soon as its source is done.
   void RunAll(std::vector<int> queue, const std::map<int, int>& copies,
               const Progress& on_progress);
-  /// Why each executed run that did not complete failed, by job.
+  /// Why each executed run that did not complete failed, by job: its own failures, and
+  /// faults of the system (a file it could not write, a signal, no start).
   const std::map<int, std::string>& failures() const { return failures_; }
+  const std::map<int, std::string>& faults() const { return faults_; }
   const std::vector<bool>& pending() const { return pending_; }
 
  private:
+  struct Running {
+    RunningRun run;
+    WorkerProcess process;
+  };
+  void Start(int job);
   void Reap();
   void Forward(int signal);
   void Copy(int job, int source);
   void NotCopied(int job, int source);
   void CopyWaitingOn(int source);
+  void Ended(int job, bool ok, std::map<int, std::string>* why, const std::string& message);
 
   const BatchPlan& plan_;
   const BatchOptions& options_;
   BatchObserver& observer_;
   std::vector<JobState>& states_;
   BatchSummary& summary_;
-  std::map<pid_t, RunningRun> running_;
-  std::map<int, std::string> failures_;
+  std::map<pid_t, Running> running_;
+  std::map<int, std::string> failures_, faults_;
   std::vector<bool> pending_;
   std::map<int, int> copies_;  // copy -> source, for copies not made yet
 };
@@ -195,20 +97,10 @@ void Executor::RunAll(std::vector<int> queue, const std::map<int, int>& copies,
     while (!queue.empty() && static_cast<int>(running_.size()) < std::max(1, options_.parallel)) {
       const int job = queue.back();
       queue.pop_back();
-      observer_.OnJobStart(job);
-      const pid_t pid = StartWorker(plan_, plan_.jobs[job], options_, states_[job].resumable);
-      if (pid < 0) {
-        pending_[job] = false;
-        failures_[job] = "being run by another batch (" + plan_.jobs[job].outputs.front() +
-                         "/batch.lock is held)";
-        observer_.OnJobEnd(job, false, failures_[job]);
-        continue;
-      }
-      running_[pid] = {job, Clock::now()};
-      ++summary_.executed;
+      Start(job);
     }
     std::vector<RunningRun> running;
-    for (const auto& [pid, run] : running_) running.push_back(run);
+    for (const auto& [pid, worker] : running_) running.push_back(worker.run);
     observer_.OnTick(running);
     Reap();
     if (forwarded == 0) on_progress(pending_);
@@ -217,6 +109,31 @@ void Executor::RunAll(std::vector<int> queue, const std::map<int, int>& copies,
   // Sources that were stopped or never started leave their copies undone.
   for (const auto& [copy, source] : copies_) NotCopied(copy, source);
   copies_.clear();
+}
+
+void Executor::Ended(int job, bool ok, std::map<int, std::string>* why,
+                     const std::string& message) {
+  pending_[job] = false;
+  if (!ok) (*why)[job] = message;
+  observer_.OnJobEnd(job, ok, message);
+}
+
+void Executor::Start(int job) {
+  observer_.OnJobStart(job);
+  std::optional<WorkerProcess> worker;
+  try {
+    worker = StartWorker(plan_, plan_.jobs[job], options_, states_[job].resumable);
+  } catch (const std::exception& e) {
+    // No folder, lock, pipe or process for it: the system's fault, not the run's.
+    return Ended(job, false, &faults_, std::string("not done: ") + e.what());
+  }
+  if (!worker) {
+    return Ended(job, false, &failures_,
+                 "being run by another batch (" + plan_.jobs[job].outputs.front() +
+                     "/batch.lock is held)");
+  }
+  running_[worker->pid] = {{job, Clock::now()}, *worker};
+  ++summary_.executed;
 }
 
 void Executor::NotCopied(int job, int source) {
@@ -228,18 +145,18 @@ void Executor::Copy(int job, int source) {
   const Job& run = plan_.jobs[job];
   const Freshness done = states_[source].freshness;
   if (done != Freshness::kFresh && done != Freshness::kFailed) return NotCopied(job, source);
-  pending_[job] = false;
   observer_.OnJobStart(job);
   ++summary_.executed;
+  bool system_fault = false;
   try {
     CopyRun(plan_, source, job);
     states_[job] = RunJobState(*run.run, run.outputs.front());
   } catch (const std::exception& e) {
-    states_[job] = {Freshness::kStale, e.what(), 0};
+    system_fault = IsSystemFault(e);
+    states_[job] = {Freshness::kStale, system_fault ? std::string("not done: ") + e.what() : e.what(), 0};
   }
   const bool ok = states_[job].freshness == Freshness::kFresh;
-  if (!ok) failures_[job] = states_[job].reason;
-  observer_.OnJobEnd(job, ok, ok ? "" : failures_[job]);
+  Ended(job, ok, system_fault ? &faults_ : &failures_, ok ? "" : states_[job].reason);
 }
 
 void Executor::CopyWaitingOn(int source) {
@@ -264,20 +181,37 @@ void Executor::Reap() {
     }
     const auto it = running_.find(pid);
     if (it == running_.end()) continue;
-    const int job = it->second.job;
+    const int job = it->second.run.job;
+    const WorkerReport report = CollectReport(it->second.process);
+    const std::string log_path = it->second.process.log_path;
     running_.erase(it);
-    pending_[job] = false;
     const Job& run = plan_.jobs[job];
+    for (const std::string& warning : report.warnings) {
+      summary_.warnings.push_back(run.name + ": " + warning);
+      observer_.OnWarning(job, warning);
+    }
+    // The folder says whether the run is done or failed; the exit and the report say why
+    // it is neither.
     states_[job] = RunJobState(*run.run, run.outputs.front());
-    const bool ok = states_[job].freshness == Freshness::kFresh;
-    if (!ok) failures_[job] = RunFailure(run, states_[job], status);
-    observer_.OnJobEnd(job, ok, ok ? "" : failures_[job]);
+    const WorkerVerdict verdict = JudgeWorker(states_[job], status, report, log_path);
+    switch (verdict.end) {
+      case WorkerEnd::kDone:
+        Ended(job, true, nullptr, "");
+        break;
+      case WorkerEnd::kFault:
+        Ended(job, false, &faults_, "not done: " + verdict.message);
+        break;
+      case WorkerEnd::kFailed:
+      case WorkerEnd::kBroken:
+        Ended(job, false, &failures_, verdict.message);
+        break;
+    }
     CopyWaitingOn(job);
   }
 }
 
 void Executor::Forward(int signal) {
-  for (const auto& [pid, run] : running_) kill(pid, signal);
+  for (const auto& [pid, worker] : running_) kill(pid, signal);
 }
 
 std::vector<JobState> InitialStates(const BatchPlan& plan) {
@@ -289,10 +223,12 @@ std::vector<JobState> InitialStates(const BatchPlan& plan) {
   return states;
 }
 
-// Runs one table, figure or the index; a failure is recorded, the batch goes on.
+// Runs one table, figure or the index; a failure is recorded, the batch goes on. Outputs
+// the system refuses to write (a full disk) are faults: nothing half-written stays, the
+// key is not written, and the next batch makes them.
 void RunAggregate(const BatchPlan& plan, int j, const std::vector<JobState>& states,
                   Renderer& renderer, BatchObserver& observer, BatchSummary& summary,
-                  std::vector<std::string>& failures) {
+                  std::vector<std::string>& failures, std::vector<std::string>& faults) {
   const Job& job = plan.jobs[j];
   const std::string key = AggregateKey(plan, job, states);
   if (AggregateJobState(plan, job, key).freshness == Freshness::kFresh) {
@@ -310,8 +246,14 @@ void RunAggregate(const BatchPlan& plan, int j, const std::vector<JobState>& sta
     observer.OnJobEnd(j, true, "");
   } catch (const std::exception& e) {
     // A table or figure that cannot be drawn must not cost the other results.
-    failures.push_back(job.name + ": " + e.what());
-    observer.OnJobEnd(j, false, e.what());
+    if (IsSystemFault(e)) {
+      const std::string message = std::string("not written: ") + e.what();
+      faults.push_back(job.name + ": " + message);
+      observer.OnJobEnd(j, false, message);
+    } else {
+      failures.push_back(job.name + ": " + e.what());
+      observer.OnJobEnd(j, false, e.what());
+    }
   }
 }
 
@@ -393,6 +335,28 @@ std::vector<JobState> PredictStates(const BatchPlan& plan, const BatchOptions& o
   return states;
 }
 
+namespace {
+
+// Appends `text` to a log file; @throws FileError when the system refuses.
+void AppendToLog(const std::string& path, const std::string& text) {
+  const int fd = open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (fd < 0) throw FileError(errno, "write", path);
+  size_t written = 0;
+  while (written < text.size()) {
+    const ssize_t n = write(fd, text.data() + written, text.size() - written);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int error = n < 0 ? errno : ENOSPC;
+      close(fd);
+      throw FileError(error, "write", path);
+    }
+    written += static_cast<size_t>(n);
+  }
+  if (close(fd) != 0) throw FileError(errno, "write", path);
+}
+
+}  // namespace
+
 void CopyRun(const BatchPlan& plan, int source, int copy) {
   const Job& from_job = plan.jobs[source];
   const Job& to_job = plan.jobs[copy];
@@ -430,11 +394,12 @@ void CopyRun(const BatchPlan& plan, int source, int copy) {
   manifest->variant = run.variant;
   manifest->seed_index = run.seed_index;
   manifest->copied_from = from_job.name;
+  // Not a "== " line: those count the workers started for the run. Before the manifest, so
+  // that a log the system refuses leaves the copy undone rather than unrecorded.
+  AppendToLog((to / "log.txt").string(), "-- " + UtcNowIso8601() +
+                                             " srl batch copied the results of " +
+                                             from_job.name + " (same configuration and seed)\n");
   WriteFileAtomically((to / "manifest.json").string(), ManifestJson(*manifest));
-  std::ofstream log(to / "log.txt", std::ios::app);
-  // Not a "== " line: those count the workers started for the run.
-  log << "-- " << UtcNowIso8601() << " srl batch copied the results of " << from_job.name
-      << " (same configuration and seed)\n";
 }
 
 BatchSummary ExecuteBatch(const BatchPlan& plan, const BatchOptions& options, Renderer& renderer,
@@ -457,9 +422,16 @@ BatchSummary ExecuteBatch(const BatchPlan& plan, const BatchOptions& options, Re
     }
   }
   observer.OnPlan(to_execute, copies);
+  // A damaged folder is not trusted: say so, since its run is made again.
+  for (int j : to_execute) {
+    if (plan.jobs[j].kind != JobKind::kRun || !states[j].damaged) continue;
+    const std::string warning = states[j].reason + "; not trusted, made again";
+    summary.warnings.push_back(plan.jobs[j].name + ": " + warning);
+    observer.OnWarning(j, warning);
+  }
   // Tables and figures are made as soon as every run they read is done, so a long batch
   // delivers each experiment's results when its runs end; the index comes last.
-  std::vector<std::string> aggregate_failures;
+  std::vector<std::string> aggregate_failures, aggregate_faults;
   std::vector<bool> made(plan.jobs.size(), false);
   const auto make_ready = [&](const std::vector<bool>& pending) {
     for (size_t j = 0; options.aggregate && j < plan.jobs.size(); ++j) {
@@ -469,7 +441,8 @@ BatchSummary ExecuteBatch(const BatchPlan& plan, const BatchOptions& options, Re
       if (std::any_of(job.inputs.begin(), job.inputs.end(), [&](int i) { return pending[i]; }))
         continue;
       made[j] = true;
-      RunAggregate(plan, j, states, renderer, observer, summary, aggregate_failures);
+      RunAggregate(plan, j, states, renderer, observer, summary, aggregate_failures,
+                   aggregate_faults);
     }
   };
   Executor executor(plan, options, observer, states, summary);
@@ -477,7 +450,10 @@ BatchSummary ExecuteBatch(const BatchPlan& plan, const BatchOptions& options, Re
   const std::set<int> selected(options.selected_runs.begin(), options.selected_runs.end());
   for (int j : selected) {
     const auto failure = executor.failures().find(j);
-    if (failure != executor.failures().end()) {
+    const auto fault = executor.faults().find(j);
+    if (fault != executor.faults().end()) {
+      summary.faults.push_back(plan.jobs[j].name + ": " + fault->second);
+    } else if (failure != executor.failures().end()) {
       summary.failures.push_back(plan.jobs[j].name + ": " + failure->second);
     } else if (states[j].freshness == Freshness::kFailed) {
       summary.failures.push_back(plan.jobs[j].name + ": " + states[j].reason);
@@ -487,12 +463,13 @@ BatchSummary ExecuteBatch(const BatchPlan& plan, const BatchOptions& options, Re
     make_ready(executor.pending());
     if (StopSignal() == 0) {
       RunAggregate(plan, static_cast<int>(plan.jobs.size()) - 1, states, renderer, observer,
-                   summary, aggregate_failures);
+                   summary, aggregate_failures, aggregate_faults);
     }
   }
   summary.stop_signal = StopSignal();
   summary.failures.insert(summary.failures.end(), aggregate_failures.begin(),
                           aggregate_failures.end());
+  summary.faults.insert(summary.faults.end(), aggregate_faults.begin(), aggregate_faults.end());
   return summary;
 }
 

@@ -47,6 +47,9 @@ class BatchObserver {
   virtual void OnJobStart(int job) {}
   /// `ok` false when the job failed; `message` says why.
   virtual void OnJobEnd(int job, bool ok, const std::string& message) {}
+  /// Something a person should know that is no failure: a damaged run folder or checkpoint
+  /// that is not trusted and made again.
+  virtual void OnWarning(int job, const std::string& message) {}
   /// A few times a second while workers run.
   virtual void OnTick(const std::vector<RunningRun>& running) {}
 };
@@ -57,14 +60,22 @@ struct BatchSummary {
   /// Every failure in the plan's selection, in plan order: "NAME: reason". Includes runs
   /// that had failed before and were not retried.
   std::vector<std::string> failures;
+  /// What the system stopped, in plan order, runs first: "NAME: not done: REASON" for a run
+  /// whose worker could not write a file, was killed by a signal or could not start, "NAME:
+  /// not written: REASON" for a table, figure or index it could not write. REASON names the
+  /// file and the system's reason. Nothing of these is recorded as failed: the next batch
+  /// executes them again.
+  std::vector<std::string> faults;
+  /// "NAME: MESSAGE" for every BatchObserver::OnWarning.
+  std::vector<std::string> warnings;
   int stop_signal = 0;  // the signal that stopped the batch, 0 when it ran to the end
 };
 
 /// Executes the stale jobs of `plan`. Worker output goes to `<run folder>/log.txt`
 /// (appended, after a header line naming the command). A failed run or aggregate is
-/// recorded and the batch goes on. When RequestStop has been called: launches nothing
-/// more, forwards the signal to the workers, waits for them and returns.
-/// @throws std::runtime_error when a worker cannot be started.
+/// recorded and the batch goes on; so is a fault of the system (BatchSummary::faults). When
+/// RequestStop has been called: launches nothing more, forwards the signal to the workers,
+/// waits for them and returns.
 BatchSummary ExecuteBatch(const BatchPlan& plan, const BatchOptions& options, Renderer& renderer,
                           BatchObserver& observer);
 

@@ -53,6 +53,7 @@ std::string ManifestJson(const Manifest& m) {
   j["finished_at"] = m.finished_at;
   j["wall_seconds"] = m.wall_seconds;
   if (!m.copied_from.empty()) j["copied_from"] = m.copied_from;
+  if (!m.checksums.empty()) j["checksums"] = m.checksums;
   j["config"] = m.canonical_config;
   return j.dump(2) + "\n";
 }
@@ -93,6 +94,8 @@ std::optional<Manifest> ParseManifestJson(const std::string& text, std::string* 
     m.finished_at = j.at("finished_at").get<std::string>();
     m.wall_seconds = j.at("wall_seconds").get<double>();
     m.copied_from = j.value("copied_from", std::string());
+    if (j.contains("checksums"))
+      m.checksums = j.at("checksums").get<std::map<std::string, std::string>>();
     m.canonical_config = j.at("config").get<std::string>();
     return m;
   } catch (const std::exception& e) {

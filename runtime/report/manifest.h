@@ -41,6 +41,10 @@ struct Manifest {
   /// Set when `srl batch` copied this run from an identical one (same configuration and
   /// seed) of another experiment or variant instead of computing it again: that run's name.
   std::string copied_from;
+  /// Completed runs: file name -> FNV-1a 64 (16 hex digits) of the bytes the run wrote, for
+  /// the files that tables and figures read (runtime/run/run_outputs.h), so that a damaged
+  /// one is detected. Empty in older manifests.
+  std::map<std::string, std::string> checksums;
 };
 
 /// Pretty-printed JSON, keys in a fixed order.

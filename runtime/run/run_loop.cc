@@ -7,12 +7,14 @@
 #include "runtime/core/atomic_file.h"
 #include "runtime/core/blas.h"
 #include "runtime/core/errors.h"
+#include "runtime/encode/nn_serialize.h"
 #include "runtime/learn/library_versions.h"
 #include "runtime/learn/npreps.h"
 #include "runtime/run/feature_stage.h"
 #include "runtime/run/final_policy.h"
 #include "runtime/run/latent_export.h"
 #include "runtime/run/run_key.h"
+#include "runtime/run/run_outputs.h"
 #include "runtime/run/run_state.h"
 #include "runtime/sense/library_versions.h"
 #include "runtime/world/library_versions.h"
@@ -94,9 +96,17 @@ bool RunLoop::TryResume() {
   std::string error;
   RunState loaded;
   if (!DeserializeRunState(ReadFile(path), config_hash_, *setup_.sensor, &loaded, &error)) {
-    return false;  // another configuration or a damaged file: start afresh
+    // Another configuration or a damaged file: never trusted, the run starts afresh.
+    observer_.OnNotResumed(spec_.name, "'" + path + "': " + error);
+    return false;
   }
-  features_.Load(loaded.encoder_file.empty() ? "" : Path(loaded.encoder_file));
+  try {
+    features_.Load(loaded.encoder_file.empty() ? "" : Path(loaded.encoder_file));
+  } catch (const encode::WeightFileError& e) {
+    // Load changes nothing when it fails, so the fresh start is the uninterrupted run.
+    observer_.OnNotResumed(spec_.name, e.what());
+    return false;
+  }
   state_ = std::move(loaded);
   return true;
 }
@@ -265,6 +275,7 @@ void RunLoop::Finish(RunOutcome& outcome) {
   manifest_.wall_seconds = SecondsSince(started_);
   if (!state_.records.empty() && outcome.status == RunStatus::kCompleted) {
     manifest_.final_reward = state_.records.back().eval_reward;
+    manifest_.checksums = ChecksumRunFiles(options_.folder);
   }
   WriteFileAtomically(Path("manifest.json"), ManifestJson(manifest_));
 }

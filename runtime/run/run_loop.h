@@ -21,6 +21,9 @@ class RunObserver {
   virtual void OnStart(const std::string& run, int iterations, int resumed_at) {}
   virtual void OnIteration(const std::string& run, const IterationRecord& record,
                            int iterations) {}
+  /// The run's checkpoint or the encoder weights it names could not be used (damaged, or of
+  /// another configuration): `reason` names the file; the run starts from the beginning.
+  virtual void OnNotResumed(const std::string& run, const std::string& reason) {}
 };
 
 struct RunOptions {
@@ -38,9 +41,11 @@ struct RunOutcome {
 
 /// Runs `run` to the end, writing its folder as it goes. Numerical faults (NumericalError:
 /// solver failure, NaN) end the run as failed, recorded in manifest.json with stage and
-/// iteration; they are not rethrown.
+/// iteration; they are not rethrown. A damaged checkpoint or weight file is not trusted: the
+/// run starts afresh (RunObserver::OnNotResumed says why). A completed run's manifest
+/// records the checksums of its records (runtime/run/run_outputs.h).
 /// @throws std::invalid_argument when the run cannot be set up (see BuildRunSetup);
-///         std::runtime_error when the folder cannot be written.
+///         FileError (a std::system_error) when the folder cannot be written or read.
 RunOutcome ExecuteRun(const lang::RunSpec& run, const RunOptions& options,
                       RunObserver& observer);
 

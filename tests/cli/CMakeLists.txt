@@ -8,3 +8,10 @@ add_dependencies(srl_cli_tests srl)
 srl_add_test(NAME srl_cli_batch_tests SOURCES batch_test.cc LIBS srl_report srl_core LABELS cli)
 target_compile_definitions(srl_cli_batch_tests PRIVATE SRL_BINARY="$<TARGET_FILE:srl>")
 add_dependencies(srl_cli_batch_tests srl)
+
+# `srl batch` when the system refuses a write (a small tmpfs: needs root, skipped otherwise)
+# and when a run folder, checkpoint or weight file is damaged.
+srl_add_test(NAME srl_cli_batch_fault_tests SOURCES batch_faults_test.cc LIBS srl_report srl_core
+             LABELS cli)
+target_compile_definitions(srl_cli_batch_fault_tests PRIVATE SRL_BINARY="$<TARGET_FILE:srl>")
+add_dependencies(srl_cli_batch_fault_tests srl)

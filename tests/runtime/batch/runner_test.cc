@@ -6,6 +6,7 @@
 
 #include "runtime/batch/dry_run.h"
 #include "runtime/report/goal_record.h"
+#include "runtime/run/run_outputs.h"
 #include "tests/runtime/batch/batch_test_util.h"
 
 namespace srl::runtime::batch {
@@ -37,6 +38,7 @@ class RecordingRenderer : public Renderer {
   void Curves(const lang::ComponentSpec& figure, const std::vector<GroupCurves>& groups,
               const std::string& stem) override {
     if (fail_figures) throw std::runtime_error("cannot draw");
+    if (full_disk) throw FileError(ENOSPC, "write", stem + ".svg");
     calls.push_back("curves " + figure.name);
     curve_groups = groups;
     for (const char* extension : {".svg", ".png"}) WriteFileAtomically(stem + extension, "f");
@@ -52,12 +54,17 @@ class RecordingRenderer : public Renderer {
   std::vector<GoalRow> goal_rows;
   std::vector<GroupCurves> curve_groups;
   bool fail_figures = false;
+  bool full_disk = false;
 };
 
 class CountingObserver : public BatchObserver {
  public:
   void OnJobStart(int job) override { started.push_back(job); }
+  void OnWarning(int job, const std::string& message) override {
+    warnings.push_back(std::to_string(job) + ": " + message);
+  }
   std::vector<int> started;
+  std::vector<std::string> warnings;
 };
 
 class RunnerTest : public ScratchTest {
@@ -202,6 +209,114 @@ TEST_F(RunnerTest, FigureThatCannotBeDrawnFailsAloneAndStaysStale) {
   summary = Execute(plan);
   EXPECT_TRUE(summary.failures.empty());
   EXPECT_EQ(observer_.started, (std::vector<int>{5}));
+}
+
+TEST_F(RunnerTest, FigureTheSystemCannotWriteIsAFaultNotAFailure) {
+  const BatchPlan plan = MakeTestPlan("figure c {\n  kind = curves\n}\n");
+  WriteAllRuns(plan);
+  renderer_.full_disk = true;
+  BatchSummary summary = Execute(plan);
+  EXPECT_TRUE(summary.failures.empty());
+  const std::string stem = (scratch_ / "out/r/c").string();
+  EXPECT_EQ(summary.faults, (std::vector<std::string>{
+                                "r/c: not written: cannot write '" + stem +
+                                ".svg': No space left on device"}));
+  EXPECT_FALSE(fs::exists(KeyFile(plan, plan.jobs[5])));
+  renderer_.full_disk = false;
+  summary = Execute(plan);
+  EXPECT_TRUE(summary.faults.empty());
+  EXPECT_EQ(observer_.started, (std::vector<int>{5}));
+}
+
+TEST_F(RunnerTest, DamagedRunFolderIsNotTrustedAndSaidSo) {
+  const BatchPlan plan = MakeTestPlan("");
+  WriteAllRuns(plan);
+  // A completed run whose manifest knows its curve's bytes; the file was altered since.
+  const std::string folder = plan.jobs[1].outputs.front();
+  Manifest manifest = testing::CompletedManifest(*plan.jobs[1].run);
+  const std::string curve = ReadFile(folder + "/curve.csv");
+  manifest.checksums = {{"curve.csv", FileChecksum(curve)}};
+  WriteFileAtomically(folder + "/manifest.json", ManifestJson(manifest));
+  EXPECT_EQ(RunJobState(*plan.jobs[1].run, folder).freshness, Freshness::kFresh);
+  std::string altered = curve;
+  altered[altered.size() - 2] = altered[altered.size() - 2] == '1' ? '2' : '1';
+  WriteFileAtomically(folder + "/curve.csv", altered);
+  const JobState state = RunJobState(*plan.jobs[1].run, folder);
+  EXPECT_EQ(state.freshness, Freshness::kStale);
+  EXPECT_TRUE(state.damaged);
+  const std::string reason = "corrupt curve.csv: checksum mismatch (manifest.json records " +
+                             FileChecksum(curve) + ", the file has " + FileChecksum(altered) + ")";
+  EXPECT_EQ(state.reason, reason);
+  const BatchSummary summary = Execute(plan);
+  EXPECT_EQ(observer_.warnings,
+            (std::vector<std::string>{"1: " + reason + "; not trusted, made again"}));
+  EXPECT_EQ(summary.warnings,
+            (std::vector<std::string>{"r/a/seed-1: " + reason + "; not trusted, made again"}));
+}
+
+// Workers that stand in for srl: shell scripts that end as the system may end a real one.
+class WorkerFaultTest : public RunnerTest {
+ protected:
+  // A worker running `body` with $fd the report's file descriptor.
+  void UseWorker(const std::string& body) {
+    const std::string path = (scratch_ / "worker.sh").string();
+    WriteFileAtomically(path,
+                        "#!/bin/sh\n"
+                        "while [ $# -gt 0 ]; do [ \"$1\" = --status-fd ] && fd=$2; shift; done\n" +
+                            body + "\n");
+    fs::permissions(path, fs::perms::owner_all);
+    options_.worker = path;
+  }
+  BatchPlan OneRunPlan() {
+    BatchPlan plan = MakeTestPlan("");
+    options_.selected_runs = {0};
+    return plan;
+  }
+};
+
+TEST_F(WorkerFaultTest, WorkerThatCannotWriteIsReportedWithTheFileAndTheReason) {
+  const BatchPlan plan = OneRunPlan();
+  UseWorker(
+      "eval \"echo \\\"fault: cannot write 'out/curve.csv': No space left on device\\\" >&$fd\"\n"
+      "exit 4");
+  const BatchSummary summary = Execute(plan);
+  EXPECT_TRUE(summary.failures.empty());
+  EXPECT_EQ(summary.faults,
+            (std::vector<std::string>{
+                "r/a/seed-0: not done: cannot write 'out/curve.csv': No space left on device"}));
+  // Nothing is recorded: the run is still to be done, with no flag.
+  EXPECT_EQ(RunJobState(*plan.jobs[0].run, plan.jobs[0].outputs.front()).freshness,
+            Freshness::kMissing);
+  EXPECT_TRUE(WillExecute(plan, 0, PredictStates(plan, options_), options_));
+}
+
+TEST_F(WorkerFaultTest, WorkerKilledByASignalIsNotDone) {
+  const BatchPlan plan = OneRunPlan();
+  UseWorker("kill -9 $$");
+  const BatchSummary summary = Execute(plan);
+  EXPECT_TRUE(summary.failures.empty());
+  EXPECT_EQ(summary.faults, (std::vector<std::string>{
+                                "r/a/seed-0: not done: worker killed by signal 9 (Killed)"}));
+}
+
+TEST_F(WorkerFaultTest, WorkerThatCannotStartSaysWhy) {
+  const BatchPlan plan = OneRunPlan();
+  options_.worker = (scratch_ / "no-such-srl").string();
+  BatchSummary summary = Execute(plan);
+  EXPECT_EQ(summary.faults,
+            (std::vector<std::string>{"r/a/seed-0: not done: worker could not start: cannot "
+                                      "execute '" + options_.worker +
+                                      "': No such file or directory"}));
+  // Its log has the header: the start was attempted.
+  const std::string log = ReadFile(plan.jobs[0].outputs.front() + "/log.txt");
+  EXPECT_EQ(log.rfind("== ", 0), 0u) << log;
+  // A worker that ends otherwise (a bug) is neither done nor stopped by the system.
+  UseWorker("exit 3");
+  summary = Execute(plan);
+  EXPECT_TRUE(summary.faults.empty());
+  ASSERT_EQ(summary.failures.size(), 1u);
+  EXPECT_EQ(summary.failures[0].rfind("r/a/seed-0: worker ended with exit code 3, see ", 0), 0u)
+      << summary.failures[0];
 }
 
 TEST_F(RunnerTest, LatentFigureReadsTheRunsLatentCsv) {

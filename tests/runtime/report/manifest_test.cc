@@ -27,6 +27,7 @@ TEST(ManifestTest, JsonRoundTripsAllFields) {
   m.wall_seconds = 300.5;
   m.final_reward = -28.5;
   m.copied_from = "fig4/vae5/seed-2";
+  m.checksums = {{"curve.csv", "00112233445566ff"}, {"final_policy.csv", "8899aabbccddeeff"}};
   const std::string json = ManifestJson(m);
   std::string error;
   const auto parsed = ParseManifestJson(json, &error);
@@ -36,8 +37,11 @@ TEST(ManifestTest, JsonRoundTripsAllFields) {
   ASSERT_TRUE(parsed->failure);
   EXPECT_EQ(parsed->failure->stage, "learn.dual");
   EXPECT_EQ(parsed->copied_from, "fig4/vae5/seed-2");
+  EXPECT_EQ(parsed->checksums, m.checksums);
   m.copied_from.clear();  // a computed run has no such key
   EXPECT_EQ(ManifestJson(m).find("copied_from"), std::string::npos);
+  m.checksums.clear();  // nor a run that has not completed
+  EXPECT_EQ(ManifestJson(m).find("checksums"), std::string::npos);
 }
 
 TEST(ManifestTest, MalformedJsonIsAnErrorNotACrash) {

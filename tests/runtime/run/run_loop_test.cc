@@ -4,12 +4,14 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "lang/frontend.h"
 #include "runtime/core/atomic_file.h"
 #include "runtime/report/goal_record.h"
 #include "runtime/report/manifest.h"
+#include "runtime/run/run_outputs.h"
 
 namespace srl::runtime {
 namespace {
@@ -19,10 +21,10 @@ namespace fs = std::filesystem;
 // The tiny true-state experiment with `overrides`; its first run.
 class RunLoopTest : public ::testing::Test {
  protected:
-  lang::RunSpec LoadRun(std::vector<std::string> overrides = {}) {
+  lang::RunSpec LoadRun(std::vector<std::string> overrides = {},
+                        const std::string& file = "experiments/tiny/pendulum_state.srl") {
     lang::DiagnosticSink sink;
-    auto experiment =
-        lang::LoadExperiment("experiments/tiny/pendulum_state.srl", overrides, sources_, sink);
+    auto experiment = lang::LoadExperiment(file, overrides, sources_, sink);
     EXPECT_TRUE(experiment) << lang::RenderAll(sink);
     return experiment->runs.front();
   }
@@ -44,6 +46,26 @@ class RunLoopTest : public ::testing::Test {
 };
 
 class NullObserver : public RunObserver {};
+
+// Keeps why runs were not resumed.
+class NotResumedObserver : public RunObserver {
+ public:
+  void OnNotResumed(const std::string& run, const std::string& reason) override {
+    reasons.push_back(reason);
+  }
+  std::vector<std::string> reasons;
+};
+
+// The file with one byte flipped, or cut to half its length.
+void Damage(const std::string& path, bool truncate) {
+  std::string bytes = ReadFile(path);
+  if (truncate) {
+    bytes.resize(bytes.size() / 2);
+  } else {
+    bytes[bytes.size() / 3] ^= 0x01;
+  }
+  WriteFileAtomically(path, bytes);
+}
 
 // Stops the run after a given iteration, as a kill would (nothing after it is written).
 struct Interrupted {};
@@ -152,17 +174,68 @@ TEST_F(RunLoopTest, CheckpointOfAnotherConfigurationIsIgnored) {
   EXPECT_EQ(changed.status, RunStatus::kCompleted);
 }
 
-TEST_F(RunLoopTest, DamagedCheckpointStartsAfresh) {
+TEST_F(RunLoopTest, DamagedCheckpointIsNamedAndTheRunStartsAfresh) {
   const lang::RunSpec run = LoadRun({"experiment.iterations=2"});
   NullObserver observer;
-  const std::string folder = Folder("damaged");
+  const std::string reference = Folder("reference");
+  Execute(run, reference, observer);
+  for (const bool truncate : {false, true}) {
+    const std::string folder = Folder(truncate ? "truncated" : "flipped");
+    InterruptingObserver interrupt(1);
+    EXPECT_THROW(Execute(run, folder, interrupt), Interrupted);
+    Damage(folder + "/checkpoint.bin", truncate);
+    NotResumedObserver told;
+    const RunOutcome again = Execute(run, folder, told);
+    EXPECT_EQ(again.resumed_at, -1);
+    EXPECT_EQ(again.status, RunStatus::kCompleted);
+    EXPECT_EQ(told.reasons,
+              std::vector<std::string>{"'" + folder +
+                                       "/checkpoint.bin': checksum mismatch (corrupt or "
+                                       "half-written checkpoint)"});
+    EXPECT_EQ(ReadFile(folder + "/curve.csv"), ReadFile(reference + "/curve.csv"));
+    EXPECT_EQ(ReadFile(folder + "/final_policy.csv"), ReadFile(reference + "/final_policy.csv"));
+  }
+}
+
+TEST_F(RunLoopTest, DamagedEncoderWeightsAreNamedAndTheRunStartsAfresh) {
+  const lang::RunSpec run = LoadRun({"experiment.iterations=2"}, "experiments/tiny/vae.srl");
+  NullObserver observer;
+  const std::string reference = Folder("vae-reference");
+  Execute(run, reference, observer);
+  for (const bool truncate : {false, true}) {
+    const std::string folder = Folder(truncate ? "vae-truncated" : "vae-flipped");
+    InterruptingObserver interrupt(1);
+    EXPECT_THROW(Execute(run, folder, interrupt), Interrupted);
+    // The checkpoint after iteration 1 names these weights; a flipped weight that were
+    // trusted would change every later iteration.
+    const std::string weights = folder + "/encoder-1.weights";
+    ASSERT_TRUE(fs::exists(weights));
+    Damage(weights, truncate);
+    NotResumedObserver told;
+    const RunOutcome again = Execute(run, folder, told);
+    EXPECT_EQ(again.resumed_at, -1);
+    EXPECT_EQ(again.status, RunStatus::kCompleted);
+    ASSERT_EQ(told.reasons.size(), 1u);
+    EXPECT_EQ(told.reasons[0].rfind(weights + ": corrupt weight file: ", 0), 0u)
+        << told.reasons[0];
+    for (const char* file : {"curve.csv", "final_policy.csv", "latent.csv"})
+      EXPECT_EQ(ReadFile(folder + "/" + file), ReadFile(reference + "/" + file)) << file;
+  }
+}
+
+TEST_F(RunLoopTest, CompletedRunsManifestRecordsTheChecksumsOfItsRecords) {
+  const lang::RunSpec run = LoadRun({"experiment.iterations=1"}, "experiments/tiny/vae.srl");
+  NullObserver observer;
+  const std::string folder = Folder("checksums");
   Execute(run, folder, observer);
-  std::string bytes = ReadFile(folder + "/checkpoint.bin");
-  bytes[bytes.size() / 2] ^= 0x5a;
-  WriteFileAtomically(folder + "/checkpoint.bin", bytes);
-  const RunOutcome again = Execute(run, folder, observer);
-  EXPECT_EQ(again.resumed_at, -1);
-  EXPECT_EQ(again.status, RunStatus::kCompleted);
+  std::string error;
+  const auto manifest = ParseManifestJson(ReadFile(folder + "/manifest.json"), &error);
+  ASSERT_TRUE(manifest) << error;
+  std::map<std::string, std::string> expected;
+  for (const char* file : {"curve.csv", "final_policy.csv", "latent.csv"})
+    expected[file] = FileChecksum(ReadFile(folder + "/" + file));
+  EXPECT_EQ(manifest->checksums, expected);
+  EXPECT_EQ(VerifyRunFiles(folder, manifest->checksums), "");
 }
 
 TEST_F(RunLoopTest, NonFiniteRewardFailsTheRunNamingStageAndIteration) {
