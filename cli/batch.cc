@@ -199,7 +199,8 @@ void BatchProgress::OnJobEnd(int job, bool ok, const std::string& message) {
     line_open_ = false;
     const std::string done = copy ? " copied from " + plan_.jobs[copies_.at(job)].name : " done";
     // What the system stopped ("not done: ...", "not written: ...") is no failure of the job.
-    const bool stopped = message.rfind("not done: ", 0) == 0 || message.rfind("not written: ", 0) == 0;
+    const bool stopped =
+        message.rfind("not done: ", 0) == 0 || message.rfind("not written: ", 0) == 0;
     err_ << "[" << done_ << "/" << total_ << "] " << batch::JobKindName(j.kind) << " " << j.name
          << (ok ? done : (stopped ? " " : " FAILED: ") + message) << "\n";
   }

@@ -97,9 +97,9 @@ class ReportingPrinter : public ProgressPrinter {
       : ProgressPrinter(err, mode, total_runs), status_fd_(status_fd) {}
   void OnNotResumed(const std::string& run, const std::string& reason) override {
     ProgressPrinter::OnNotResumed(run, reason);
-    runtime::batch::WriteReport(
-        status_fd_,
-        runtime::batch::WarningLine("not resumed from " + reason + "; starting from the beginning"));
+    runtime::batch::WriteReport(status_fd_,
+                                runtime::batch::WarningLine("not resumed from " + reason +
+                                                            "; starting from the beginning"));
   }
   void Fault(const std::string& text) const {
     runtime::batch::WriteReport(status_fd_, runtime::batch::FaultLine(text));
@@ -191,8 +191,8 @@ int RunRun(const Invocation& in) {
     for (size_t i = 0; i < runs.size(); ++i) {
       if (outcomes[i].stopped) {
         ++faults;
-        in.err << "srl run: error: " << runs[i]->name << " stopped: "
-               << outcomes[i].failure->message << "\n";
+        in.err << "srl run: error: " << runs[i]->name
+               << " stopped: " << outcomes[i].failure->message << "\n";
         results.push_back({runtime::RunGroup(runs[i]->name), {}, false, true});
         continue;
       }

@@ -76,8 +76,8 @@ void CheckRecords(const fs::path& folder, const Manifest& manifest, JobState& st
   }
   state.iterations_done = static_cast<int>(records->size()) - 1;
   if (static_cast<int>(records->size()) != planned + 1) {
-    state = Damaged("corrupt curve.csv: " + std::to_string(records->size()) +
-                        " rows, expected " + std::to_string(planned + 1),
+    state = Damaged("corrupt curve.csv: " + std::to_string(records->size()) + " rows, expected " +
+                        std::to_string(planned + 1),
                     state.iterations_done);
     return;
   }

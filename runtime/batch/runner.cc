@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <cstring>
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -128,9 +127,9 @@ void Executor::Start(int job) {
     return Ended(job, false, &faults_, std::string("not done: ") + e.what());
   }
   if (!worker) {
-    return Ended(job, false, &failures_,
-                 "being run by another batch (" + plan_.jobs[job].outputs.front() +
-                     "/batch.lock is held)");
+    return Ended(
+        job, false, &failures_,
+        "being run by another batch (" + plan_.jobs[job].outputs.front() + "/batch.lock is held)");
   }
   running_[worker->pid] = {{job, Clock::now()}, *worker};
   ++summary_.executed;
@@ -153,7 +152,8 @@ void Executor::Copy(int job, int source) {
     states_[job] = RunJobState(*run.run, run.outputs.front());
   } catch (const std::exception& e) {
     system_fault = IsSystemFault(e);
-    states_[job] = {Freshness::kStale, system_fault ? std::string("not done: ") + e.what() : e.what(), 0};
+    states_[job] = {Freshness::kStale,
+                    system_fault ? std::string("not done: ") + e.what() : e.what(), 0};
   }
   const bool ok = states_[job].freshness == Freshness::kFresh;
   Ended(job, ok, system_fault ? &faults_ : &failures_, ok ? "" : states_[job].reason);
@@ -397,8 +397,8 @@ void CopyRun(const BatchPlan& plan, int source, int copy) {
   // Not a "== " line: those count the workers started for the run. Before the manifest, so
   // that a log the system refuses leaves the copy undone rather than unrecorded.
   AppendToLog((to / "log.txt").string(), "-- " + UtcNowIso8601() +
-                                             " srl batch copied the results of " +
-                                             from_job.name + " (same configuration and seed)\n");
+                                             " srl batch copied the results of " + from_job.name +
+                                             " (same configuration and seed)\n");
   WriteFileAtomically((to / "manifest.json").string(), ManifestJson(*manifest));
 }
 

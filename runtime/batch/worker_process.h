@@ -29,6 +29,7 @@ struct WorkerProcess {
 int LockRunFolder(const std::string& folder);
 
 /// Starts the worker of run job `job`; nullopt when another batch holds its folder's lock.
+/// Temporary files that killed writers left in the folder are removed first.
 /// A worker whose log cannot be written or whose executable cannot be run ends at once with
 /// kExitCannotStart, its report saying why.
 /// @throws std::system_error (FileError among them) when the run folder, its lock or the

@@ -70,7 +70,9 @@ WorkerVerdict JudgeWorker(const JobState& state, int wait_status, const WorkerRe
   if (code == kExitEnvironmentFault) {
     return {WorkerEnd::kFault, "stopped by the system (exit code 4)" + see};
   }
-  if (code == kExitCannotStart) return {WorkerEnd::kFault, "worker could not start (exit code 127)"};
+  if (code == kExitCannotStart) {
+    return {WorkerEnd::kFault, "worker could not start (exit code 127)"};
+  }
   if (code == kExitInterruptedBySignal) {
     return {WorkerEnd::kFault, "worker interrupted by SIGINT or SIGTERM (exit code 130)"};
   }

@@ -38,7 +38,7 @@ void WriteReport(int fd, std::string_view line);
 
 /// What a worker reported.
 struct WorkerReport {
-  std::vector<std::string> faults;    // what stopped it: "cannot write '...': No space left on device"
+  std::vector<std::string> faults;    // what stopped it: "cannot write '...': No space ..."
   std::vector<std::string> warnings;  // e.g. "not resumed from '.../checkpoint.bin': ..."
 };
 /// Reads the lines of FaultLine and WarningLine; other lines are ignored.

@@ -28,7 +28,8 @@ void SyncFolder(const std::filesystem::path& folder) {
 }  // namespace
 
 FileError::FileError(int error_number, const std::string& action, const std::string& path)
-    : std::system_error(error_number, std::generic_category(), "cannot " + action + " '" + path + "'"),
+    : std::system_error(error_number, std::generic_category(),
+                        "cannot " + action + " '" + path + "'"),
       path_(path) {}
 
 void WriteFileAtomically(const std::string& path, std::string_view contents) {

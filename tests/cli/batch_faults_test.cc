@@ -131,7 +131,8 @@ class BatchFaultTest : public ::testing::Test {
       EXPECT_EQ(name.find(".tmp."), std::string::npos) << entry.path();
       if (name != "manifest.json") continue;
       std::string error;
-      const auto manifest = srl::runtime::ParseManifestJson(ReadFile(entry.path().string()), &error);
+      const auto manifest =
+          srl::runtime::ParseManifestJson(ReadFile(entry.path().string()), &error);
       ASSERT_TRUE(manifest) << entry.path() << ": " << error;
       EXPECT_NE(manifest->status, srl::runtime::RunStatus::kFailed) << entry.path();
     }
@@ -162,10 +163,12 @@ TEST_F(BatchFaultTest, FullDiskBeforeTheRunsLeavesThemNotDoneThenTheNextBatchRun
   EXPECT_EQ(r.exit_code, 4) << r.err;
   // Not even log.txt takes a line: the workers say so through their report pipe.
   for (const std::string& run : kRuns) {
-    EXPECT_NE(r.err.find("srl batch: error: " + run + ": not done: worker could not start: "
-                         "cannot write '" + (out / "runs" / run / "log.txt").string() +
-                         "': No space left on device\n"),
-              std::string::npos)
+    EXPECT_NE(
+        r.err.find("srl batch: error: " + run +
+                   ": not done: worker could not start: "
+                   "cannot write '" +
+                   (out / "runs" / run / "log.txt").string() + "': No space left on device\n"),
+        std::string::npos)
         << r.err;
   }
   EXPECT_NE(r.err.find("srl batch: error: one/main: not written: cannot write '" +
@@ -192,7 +195,8 @@ TEST_F(BatchFaultTest, FullDiskDuringARunStopsItWithoutFailingItThenItResumes) {
   const Result r = Srl("batch exp --out " + out.string() + " -j 1");
   EXPECT_EQ(r.exit_code, 4) << r.err;
   const std::regex mid_run(
-      "srl batch: error: one/a/seed-0: not done: cannot write '" + (out / "runs/one/a/seed-0/").string() +
+      "srl batch: error: one/a/seed-0: not done: cannot write '" +
+      (out / "runs/one/a/seed-0/").string() +
       "(manifest\\.json|curve\\.csv|timings\\.csv|checkpoint\\.bin|final_policy\\.csv)': No "
       "space left on device\n");
   EXPECT_TRUE(std::regex_search(r.err, mid_run)) << r.err;
@@ -329,9 +333,10 @@ TEST_F(DamagedRunTest, CurveCutShortOrAlteredIsNamedAndComputedAgain) {
             std::string::npos)
       << r.err;
   EXPECT_NE(r.err.find("); not trusted, made again\n"), std::string::npos) << r.err;
-  EXPECT_EQ(Starts(out), (std::map<std::string, int>{
-                             {"one/a/seed-0", 1}, {"one/a/seed-1", 2}, {"one/b/seed-0", 2},
-                             {"one/b/seed-1", 1}}));
+  EXPECT_EQ(
+      Starts(out),
+      (std::map<std::string, int>{
+          {"one/a/seed-0", 1}, {"one/a/seed-1", 2}, {"one/b/seed-0", 2}, {"one/b/seed-1", 1}}));
   EXPECT_EQ(DeterministicFiles(out), DeterministicFiles(reference_));
 }
 
@@ -351,8 +356,8 @@ TEST_F(DamagedRunTest, CheckpointCutShortOrAlteredIsNamedAndNotResumedFrom) {
     WriteFileAtomically(checkpoint.string(), Damaged(bytes, at, truncate));
     const Result r = Srl("batch exp --out res --quiet");
     EXPECT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_NE(r.err.find("srl batch: warning: run " + run + ": not resumed from 'res/runs/" +
-                         run + "/checkpoint.bin" +
+    EXPECT_NE(r.err.find("srl batch: warning: run " + run + ": not resumed from 'res/runs/" + run +
+                         "/checkpoint.bin" +
                          "': checksum mismatch (corrupt or half-written checkpoint); starting "
                          "from the beginning\n"),
               std::string::npos)
@@ -374,8 +379,7 @@ TEST_F(DamagedRunTest, EncoderWeightsCutShortOrAlteredAreNamedAndNotResumedFrom)
   ASSERT_NE(vae.find(include), std::string::npos);
   vae.replace(vae.find(include), include.size(), "include \"base.srl\"");
   WriteFileAtomically((scratch_ / "vae/vae.srl").string(), vae);
-  const std::string args =
-      "vae --include-dir " + std::string(SRL_SOURCE_DIR) + "/experiments";
+  const std::string args = "vae --include-dir " + std::string(SRL_SOURCE_DIR) + "/experiments";
   MakeReference(args);
   const fs::path out = scratch_ / "res";
   ASSERT_EQ(Srl("batch " + args + " --out res --quiet").exit_code, 0);
@@ -388,8 +392,8 @@ TEST_F(DamagedRunTest, EncoderWeightsCutShortOrAlteredAreNamedAndNotResumedFrom)
     WriteFileAtomically(weights.string(), Damaged(bytes, bytes.size() / 2, truncate));
     const Result r = Srl("batch " + args + " --out res --quiet");
     EXPECT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_NE(r.err.find("srl batch: warning: run " + run + ": not resumed from res/runs/" +
-                         run + "/encoder-2.weights: corrupt weight file: "),
+    EXPECT_NE(r.err.find("srl batch: warning: run " + run + ": not resumed from res/runs/" + run +
+                         "/encoder-2.weights: corrupt weight file: "),
               std::string::npos)
         << r.err;
     EXPECT_NE(r.err.find("; starting from the beginning\n"), std::string::npos) << r.err;

@@ -218,9 +218,8 @@ TEST_F(RunnerTest, FigureTheSystemCannotWriteIsAFaultNotAFailure) {
   BatchSummary summary = Execute(plan);
   EXPECT_TRUE(summary.failures.empty());
   const std::string stem = (scratch_ / "out/r/c").string();
-  EXPECT_EQ(summary.faults, (std::vector<std::string>{
-                                "r/c: not written: cannot write '" + stem +
-                                ".svg': No space left on device"}));
+  EXPECT_EQ(summary.faults, (std::vector<std::string>{"r/c: not written: cannot write '" + stem +
+                                                      ".svg': No space left on device"}));
   EXPECT_FALSE(fs::exists(KeyFile(plan, plan.jobs[5])));
   renderer_.full_disk = false;
   summary = Execute(plan);
@@ -292,11 +291,16 @@ TEST_F(WorkerFaultTest, WorkerThatCannotWriteIsReportedWithTheFileAndTheReason) 
 
 TEST_F(WorkerFaultTest, WorkerKilledByASignalIsNotDone) {
   const BatchPlan plan = OneRunPlan();
+  // A writer killed before its rename left a temporary: it goes before the next worker.
+  const std::string leftover = plan.jobs[0].outputs.front() + "/.checkpoint.bin.tmp.4242";
+  WriteFileAtomically(leftover, "half");
   UseWorker("kill -9 $$");
   const BatchSummary summary = Execute(plan);
   EXPECT_TRUE(summary.failures.empty());
-  EXPECT_EQ(summary.faults, (std::vector<std::string>{
-                                "r/a/seed-0: not done: worker killed by signal 9 (Killed)"}));
+  EXPECT_EQ(summary.faults,
+            (std::vector<std::string>{"r/a/seed-0: not done: worker killed by signal 9 (Killed)"}));
+  EXPECT_FALSE(fs::exists(leftover));
+  EXPECT_TRUE(fs::exists(plan.jobs[0].outputs.front() + "/log.txt"));
 }
 
 TEST_F(WorkerFaultTest, WorkerThatCannotStartSaysWhy) {
@@ -305,8 +309,8 @@ TEST_F(WorkerFaultTest, WorkerThatCannotStartSaysWhy) {
   BatchSummary summary = Execute(plan);
   EXPECT_EQ(summary.faults,
             (std::vector<std::string>{"r/a/seed-0: not done: worker could not start: cannot "
-                                      "execute '" + options_.worker +
-                                      "': No such file or directory"}));
+                                      "execute '" +
+                                      options_.worker + "': No such file or directory"}));
   // Its log has the header: the start was attempted.
   const std::string log = ReadFile(plan.jobs[0].outputs.front() + "/log.txt");
   EXPECT_EQ(log.rfind("== ", 0), 0u) << log;

@@ -19,7 +19,8 @@ const JobState kFresh{Freshness::kFresh, "", 3};
 
 TEST(WorkerReportTest, LinesRoundTripAndOthersAreIgnored) {
   const std::string text = FaultLine("cannot write 'a/curve.csv': No space left on device") +
-                           "unrelated output\n" + WarningLine("not resumed from\n'a/checkpoint.bin'");
+                           "unrelated output\n" +
+                           WarningLine("not resumed from\n'a/checkpoint.bin'");
   const WorkerReport report = ParseWorkerReport(text);
   EXPECT_EQ(report.faults,
             std::vector<std::string>{"cannot write 'a/curve.csv': No space left on device"});

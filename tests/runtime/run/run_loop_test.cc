@@ -216,8 +216,7 @@ TEST_F(RunLoopTest, DamagedEncoderWeightsAreNamedAndTheRunStartsAfresh) {
     EXPECT_EQ(again.resumed_at, -1);
     EXPECT_EQ(again.status, RunStatus::kCompleted);
     ASSERT_EQ(told.reasons.size(), 1u);
-    EXPECT_EQ(told.reasons[0].rfind(weights + ": corrupt weight file: ", 0), 0u)
-        << told.reasons[0];
+    EXPECT_EQ(told.reasons[0].rfind(weights + ": corrupt weight file: ", 0), 0u) << told.reasons[0];
     for (const char* file : {"curve.csv", "final_policy.csv", "latent.csv"})
       EXPECT_EQ(ReadFile(folder + "/" + file), ReadFile(reference + "/" + file)) << file;
   }
