@@ -29,6 +29,8 @@
 #include "runtime/learn/embedding.h"
 #include "runtime/learn/kernels.h"
 #include "runtime/learn/npreps.h"
+#include "runtime/learn/rff_policy.h"
+#include "runtime/learn/weighted_gp.h"
 
 namespace srl::runtime::learn {
 namespace {
@@ -262,7 +264,53 @@ void BM_Dgemm(benchmark::State& state) {
       benchmark::Counter::kIsRate);
 }
 
+// How closely F random Fourier features follow the exact weighted GP they approximate, with
+// the weights and hyper-parameters of a real update of the latent window (n = 1500): relative
+// error of the predictive variance and error of the mean in units of sigma_n, on the window's
+// states and on 500 states drawn uniformly (angle in [-pi, pi), velocity in [-8, 8] rad/s).
+// Cost: RFF fit 2 n F^2 + F^3 / 3, GP n^3 / 3 + 2 n^2 (n + probes).
+void BM_RffAgainstExactGp(benchmark::State& state) {
+  const int features = static_cast<int>(state.range(0));
+  const SampleBatch& batch = LatentBatch();
+  static const UpdateReport report =
+      NpRepsUpdate(NpRepsConfig{}, batch, Eigen::VectorXd::Constant(1, kMaxTorque), 11).report;
+  const PolicyHyperParameters& h = report.policy;
+  static const Eigen::MatrixXd away = [] {
+    Rng rng(5);
+    Eigen::MatrixXd out(500, 5);
+    for (int i = 0; i < 500; ++i) {
+      const Eigen::Vector2d s(UniformReal(rng, -std::numbers::pi, std::numbers::pi),
+                              UniformReal(rng, -8.0, 8.0));
+      out.row(i) = LatentFeatures(s, s).transpose();
+    }
+    return out;
+  }();
+  const WeightedGp gp(batch.x, batch.actions, report.weights, h.lengths, h.prior_std,
+                      h.noise_std);
+  const RandomFourierFeatures rff(5, features, 13);
+  for (auto _ : state) {
+    const BayesianLinearFit fit = FitTemperedRegression(rff.Map(batch.x, h.lengths),
+                                                        batch.actions, report.weights,
+                                                        h.prior_std, h.noise_std);
+    auto compare = [&](const Eigen::MatrixXd& x, const char* where) {
+      const Eigen::MatrixXd phi = rff.Map(x, h.lengths);
+      const Eigen::ArrayXd exact = gp.Variance(x).array();
+      const Eigen::ArrayXd relative = (PredictiveVariance(fit, phi).array() - exact) / exact;
+      const Eigen::ArrayXd mean = (PredictiveMean(fit, phi) - gp.Mean(x)).col(0).array().abs();
+      state.counters[std::string(where) + "_var_rel_err_mean"] = relative.abs().mean();
+      state.counters[std::string(where) + "_var_rel_err_max"] = relative.abs().maxCoeff();
+      state.counters[std::string(where) + "_mean_err_sn"] = mean.mean() / h.noise_std;
+      state.counters[std::string(where) + "_gp_std"] = exact.sqrt().mean();
+    };
+    compare(batch.x, "window");
+    compare(away, "away");
+  }
+  state.counters["sigma_n"] = h.noise_std;
+  state.counters["sigma_p"] = h.prior_std;
+}
+
 BENCHMARK(BM_Dgemm)->Arg(1500)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RffAgainstExactGp)->Arg(300)->Arg(1000)->Arg(3000)->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_RowSpaceBasis)->ArgsProduct({{256, 384, 512}, {0, 1, 2}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Dual)
     ->Args({static_cast<int>(HessianMode::kExact), 0, 384})

@@ -21,11 +21,12 @@ namespace srl::runtime::testing {
 inline void RunToCompletion(
     const std::string& file, const std::function<bool(const lang::RunSpec&)>& select,
     const std::function<void(const lang::RunSpec&, const std::string&)>& inspect,
-    std::vector<std::vector<IterationRecord>>* curves) {
+    std::vector<std::vector<IterationRecord>>* curves,
+    const std::vector<std::string>& overrides = {}) {
   class NullObserver : public RunObserver {};
   lang::SourceSet sources;
   lang::DiagnosticSink sink;
-  const auto experiment = lang::LoadExperiment(file, {}, sources, sink);
+  const auto experiment = lang::LoadExperiment(file, overrides, sources, sink);
   ASSERT_TRUE(experiment) << lang::RenderAll(sink);
   const std::filesystem::path folder = std::filesystem::temp_directory_path() /
                                        ("srl-learning-" + std::to_string(::getpid()));
