@@ -83,6 +83,8 @@ std::optional<Shard> ShardFromEnvironment(const Environment& environment, std::s
 std::string SlurmScript(const SlurmScriptOptions& options) {
   std::ostringstream out;
   const std::string batch = "\"$SRL\" batch " + options.arguments;
+  // --requeue: a preempted or requeued task starts again and resumes its run from the
+  // checkpoint; --open-mode=append: its log keeps the lines of the earlier attempt.
   out << "#!/bin/bash\n"
       << "# Regenerates results with a Slurm job array: `bash` this file to submit it.\n"
       << "# Each array task runs one shard of the runs into the shared folder " << options.out
@@ -92,16 +94,21 @@ std::string SlurmScript(const SlurmScriptOptions& options) {
       << "#SBATCH --ntasks=1\n"
       << "#SBATCH --cpus-per-task=1\n"
       << "#SBATCH --output=" << options.out << "/slurm/%A_%a.log\n"
+      << "#SBATCH --requeue\n"
+      << "#SBATCH --open-mode=append\n"
       << "set -euo pipefail\n"
       << "SRL=\"${SRL:-" << options.srl << "}\"\n"
       << "if [ -z \"${SLURM_ARRAY_TASK_ID:-}\" ]; then\n"
       << "  mkdir -p " << options.out << "/slurm\n"
       << "  array_job=$(sbatch --parsable \"$0\")\n"
-      << "  sbatch --dependency=afterany:\"${array_job}\" --job-name=srl-aggregate \\\n"
+      << "  array_job=${array_job%%;*}  # --parsable prints ID or ID;CLUSTER\n"
+      << "  aggregate_job=$(sbatch --parsable --dependency=afterany:\"${array_job}\" \\\n"
+      << "    --job-name=srl-aggregate \\\n"
       << "    --output=" << options.out << "/slurm/aggregate-%j.log \\\n"
       << "    --wrap \""
-      << "\\\"$SRL\\\" batch " << options.arguments << "\"\n"
-      << "  echo \"submitted job array ${array_job} and its aggregation\"\n"
+      << "\\\"$SRL\\\" batch " << options.arguments << "\")\n"
+      << "  echo \"submitted job array ${array_job} and its aggregation, job "
+         "${aggregate_job%%;*}\"\n"
       << "  exit 0\n"
       << "fi\n"
       << "exec " << batch << " --shard auto --quiet\n";

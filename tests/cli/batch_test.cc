@@ -519,7 +519,9 @@ TEST_F(BatchCliTest, EmitSlurmScriptSubmitsAnArrayWhoseTasksShareTheRuns) {
   Result submit = Shell("PATH=" + (scratch_ / "bin").string() + ":$PATH bash batch.sh");
   EXPECT_EQ(submit.exit_code, 0) << submit.err;
   const std::string calls = ReadFile((scratch_ / "sbatch.calls").string());
-  EXPECT_EQ(calls.rfind("--parsable batch.sh\n--dependency=afterany:41 ", 0), 0u) << calls;
+  EXPECT_EQ(calls.rfind("--parsable batch.sh\n--parsable --dependency=afterany:41 ", 0), 0u)
+      << calls;
+  EXPECT_EQ(submit.out, "submitted job array 41 and its aggregation, job 41\n");
   EXPECT_NE(calls.find("--wrap \"" + std::string(SRL_BINARY) + "\" batch exp --out res\n"),
             std::string::npos)
       << calls;

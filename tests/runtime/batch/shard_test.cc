@@ -65,7 +65,10 @@ TEST(ShardTest, SlurmScriptSubmitsAnArrayAndADependentAggregation) {
       SlurmScript({"/opt/srl/bin/srl", "experiments/ --out results", "results", 12});
   EXPECT_EQ(script.rfind("#!/bin/bash\n", 0), 0u);
   EXPECT_NE(script.find("#SBATCH --array=1-12\n"), std::string::npos);
-  EXPECT_NE(script.find("sbatch --dependency=afterany:"), std::string::npos);
+  EXPECT_NE(script.find("sbatch --parsable --dependency=afterany:\"${array_job}\""),
+            std::string::npos);
+  // A preempted task is requeued (resuming its runs) and appends to its log.
+  EXPECT_NE(script.find("#SBATCH --requeue\n#SBATCH --open-mode=append\n"), std::string::npos);
   EXPECT_NE(script.find("exec \"$SRL\" batch experiments/ --out results --shard auto --quiet\n"),
             std::string::npos);
   EXPECT_NE(script.find("SRL=\"${SRL:-/opt/srl/bin/srl}\""), std::string::npos);
