@@ -15,3 +15,10 @@ srl_add_test(NAME srl_cli_batch_fault_tests SOURCES batch_faults_test.cc LIBS sr
              LABELS cli)
 target_compile_definitions(srl_cli_batch_fault_tests PRIVATE SRL_BINARY="$<TARGET_FILE:srl>")
 add_dependencies(srl_cli_batch_fault_tests srl)
+
+# `srl batch --emit slurm` and `--shard auto` on a real one-node Slurm cluster
+# (scripts/slurm-local); skipped (exit 77) unless root with slurm-wlm and munge installed.
+add_test(NAME srl_slurm_batch
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_batch_test.sh $<TARGET_FILE:srl>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(srl_slurm_batch PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 900)
