@@ -167,10 +167,10 @@ void RunLoop::CollectTraining(const Policy& policy, int iteration, int count, St
 }
 
 std::vector<const Rollout*> RunLoop::LastWindow() const {
-  const int total = static_cast<int>(state_.rollouts.size());
-  const int window = std::min(total, setup_.loop.window_rollouts());
   std::vector<const Rollout*> rollouts;
-  for (int i = total - window; i < total; ++i) rollouts.push_back(&state_.rollouts[i].data);
+  for (const StoredRollout* r : Window(state_.completed_iterations + 1)) {
+    rollouts.push_back(&r->data);
+  }
   return rollouts;
 }
 
