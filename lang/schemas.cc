@@ -349,6 +349,10 @@ std::vector<FieldSchema> NprepsKeys() {
           "scale of the policy regression's sample weights: mean (w = n p) or max "
           "(largest weight 1, the papers' exp(delta / eta))")
           .Enum({"mean", "max"}),
+      Key("policy_mean",
+          "range of the policy's mean: free (the regression's mean) or bounded (clipped to the "
+          "action limit, so draws stay on both sides of it)")
+          .Enum({"free", "bounded"}),
   };
 }
 

@@ -102,6 +102,7 @@ RffPolicyOptions PolicyOptions(const NpRepsConfig& config) {
   policy.feature_count = config.rff_features;
   policy.method = config.policy_fit;
   policy.noise_floor_fraction = config.noise_floor_fraction;
+  policy.mean_range = config.policy_mean;
   return policy;
 }
 
@@ -160,6 +161,15 @@ std::optional<PolicyTarget> ParsePolicyTarget(std::string_view text) {
 std::optional<PolicyWeightScale> ParsePolicyWeightScale(std::string_view text) {
   if (text == "max") return PolicyWeightScale::kMax;
   if (text == "mean") return PolicyWeightScale::kMean;
+  return std::nullopt;
+}
+
+std::string_view ToString(PolicyMeanRange range) {
+  return range == PolicyMeanRange::kBounded ? "bounded" : "free";
+}
+std::optional<PolicyMeanRange> ParsePolicyMeanRange(std::string_view text) {
+  if (text == "free") return PolicyMeanRange::kFree;
+  if (text == "bounded") return PolicyMeanRange::kBounded;
   return std::nullopt;
 }
 

@@ -31,6 +31,9 @@ std::string_view ToString(PolicyTarget target);
 std::string_view ToString(PolicyWeightScale scale);
 std::optional<PolicyTarget> ParsePolicyTarget(std::string_view text);
 std::optional<PolicyWeightScale> ParsePolicyWeightScale(std::string_view text);
+/// policy_mean = free | bounded.
+std::string_view ToString(PolicyMeanRange range);
+std::optional<PolicyMeanRange> ParsePolicyMeanRange(std::string_view text);
 
 /// Learner settings; comments name the language key. Defaults: docs/algorithms.md 10.
 struct NpRepsConfig {
@@ -49,6 +52,7 @@ struct NpRepsConfig {
   double noise_floor_fraction = 1e-3;                      // noise_floor: sigma_n floor / u_max
   PolicyTarget policy_target = PolicyTarget::kSampled;     // policy_target
   PolicyWeightScale policy_weights = PolicyWeightScale::kMean;  // policy_weights
+  PolicyMeanRange policy_mean = PolicyMeanRange::kFree;         // policy_mean
 
   /// One message per problem ("epsilon = -1: must be > 0"); empty when valid.
   std::vector<std::string> Validate() const;
@@ -71,6 +75,7 @@ struct NpRepsConfig {
     v("noise_floor", noise_floor_fraction);
     v("policy_target", policy_target);
     v("policy_weights", policy_weights);
+    v("policy_mean", policy_mean);
   }
 };
 

@@ -223,18 +223,24 @@ Eigen::MatrixXd ClipActions(const Eigen::MatrixXd& actions, const Eigen::VectorX
 }
 
 RffPolicy::RffPolicy(RandomFourierFeatures features, Eigen::VectorXd lengths, BayesianLinearFit fit,
-                     Eigen::VectorXd action_limit)
+                     Eigen::VectorXd action_limit, bool bound_mean)
     : features_(std::move(features)),
       lengths_(std::move(lengths)),
       fit_(std::move(fit)),
-      action_limit_(std::move(action_limit)) {}
+      action_limit_(std::move(action_limit)),
+      bound_mean_(bound_mean) {}
 
 Eigen::MatrixXd RffPolicy::Features(const Eigen::MatrixXd& features) const {
   return features_.Map(features, lengths_);
 }
 
+Eigen::MatrixXd RffPolicy::MeanOf(const Eigen::MatrixXd& phi) const {
+  const Eigen::MatrixXd mean = PredictiveMean(fit_, phi);
+  return bound_mean_ ? ClipActions(mean, action_limit_) : mean;
+}
+
 Eigen::MatrixXd RffPolicy::Mean(const Eigen::MatrixXd& features) const {
-  return PredictiveMean(fit_, Features(features));
+  return MeanOf(Features(features));
 }
 
 Eigen::VectorXd RffPolicy::Variance(const Eigen::MatrixXd& features) const {
@@ -245,7 +251,7 @@ Eigen::MatrixXd RffPolicy::Act(const Eigen::MatrixXd& features, std::span<Rng> r
                                bool explore) const {
   CheckRows(features, features_.input_size(), rngs, explore);
   const Eigen::MatrixXd phi = Features(features);
-  const Eigen::MatrixXd mean = PredictiveMean(fit_, phi);
+  const Eigen::MatrixXd mean = MeanOf(phi);
   if (!explore) return mean;
   const Eigen::VectorXd row_std = PredictiveVariance(fit_, phi).array().sqrt().matrix();
   return DrawGaussian(mean, row_std, Eigen::VectorXd::Ones(mean.cols()), rngs);
@@ -255,7 +261,7 @@ bool RffPolicy::Distribution(const Eigen::MatrixXd& features, Eigen::MatrixXd* m
                              Eigen::MatrixXd* std) const {
   CheckRows(features, features_.input_size(), {}, false);
   const Eigen::MatrixXd phi = Features(features);
-  *mean = PredictiveMean(fit_, phi);
+  *mean = MeanOf(phi);
   *std = PredictiveVariance(fit_, phi).array().sqrt().matrix().replicate(1, mean->cols());
   return true;
 }
@@ -339,8 +345,9 @@ RffPolicyFit FitRffPolicy(const Eigen::MatrixXd& x, const Eigen::MatrixXd& actio
   out.hyper.evaluations = best.evaluations;
   BayesianLinearFit fit = FitTemperedRegression(rff.FromProjection(projection, 1.0 / h[0]), actions,
                                                 weights, h[1], h[2]);
-  out.policy =
-      std::make_unique<RffPolicy>(std::move(rff), out.hyper.lengths, std::move(fit), action_limit);
+  out.policy = std::make_unique<RffPolicy>(std::move(rff), out.hyper.lengths, std::move(fit),
+                                           action_limit,
+                                           options.mean_range == PolicyMeanRange::kBounded);
   return out;
 }
 

@@ -61,11 +61,13 @@ double TemperedLogEvidence(const Eigen::MatrixXd& phi, const Eigen::MatrixXd& ac
 /// Clips every row to [-limit, limit] per dimension.
 Eigen::MatrixXd ClipActions(const Eigen::MatrixXd& actions, const Eigen::VectorXd& limit);
 
-/// pi(a|x) = N(m(x), v(x)) per action dimension.
+/// pi(a|x) = N(m(x), v(x)) per action dimension; with bound_mean, m(x) is the regression's
+/// mean clipped to the action limit, so that a mean the fit puts beyond the limit still leaves
+/// about half of the draws inside it.
 class RffPolicy : public Policy {
  public:
   RffPolicy(RandomFourierFeatures features, Eigen::VectorXd lengths, BayesianLinearFit fit,
-            Eigen::VectorXd action_limit);
+            Eigen::VectorXd action_limit, bool bound_mean = false);
 
   int action_size() const override { return static_cast<int>(fit_.mean.cols()); }
   /// Unclipped actions: mean, or with explore a draw N(m, v) per dimension from rngs[i].
@@ -75,9 +77,11 @@ class RffPolicy : public Policy {
   /// Act, then clipped to the action limit.
   Eigen::MatrixXd ActClipped(const Eigen::MatrixXd& features, std::span<Rng> rngs,
                              bool explore) const;
-  /// Mean and predictive std (the same for every dimension) before clipping.
+  /// Mean (bounded with bound_mean) and predictive std (the same for every dimension) of the
+  /// Gaussian the policy draws from, before the draw is clipped.
   bool Distribution(const Eigen::MatrixXd& features, Eigen::MatrixXd* mean,
                     Eigen::MatrixXd* std) const override;
+  /// The mean of Distribution.
   Eigen::MatrixXd Mean(const Eigen::MatrixXd& features) const;
   /// Predictive variance, the same for every action dimension.
   Eigen::VectorXd Variance(const Eigen::MatrixXd& features) const;
@@ -85,14 +89,17 @@ class RffPolicy : public Policy {
   const Eigen::VectorXd& lengths() const { return lengths_; }
   const BayesianLinearFit& fit() const { return fit_; }
   const Eigen::VectorXd& action_limit() const { return action_limit_; }
+  bool bound_mean() const { return bound_mean_; }
 
  private:
   Eigen::MatrixXd Features(const Eigen::MatrixXd& features) const;
+  Eigen::MatrixXd MeanOf(const Eigen::MatrixXd& phi) const;
 
   RandomFourierFeatures features_;
   Eigen::VectorXd lengths_;
   BayesianLinearFit fit_;
   Eigen::VectorXd action_limit_;
+  bool bound_mean_ = false;
 };
 
 /// State-independent N(0, sigma0^2) per dimension, sigma0 = std_fraction * action_limit.
@@ -134,8 +141,16 @@ enum class PolicyWeightScale {
   kMean,
 };
 
+/// Range of the policy's mean: free (the regression's mean, which may lie beyond the action
+/// limit) or bounded (clipped to the limit before the draw).
+enum class PolicyMeanRange {
+  kFree,
+  kBounded,
+};
+
 struct RffPolicyOptions {
   int feature_count = 300;
+  PolicyMeanRange mean_range = PolicyMeanRange::kFree;
   PolicyFitMethod method = PolicyFitMethod::kHeldOut;
   int max_evaluations = 150;
   /// Nelder-Mead's stopping rule (see EmbeddingCvOptions).

@@ -232,10 +232,13 @@ TEST(NpRepsTest, ConfigValidatesAndNamesParse) {
                                             "cv_representers", "cv_evaluations", "lambda_min",
                                             "lambda_max", "ridge", "hessian", "rff_features",
                                             "policy_fit", "initial_std", "noise_floor",
-                                            "policy_target", "policy_weights"}));
+                                            "policy_target", "policy_weights", "policy_mean"}));
   EXPECT_EQ(ParsePolicyTarget(ToString(PolicyTarget::kSampled)), PolicyTarget::kSampled);
   EXPECT_EQ(ParsePolicyWeightScale(ToString(PolicyWeightScale::kMax)), PolicyWeightScale::kMax);
   EXPECT_EQ(ParsePolicyTarget("unclipped"), std::nullopt);
+  EXPECT_EQ(ParsePolicyMeanRange(ToString(PolicyMeanRange::kBounded)), PolicyMeanRange::kBounded);
+  EXPECT_EQ(ParsePolicyMeanRange(ToString(PolicyMeanRange::kFree)), PolicyMeanRange::kFree);
+  EXPECT_EQ(ParsePolicyMeanRange("clipped"), std::nullopt);
 }
 
 }  // namespace

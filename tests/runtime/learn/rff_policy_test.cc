@@ -120,7 +120,7 @@ TEST(RffPolicyTest, TemperedEvidenceMatchesDenseFormula) {
   EXPECT_NEAR(TemperedLogEvidence(phi, a, w, sp, sn), expected, 1e-9 * std::abs(expected));
 }
 
-RffPolicy MakePolicy() {
+RffPolicy MakePolicy(bool bound_mean = false) {
   const Eigen::MatrixXd x = RandomMatrix(14, 40, 2);
   Eigen::MatrixXd a(40, 1);
   for (int i = 0; i < 40; ++i) a(i, 0) = std::sin(x(i, 0));
@@ -128,7 +128,8 @@ RffPolicy MakePolicy() {
   const Eigen::Vector2d l(1.0, 1.0);
   BayesianLinearFit fit =
       FitTemperedRegression(rff.Map(x, l), a, Eigen::VectorXd::Ones(40), 1.0, 0.3);
-  return RffPolicy(std::move(rff), l, std::move(fit), Eigen::VectorXd::Constant(1, 0.5));
+  return RffPolicy(std::move(rff), l, std::move(fit), Eigen::VectorXd::Constant(1, 0.5),
+                   bound_mean);
 }
 
 TEST(RffPolicyTest, ExplorationMatchesPredictiveMoments) {
@@ -163,6 +164,38 @@ TEST(RffPolicyTest, EachRowDrawsFromItsOwnStream) {
   std::vector<Rng> wide{Rng(1), Rng(2), Rng(3)};
   const Eigen::MatrixXd clipped = policy.ActClipped(states * 10, wide, true);
   EXPECT_LE(clipped.cwiseAbs().maxCoeff(), 0.5);
+}
+
+// The fitted mean of sin(x) passes the limit 0.5: bounded, the policy draws around the
+// clipped mean with the same predictive variance, so about half of the draws stay inside.
+TEST(RffPolicyTest, BoundedMeanIsClippedBeforeTheDraw) {
+  const RffPolicy free = MakePolicy(false), bounded = MakePolicy(true);
+  EXPECT_FALSE(free.bound_mean());
+  EXPECT_TRUE(bounded.bound_mean());
+  const Eigen::MatrixXd state = Eigen::MatrixXd::Constant(1, 2, 1.5);  // fitted mean 0.6
+  const double unbounded = free.Mean(state)(0, 0);
+  ASSERT_GT(unbounded, 0.55);
+  EXPECT_EQ(bounded.Mean(state)(0, 0), 0.5);
+  EXPECT_EQ(bounded.Variance(state)[0], free.Variance(state)[0]);
+  Eigen::MatrixXd mean, std;
+  ASSERT_TRUE(bounded.Distribution(state, &mean, &std));
+  EXPECT_EQ(mean(0, 0), 0.5);
+  EXPECT_DOUBLE_EQ(std(0, 0), std::sqrt(free.Variance(state)[0]));
+  std::vector<Rng> none;
+  EXPECT_EQ(bounded.Act(state, none, false)(0, 0), 0.5);
+  // The same stream gives draws shifted by exactly the clipped amount.
+  std::vector<Rng> a{Rng(11)}, b{Rng(11)};
+  const int draws = 4000;
+  int inside = 0;
+  for (int k = 0; k < draws; ++k) {
+    const double x = bounded.Act(state, a, true)(0, 0), y = free.Act(state, b, true)(0, 0);
+    EXPECT_NEAR(x - y, 0.5 - unbounded, 1e-12);
+    inside += x < 0.5;
+  }
+  EXPECT_NEAR(static_cast<double>(inside) / draws, 0.5, 4.0 * 0.5 / std::sqrt(draws));
+  // Inside the limit nothing changes.
+  const Eigen::MatrixXd low = Eigen::MatrixXd::Constant(1, 2, 0.1);
+  EXPECT_EQ(bounded.Mean(low), free.Mean(low));
 }
 
 TEST(RffPolicyTest, InitialPolicyIsWideZeroMeanGaussian) {
@@ -206,6 +239,24 @@ TEST(RffPolicyTest, FitRecoversSmoothMeanAndNoiseLevel) {
     const Eigen::MatrixXd mean = fit.policy->Mean(grid);
     for (int i = 0; i < 13; ++i) EXPECT_NEAR(mean(i, 0), 2.0 * std::sin(grid(i, 0)), 0.15);
   }
+}
+
+TEST(RffPolicyTest, FitHonoursTheMeanRange) {
+  const int n = 40;
+  Eigen::MatrixXd x = Eigen::VectorXd::LinSpaced(n, -1, 1), a = 3.0 * x;
+  std::vector<int> ids;
+  for (int i = 0; i < n; ++i) ids.push_back(i / 10);
+  RffPolicyOptions options;
+  const Eigen::VectorXd limit = Eigen::VectorXd::Constant(1, 2.0);
+  const RffPolicyFit free = FitRffPolicy(x, a, Eigen::VectorXd::Ones(n), SplitRollouts(ids),
+                                         Eigen::VectorXd::Ones(1), limit, options, 1);
+  options.mean_range = PolicyMeanRange::kBounded;
+  const RffPolicyFit bounded = FitRffPolicy(x, a, Eigen::VectorXd::Ones(n), SplitRollouts(ids),
+                                            Eigen::VectorXd::Ones(1), limit, options, 1);
+  const Eigen::MatrixXd edge = Eigen::MatrixXd::Constant(1, 1, 0.95);
+  EXPECT_GT(free.policy->Mean(edge)(0, 0), 2.5);
+  EXPECT_EQ(bounded.policy->Mean(edge)(0, 0), 2.0);
+  EXPECT_EQ(bounded.hyper.noise_std, free.hyper.noise_std);  // the fit itself is unchanged
 }
 
 TEST(RffPolicyTest, NoiseFloorHolds) {
