@@ -67,6 +67,11 @@ const std::vector<Column>& Columns() {
                r.state_lengths = s;
                return s.find_first_of(",\"\n") == std::string::npos;
              }},
+      Column{"embedding_lengths", [](const IterationRecord& r) { return r.embedding_lengths; },
+             [](const std::string& s, IterationRecord& r) {
+               r.embedding_lengths = s;
+               return s.find_first_of(",\"\n") == std::string::npos;
+             }},
       SRL_INT_COLUMN(bellman_rank),
       SRL_DOUBLE_COLUMN(bellman_effective_rank),
       SRL_DOUBLE_COLUMN(encoder_loss),

@@ -33,6 +33,7 @@ struct IterationRecord {
   double at_limit = 0.0;           // fraction of window actions sampled at or past the limit
   double policy_kl = 0.0;          // mean KL(new || previous) over the previous policy's states
   std::string state_lengths;       // k_s bandwidths per group, space-separated
+  std::string embedding_lengths;   // k_sa bandwidths (state dimensions, then actions), ditto
   int bellman_rank = 0;            // dimension of the dual's subspace
   double bellman_effective_rank = 0.0;
   // Encoder refit (absent when the encoder is not trained at this iteration)

@@ -310,6 +310,12 @@ void RunLoop::Iteration(int iteration) {
   for (Eigen::Index k = 0; k < report.state_kernel_lengths.size(); ++k) {
     record.state_lengths += (k ? " " : "") + FormatDouble(report.state_kernel_lengths[k]);
   }
+  const Eigen::Index state_dims = report.embedding_state_lengths.size();
+  for (Eigen::Index k = 0; k < state_dims + report.embedding_action_lengths.size(); ++k) {
+    const double l = k < state_dims ? report.embedding_state_lengths[k]
+                                    : report.embedding_action_lengths[k - state_dims];
+    record.embedding_lengths += (k ? " " : "") + FormatDouble(l);
+  }
   record.bellman_rank = report.bellman_rank;
   record.bellman_effective_rank = report.bellman_effective_rank;
   Diagnose(*update.policy, batch, window, iteration, record);

@@ -43,6 +43,7 @@ TEST(IterationRecordTest, CurveCsvRoundTripsEveryField) {
   a.at_limit = 0.125;
   a.policy_kl = 0.375;
   a.state_lengths = "0.5 0.75 2.25";
+  a.embedding_lengths = "0.25 0.5 1 12";
   a.bellman_rank = 412;
   a.bellman_effective_rank = 37.5;
   a.encoder_loss = 3.5;
@@ -57,6 +58,7 @@ TEST(IterationRecordTest, CurveCsvRoundTripsEveryField) {
   EXPECT_EQ((*parsed)[0].solver_status, "Solve_Succeeded");
   EXPECT_EQ((*parsed)[0].eval_reward_std, 4.0 / 3.0);
   EXPECT_EQ((*parsed)[0].state_lengths, "0.5 0.75 2.25");
+  EXPECT_EQ((*parsed)[0].embedding_lengths, "0.25 0.5 1 12");
   EXPECT_EQ((*parsed)[0].bellman_rank, 412);
   EXPECT_EQ((*parsed)[0].policy_kl, 0.375);
 }

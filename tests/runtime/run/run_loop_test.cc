@@ -130,6 +130,14 @@ TEST_F(RunLoopTest, EveryUpdateRecordsItsExplorationDiagnostics) {
       ++count;
     }
     EXPECT_EQ(count, 3) << r.state_lengths;
+    // k_sa: the three state dimensions, then the torque.
+    std::istringstream embedding(r.embedding_lengths);
+    count = 0;
+    while (embedding >> value) {
+      EXPECT_GT(value, 0.0);
+      ++count;
+    }
+    EXPECT_EQ(count, 4) << r.embedding_lengths;
     EXPECT_GT(r.bellman_rank, 0);
     EXPECT_GE(r.bellman_effective_rank, 1.0);
   }
