@@ -353,6 +353,10 @@ std::vector<FieldSchema> NprepsKeys() {
           "range of the policy's mean: free (the regression's mean) or bounded (clipped to the "
           "action limit, so draws stay on both sides of it)")
           .Enum({"free", "bounded"}),
+      Key("policy",
+          "acting policy: rff (random Fourier features, the papers' form) or gp (the exact "
+          "weighted GP it approximates, at the same hyper-parameters)")
+          .Enum({"rff", "gp"}),
   };
 }
 

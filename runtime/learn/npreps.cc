@@ -9,6 +9,7 @@
 #include "runtime/core/errors.h"
 #include "runtime/core/random.h"
 #include "runtime/learn/embedding_cv.h"
+#include "runtime/learn/gp_policy.h"
 
 namespace srl::runtime::learn {
 namespace {
@@ -173,6 +174,13 @@ std::optional<PolicyMeanRange> ParsePolicyMeanRange(std::string_view text) {
   return std::nullopt;
 }
 
+std::string_view ToString(PolicyKind kind) { return kind == PolicyKind::kGp ? "gp" : "rff"; }
+std::optional<PolicyKind> ParsePolicyKind(std::string_view text) {
+  if (text == "rff") return PolicyKind::kRff;
+  if (text == "gp") return PolicyKind::kGp;
+  return std::nullopt;
+}
+
 std::vector<std::string> NpRepsConfig::Validate() const {
   std::vector<std::string> out;
   auto positive = [&](const char* key, double value) {
@@ -262,7 +270,16 @@ UpdateResult NpRepsUpdate(const NpRepsConfig& config, const SampleBatch& batch,
                                              : solution.weights;
   RffPolicyFit fit = FitRffPolicy(batch.x, target, policy_weights, rollouts, median_state,
                                   action_limit, PolicyOptions(config), DeriveSeed(seed, "rff"));
-  result.policy = std::move(fit.policy);
+  if (config.policy == PolicyKind::kGp) {
+    // The GP the RFF model approximates, at the hyper-parameters its search chose.
+    result.policy = std::make_unique<GpPolicy>(
+        WeightedGp(batch.x, target, policy_weights, fit.hyper.lengths, fit.hyper.prior_std,
+                   fit.hyper.noise_std),
+        d, static_cast<int>(target.cols()), action_limit,
+        config.policy_mean == PolicyMeanRange::kBounded);
+  } else {
+    result.policy = std::move(fit.policy);
+  }
   report.policy = fit.hyper;
   timer.Lap(report.seconds.policy, report.cpu_seconds.policy);
   return result;

@@ -31,9 +31,11 @@ std::string_view ToString(PolicyTarget target);
 std::string_view ToString(PolicyWeightScale scale);
 std::optional<PolicyTarget> ParsePolicyTarget(std::string_view text);
 std::optional<PolicyWeightScale> ParsePolicyWeightScale(std::string_view text);
-/// policy_mean = free | bounded.
+/// policy_mean = free | bounded, policy = rff | gp.
 std::string_view ToString(PolicyMeanRange range);
 std::optional<PolicyMeanRange> ParsePolicyMeanRange(std::string_view text);
+std::string_view ToString(PolicyKind kind);
+std::optional<PolicyKind> ParsePolicyKind(std::string_view text);
 
 /// Learner settings; comments name the language key. Defaults: docs/algorithms.md 10.
 struct NpRepsConfig {
@@ -53,6 +55,7 @@ struct NpRepsConfig {
   PolicyTarget policy_target = PolicyTarget::kSampled;     // policy_target
   PolicyWeightScale policy_weights = PolicyWeightScale::kMean;  // policy_weights
   PolicyMeanRange policy_mean = PolicyMeanRange::kFree;         // policy_mean
+  PolicyKind policy = PolicyKind::kRff;                         // policy
 
   /// One message per problem ("epsilon = -1: must be > 0"); empty when valid.
   std::vector<std::string> Validate() const;
@@ -76,6 +79,7 @@ struct NpRepsConfig {
     v("policy_target", policy_target);
     v("policy_weights", policy_weights);
     v("policy_mean", policy_mean);
+    v("policy", policy);
   }
 };
 
@@ -136,7 +140,7 @@ struct UpdateReport {
 };
 
 struct UpdateResult {
-  std::unique_ptr<RffPolicy> policy;
+  std::unique_ptr<GaussianPolicy> policy;  ///< a RffPolicy, or a GpPolicy with policy = gp
   UpdateReport report;
 };
 

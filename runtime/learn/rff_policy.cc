@@ -54,18 +54,6 @@ void CheckRows(const Eigen::MatrixXd& features, int input_size, std::span<Rng> r
   }
 }
 
-Eigen::MatrixXd DrawGaussian(const Eigen::MatrixXd& mean, const Eigen::VectorXd& row_std,
-                             const Eigen::VectorXd& column_std, std::span<Rng> rngs) {
-  Eigen::MatrixXd out = mean;
-  for (Eigen::Index i = 0; i < out.rows(); ++i) {
-    for (Eigen::Index k = 0; k < out.cols(); ++k) {
-      const double noise = Normal(rngs[static_cast<size_t>(i)], 0.0, 1.0);
-      out(i, k) += row_std[i] * column_std[k] * noise;
-    }
-  }
-  return out;
-}
-
 // Theta of the policy search -> (multiplier, sigma_p, sigma_n), inside a generous box.
 struct PolicyParameterBox {
   double noise_floor;
@@ -116,6 +104,18 @@ double HeldOutLogDensity(const RandomFourierFeatures& rff, const Eigen::MatrixXd
 }
 
 }  // namespace
+
+Eigen::MatrixXd DrawGaussian(const Eigen::MatrixXd& mean, const Eigen::VectorXd& row_std,
+                             const Eigen::VectorXd& column_std, std::span<Rng> rngs) {
+  Eigen::MatrixXd out = mean;
+  for (Eigen::Index i = 0; i < out.rows(); ++i) {
+    for (Eigen::Index k = 0; k < out.cols(); ++k) {
+      const double noise = Normal(rngs[static_cast<size_t>(i)], 0.0, 1.0);
+      out(i, k) += row_std[i] * column_std[k] * noise;
+    }
+  }
+  return out;
+}
 
 RandomFourierFeatures::RandomFourierFeatures(int input_size, int feature_count, uint64_t seed) {
   Rng rng(seed);

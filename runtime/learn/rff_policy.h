@@ -61,10 +61,24 @@ double TemperedLogEvidence(const Eigen::MatrixXd& phi, const Eigen::MatrixXd& ac
 /// Clips every row to [-limit, limit] per dimension.
 Eigen::MatrixXd ClipActions(const Eigen::MatrixXd& actions, const Eigen::VectorXd& limit);
 
+/// A policy that draws each action dimension from N(m(x), v(x)), v the same for every
+/// dimension: the RFF policy below and the exact weighted GP (gp_policy.h).
+class GaussianPolicy : public Policy {
+ public:
+  /// The mean of Distribution.
+  virtual Eigen::MatrixXd Mean(const Eigen::MatrixXd& features) const = 0;
+  /// Predictive variance, the same for every action dimension.
+  virtual Eigen::VectorXd Variance(const Eigen::MatrixXd& features) const = 0;
+};
+
+/// Row i of the result: mean.row(i) + row_std[i] * column_std .* z, z ~ N(0, I) from rngs[i].
+Eigen::MatrixXd DrawGaussian(const Eigen::MatrixXd& mean, const Eigen::VectorXd& row_std,
+                             const Eigen::VectorXd& column_std, std::span<Rng> rngs);
+
 /// pi(a|x) = N(m(x), v(x)) per action dimension; with bound_mean, m(x) is the regression's
 /// mean clipped to the action limit, so that a mean the fit puts beyond the limit still leaves
 /// about half of the draws inside it.
-class RffPolicy : public Policy {
+class RffPolicy : public GaussianPolicy {
  public:
   RffPolicy(RandomFourierFeatures features, Eigen::VectorXd lengths, BayesianLinearFit fit,
             Eigen::VectorXd action_limit, bool bound_mean = false);
@@ -81,10 +95,8 @@ class RffPolicy : public Policy {
   /// Gaussian the policy draws from, before the draw is clipped.
   bool Distribution(const Eigen::MatrixXd& features, Eigen::MatrixXd* mean,
                     Eigen::MatrixXd* std) const override;
-  /// The mean of Distribution.
-  Eigen::MatrixXd Mean(const Eigen::MatrixXd& features) const;
-  /// Predictive variance, the same for every action dimension.
-  Eigen::VectorXd Variance(const Eigen::MatrixXd& features) const;
+  Eigen::MatrixXd Mean(const Eigen::MatrixXd& features) const override;
+  Eigen::VectorXd Variance(const Eigen::MatrixXd& features) const override;
 
   const Eigen::VectorXd& lengths() const { return lengths_; }
   const BayesianLinearFit& fit() const { return fit_; }
@@ -146,6 +158,13 @@ enum class PolicyWeightScale {
 enum class PolicyMeanRange {
   kFree,
   kBounded,
+};
+
+/// The acting policy of an update: the RFF approximation (the papers' form) or the exact
+/// weighted GP it stands for, with the hyper-parameters the RFF search chose.
+enum class PolicyKind {
+  kRff,
+  kGp,
 };
 
 struct RffPolicyOptions {

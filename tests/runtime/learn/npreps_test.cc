@@ -7,6 +7,7 @@
 
 #include "runtime/core/errors.h"
 #include "runtime/learn/embedding.h"
+#include "runtime/learn/gp_policy.h"
 #include "tests/runtime/learn/reference_dual.h"
 #include "tests/runtime/learn/synthetic_data.h"
 
@@ -70,8 +71,10 @@ TEST(NpRepsTest, SameSeedGivesBitIdenticalResult) {
   EXPECT_TRUE(a.report.weights == b.report.weights);
   EXPECT_TRUE(a.report.embedding_state_lengths == b.report.embedding_state_lengths);
   EXPECT_EQ(a.report.policy.noise_std, b.report.policy.noise_std);
-  EXPECT_TRUE(a.policy->fit().mean == b.policy->fit().mean);
-  EXPECT_TRUE(a.policy->fit().covariance == b.policy->fit().covariance);
+  const auto& rff_a = dynamic_cast<const RffPolicy&>(*a.policy);
+  const auto& rff_b = dynamic_cast<const RffPolicy&>(*b.policy);
+  EXPECT_TRUE(rff_a.fit().mean == rff_b.fit().mean);
+  EXPECT_TRUE(rff_a.fit().covariance == rff_b.fit().covariance);
   EXPECT_TRUE(a.policy->Mean(batch.x) == b.policy->Mean(batch.x));
   const UpdateResult c = NpRepsUpdate(SmallConfig(), batch, kLimit, 6);
   EXPECT_FALSE(a.policy->Mean(batch.x) == c.policy->Mean(batch.x));
@@ -114,6 +117,26 @@ TEST(NpRepsTest, OneUpdateImprovesOnTheExplorationPolicy) {
   EXPECT_LT(mean(0, 0), mean(1, 0));
 }
 
+// policy = gp acts with the exact GP at the RFF search's hyper-parameters: it improves on the
+// exploration policy as the RFF policy does, and its mean follows the RFF policy's closely.
+TEST(NpRepsTest, GpPolicyOptionActsWithTheExactGp) {
+  const testing::LinearSystem system;
+  const SampleBatch batch = LinearBatch(9, 12, 25, system);
+  NpRepsConfig config = SmallConfig();
+  const UpdateResult rff = NpRepsUpdate(config, batch, kLimit, 3);
+  config.policy = PolicyKind::kGp;
+  const UpdateResult gp = NpRepsUpdate(config, batch, kLimit, 3);
+  ASSERT_NE(dynamic_cast<const GpPolicy*>(gp.policy.get()), nullptr);
+  EXPECT_EQ(gp.report.dual_value, rff.report.dual_value);
+  EXPECT_EQ(gp.report.policy.noise_std, rff.report.policy.noise_std);
+  const GaussianInitialPolicy exploration(kLimit, 0.5);
+  EXPECT_GT(AverageReward(*gp.policy, system, 11), AverageReward(exploration, system, 11) + 0.1);
+  const Eigen::MatrixXd gp_mean = gp.policy->Mean(batch.x), rff_mean = rff.policy->Mean(batch.x);
+  EXPECT_LT((gp_mean - rff_mean).cwiseAbs().mean(), 0.1 * rff.report.policy.noise_std);
+  EXPECT_GE(gp.policy->Variance(batch.x).minCoeff(),
+            rff.report.policy.noise_std * rff.report.policy.noise_std * (1 - 1e-9));
+}
+
 TEST(NpRepsTest, EvidenceOptionReachesThePolicyStage) {
   const SampleBatch batch = LinearBatch(10, 5, 12);
   const UpdateReport heldout = NpRepsUpdate(SmallConfig(), batch, kLimit, 2).report;
@@ -147,8 +170,8 @@ TEST(NpRepsTest, PolicyTargetAndWeightScaleActOnThePolicyFitOnly) {
   config.policy_weights = PolicyWeightScale::kMax;
   const UpdateResult max_one = NpRepsUpdate(config, batch, kLimit, 5);
   EXPECT_EQ(max_one.report.dual_value, sampled.report.dual_value);
-  const RffPolicy& wide = *max_one.policy;
-  const RffPolicy& narrow = *sampled.policy;
+  const auto& wide = dynamic_cast<const RffPolicy&>(*max_one.policy);
+  const auto& narrow = dynamic_cast<const RffPolicy&>(*sampled.policy);
   const Eigen::VectorXd wide_extra =
       wide.Variance(batch.x).array() - std::pow(wide.fit().noise_std, 2);
   const Eigen::VectorXd narrow_extra =
@@ -232,13 +255,16 @@ TEST(NpRepsTest, ConfigValidatesAndNamesParse) {
                                             "cv_representers", "cv_evaluations", "lambda_min",
                                             "lambda_max", "ridge", "hessian", "rff_features",
                                             "policy_fit", "initial_std", "noise_floor",
-                                            "policy_target", "policy_weights", "policy_mean"}));
+                                            "policy_target", "policy_weights", "policy_mean", "policy"}));
   EXPECT_EQ(ParsePolicyTarget(ToString(PolicyTarget::kSampled)), PolicyTarget::kSampled);
   EXPECT_EQ(ParsePolicyWeightScale(ToString(PolicyWeightScale::kMax)), PolicyWeightScale::kMax);
   EXPECT_EQ(ParsePolicyTarget("unclipped"), std::nullopt);
   EXPECT_EQ(ParsePolicyMeanRange(ToString(PolicyMeanRange::kBounded)), PolicyMeanRange::kBounded);
   EXPECT_EQ(ParsePolicyMeanRange(ToString(PolicyMeanRange::kFree)), PolicyMeanRange::kFree);
   EXPECT_EQ(ParsePolicyMeanRange("clipped"), std::nullopt);
+  EXPECT_EQ(ParsePolicyKind(ToString(PolicyKind::kGp)), PolicyKind::kGp);
+  EXPECT_EQ(ParsePolicyKind(ToString(PolicyKind::kRff)), PolicyKind::kRff);
+  EXPECT_EQ(ParsePolicyKind("exact"), std::nullopt);
 }
 
 }  // namespace

@@ -1,0 +1,55 @@
+#include "runtime/learn/gp_policy.h"
+
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace srl::runtime::learn {
+
+GpPolicy::GpPolicy(WeightedGp gp, int input_size, int action_size, Eigen::VectorXd action_limit,
+                   bool bound_mean)
+    : gp_(std::move(gp)),
+      input_size_(input_size),
+      action_size_(action_size),
+      action_limit_(std::move(action_limit)),
+      bound_mean_(bound_mean) {}
+
+void GpPolicy::Check(const Eigen::MatrixXd& features, std::span<Rng> rngs, bool explore) const {
+  if (features.cols() != input_size_) {
+    throw std::invalid_argument("learn.policy: features have " + std::to_string(features.cols()) +
+                                " columns, policy expects " + std::to_string(input_size_));
+  }
+  if (explore && static_cast<Eigen::Index>(rngs.size()) < features.rows()) {
+    throw std::invalid_argument("learn.policy: " + std::to_string(rngs.size()) + " rngs for " +
+                                std::to_string(features.rows()) + " rows");
+  }
+}
+
+Eigen::MatrixXd GpPolicy::Mean(const Eigen::MatrixXd& features) const {
+  Check(features, {}, false);
+  const Eigen::MatrixXd mean = gp_.Mean(features);
+  return bound_mean_ ? ClipActions(mean, action_limit_) : mean;
+}
+
+Eigen::VectorXd GpPolicy::Variance(const Eigen::MatrixXd& features) const {
+  Check(features, {}, false);
+  return gp_.Variance(features);
+}
+
+Eigen::MatrixXd GpPolicy::Act(const Eigen::MatrixXd& features, std::span<Rng> rngs,
+                              bool explore) const {
+  Check(features, rngs, explore);
+  const Eigen::MatrixXd mean = Mean(features);
+  if (!explore) return mean;
+  const Eigen::VectorXd row_std = Variance(features).array().sqrt().matrix();
+  return DrawGaussian(mean, row_std, Eigen::VectorXd::Ones(mean.cols()), rngs);
+}
+
+bool GpPolicy::Distribution(const Eigen::MatrixXd& features, Eigen::MatrixXd* mean,
+                            Eigen::MatrixXd* std) const {
+  *mean = Mean(features);
+  *std = Variance(features).array().sqrt().matrix().replicate(1, mean->cols());
+  return true;
+}
+
+}  // namespace srl::runtime::learn
