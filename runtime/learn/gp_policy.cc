@@ -3,6 +3,9 @@
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
+
+#include "runtime/learn/kernels.h"
 
 namespace srl::runtime::learn {
 
@@ -50,6 +53,20 @@ bool GpPolicy::Distribution(const Eigen::MatrixXd& features, Eigen::MatrixXd* me
   *mean = Mean(features);
   *std = Variance(features).array().sqrt().matrix().replicate(1, mean->cols());
   return true;
+}
+
+GpGap ComparePolicies(const GaussianPolicy& policy, const GaussianPolicy& reference,
+                      const Eigen::MatrixXd& x, double noise_std, int max_rows) {
+  GpGap out;
+  if (x.rows() == 0 || max_rows < 1) return out;
+  const Eigen::Index stride = (x.rows() + max_rows - 1) / max_rows;
+  std::vector<int> rows;
+  for (Eigen::Index i = 0; i < x.rows(); i += stride) rows.push_back(static_cast<int>(i));
+  const Eigen::MatrixXd probe = SelectRows(x, rows);
+  const Eigen::MatrixXd gap = policy.Mean(probe) - reference.Mean(probe);
+  out.mean_gap = gap.cwiseAbs().mean() / noise_std;
+  out.std_ratio = (policy.Variance(probe).array() / reference.Variance(probe).array()).sqrt().mean();
+  return out;
 }
 
 }  // namespace srl::runtime::learn

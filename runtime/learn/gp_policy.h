@@ -40,4 +40,14 @@ class GpPolicy : public GaussianPolicy {
   bool bound_mean_;
 };
 
+/// How far a Gaussian policy is from a reference (the RFF policy from the exact GP policy it
+/// stands for), on up to `max_rows` rows of `x` (every k-th row): the mean over rows and action
+/// dimensions of |m(x) - m_ref(x)| / sigma_n, and the mean of sqrt(v(x) / v_ref(x)).
+struct GpGap {
+  double mean_gap = 0.0;
+  double std_ratio = 1.0;
+};
+GpGap ComparePolicies(const GaussianPolicy& policy, const GaussianPolicy& reference,
+                      const Eigen::MatrixXd& x, double noise_std, int max_rows = 300);
+
 }  // namespace srl::runtime::learn

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -270,14 +271,25 @@ UpdateResult NpRepsUpdate(const NpRepsConfig& config, const SampleBatch& batch,
                                              : solution.weights;
   RffPolicyFit fit = FitRffPolicy(batch.x, target, policy_weights, rollouts, median_state,
                                   action_limit, PolicyOptions(config), DeriveSeed(seed, "rff"));
-  if (config.policy == PolicyKind::kGp) {
-    // The GP the RFF model approximates, at the hyper-parameters its search chose.
-    result.policy = std::make_unique<GpPolicy>(
+  // The GP the RFF model approximates, at the hyper-parameters its search chose: the acting
+  // policy with policy = gp, otherwise the reference the RFF policy is measured against.
+  auto exact_gp = [&] {
+    return std::make_unique<GpPolicy>(
         WeightedGp(batch.x, target, policy_weights, fit.hyper.lengths, fit.hyper.prior_std,
                    fit.hyper.noise_std),
         d, static_cast<int>(target.cols()), action_limit,
         config.policy_mean == PolicyMeanRange::kBounded);
+  };
+  if (config.policy == PolicyKind::kGp) {
+    result.policy = exact_gp();
   } else {
+    try {
+      const GpGap gap = ComparePolicies(*fit.policy, *exact_gp(), batch.x, fit.hyper.noise_std);
+      report.gp_mean_gap = gap.mean_gap;
+      report.gp_std_ratio = gap.std_ratio;
+    } catch (const NumericalError&) {  // a diagnostic only: the RFF policy stands
+      report.gp_mean_gap = report.gp_std_ratio = std::numeric_limits<double>::quiet_NaN();
+    }
     result.policy = std::move(fit.policy);
   }
   report.policy = fit.hyper;

@@ -127,6 +127,10 @@ struct UpdateReport {
   double cv_error = 0.0;
   int cv_evaluations = 0;
   PolicyHyperParameters policy;
+  /// The acting policy against the exact weighted GP at the same hyper-parameters, on up to
+  /// 300 window states (gp_policy.h; 0 and 1 for policy = gp).
+  double gp_mean_gap = 0.0;
+  double gp_std_ratio = 1.0;
   /// Dimension of the dual's subspace and D's effective rank (DualSolution).
   int bellman_rank = 0;
   double bellman_effective_rank = 0.0;

@@ -1,5 +1,7 @@
 #include "runtime/report/iteration_record.h"
 
+#include <algorithm>
+
 #include <charconv>
 #include <cmath>
 #include <functional>
@@ -62,6 +64,8 @@ const std::vector<Column>& Columns() {
       SRL_DOUBLE_COLUMN(policy_std_max),
       SRL_DOUBLE_COLUMN(at_limit),
       SRL_DOUBLE_COLUMN(policy_kl),
+      SRL_DOUBLE_COLUMN(gp_mean_gap),
+      SRL_DOUBLE_COLUMN(gp_std_ratio),
       Column{"state_lengths", [](const IterationRecord& r) { return r.state_lengths; },
              [](const std::string& s, IterationRecord& r) {
                r.state_lengths = s;
@@ -131,7 +135,25 @@ std::optional<std::vector<IterationRecord>> ParseCurveCsv(const std::string& tex
   std::istringstream in(text);
   std::string line;
   const auto& columns = Columns();
-  if (!std::getline(in, line) || SplitCsvLine(line).size() != columns.size()) {
+  // The header names the columns, so a record written before a column was added still reads
+  // (the missing column keeps its default); an unknown or repeated name is an error.
+  if (!std::getline(in, line)) {
+    *error = "missing or unexpected header";
+    return std::nullopt;
+  }
+  std::vector<const Column*> order;
+  for (const std::string& name : SplitCsvLine(line)) {
+    const Column* found = nullptr;
+    for (const Column& column : columns) {
+      if (name == column.name) found = &column;
+    }
+    if (found == nullptr || std::find(order.begin(), order.end(), found) != order.end()) {
+      *error = "missing or unexpected header";
+      return std::nullopt;
+    }
+    order.push_back(found);
+  }
+  if (order.empty() || order.front() != &columns.front()) {
     *error = "missing or unexpected header";
     return std::nullopt;
   }
@@ -141,8 +163,8 @@ std::optional<std::vector<IterationRecord>> ParseCurveCsv(const std::string& tex
     ++line_number;
     const std::vector<std::string> cells = SplitCsvLine(line);
     IterationRecord record;
-    bool ok = cells.size() == columns.size();
-    for (size_t c = 0; ok && c < columns.size(); ++c) ok = columns[c].set(cells[c], record);
+    bool ok = cells.size() == order.size();
+    for (size_t c = 0; ok && c < order.size(); ++c) ok = order[c]->set(cells[c], record);
     if (!ok) {
       *error = "malformed row at line " + std::to_string(line_number);
       return std::nullopt;

@@ -32,6 +32,8 @@ struct IterationRecord {
   double policy_std_max = 0.0;
   double at_limit = 0.0;           // fraction of window actions sampled at or past the limit
   double policy_kl = 0.0;          // mean KL(new || previous) over the previous policy's states
+  double gp_mean_gap = 0.0;        // RFF policy vs the exact GP: mean |dm| / sigma_n
+  double gp_std_ratio = 0.0;       // and mean sqrt(v_rff / v_gp)
   std::string state_lengths;       // k_s bandwidths per group, space-separated
   std::string embedding_lengths;   // k_sa bandwidths (state dimensions, then actions), ditto
   int bellman_rank = 0;            // dimension of the dual's subspace

@@ -307,6 +307,8 @@ void RunLoop::Iteration(int iteration) {
   record.solver_iterations = report.solver_iterations;
   record.lambda = report.lambda;
   record.policy_noise_std = report.policy.noise_std;
+  record.gp_mean_gap = report.gp_mean_gap;
+  record.gp_std_ratio = report.gp_std_ratio;
   for (Eigen::Index k = 0; k < report.state_kernel_lengths.size(); ++k) {
     record.state_lengths += (k ? " " : "") + FormatDouble(report.state_kernel_lengths[k]);
   }

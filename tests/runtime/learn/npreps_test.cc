@@ -135,6 +135,12 @@ TEST(NpRepsTest, GpPolicyOptionActsWithTheExactGp) {
   EXPECT_LT((gp_mean - rff_mean).cwiseAbs().mean(), 0.1 * rff.report.policy.noise_std);
   EXPECT_GE(gp.policy->Variance(batch.x).minCoeff(),
             rff.report.policy.noise_std * rff.report.policy.noise_std * (1 - 1e-9));
+  // The RFF update reports its distance from the GP; the GP update has none.
+  EXPECT_GT(rff.report.gp_mean_gap, 0.0);
+  EXPECT_LT(rff.report.gp_mean_gap, 0.1);
+  EXPECT_NEAR(rff.report.gp_std_ratio, 1.0, 0.05);
+  EXPECT_EQ(gp.report.gp_mean_gap, 0.0);
+  EXPECT_EQ(gp.report.gp_std_ratio, 1.0);
 }
 
 TEST(NpRepsTest, EvidenceOptionReachesThePolicyStage) {

@@ -121,6 +121,10 @@ TEST_F(RunLoopTest, EveryUpdateRecordsItsExplorationDiagnostics) {
     // REPS bounds a KL of the same kind (the state-action distribution's) by epsilon = 0.5.
     EXPECT_TRUE(std::isfinite(r.policy_kl)) << k;
     EXPECT_GT(r.policy_kl, 0.0);
+    // The RFF policy against the exact GP it stands for: close in mean and spread.
+    EXPECT_GE(r.gp_mean_gap, 0.0);
+    EXPECT_LT(r.gp_mean_gap, 0.5);
+    EXPECT_NEAR(r.gp_std_ratio, 1.0, 0.2);
     // cos theta, sin theta and thetadot: one bandwidth each.
     std::istringstream lengths(r.state_lengths);
     double value;
