@@ -39,13 +39,6 @@ std::string JoinList(const std::vector<T>& items) {
   return text + "]";
 }
 
-uint64_t SplitMix64(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
 [[noreturn]] void ThrowWrongType(const ComponentSpec& spec, std::string_view key,
                                  const FieldValue& value, const char* wanted) {
   throw std::logic_error("field '" + std::string(key) + "' of " + spec.keyword + " '" + spec.name +
@@ -184,15 +177,6 @@ const ComponentSpec& RunSpec::Only(std::string_view keyword) const {
   }
   if (!found) throw std::logic_error("run '" + name + "' has no " + std::string(keyword));
   return *found;
-}
-
-uint64_t Fnv1a64(std::string_view text) {
-  uint64_t hash = 0xcbf29ce484222325ULL;
-  for (unsigned char c : text) {
-    hash ^= c;
-    hash *= 0x100000001b3ULL;
-  }
-  return hash;
 }
 
 std::string HashHex(uint64_t hash) {

@@ -9,6 +9,7 @@
 #include <variant>
 #include <vector>
 
+#include "lang/hash.h"
 #include "lang/source.h"
 
 namespace srl::lang {
@@ -110,9 +111,7 @@ struct CheckedExperiment {
   std::vector<ComponentSpec> figures;
 };
 
-/// FNV-1a, 64 bit (the same function as runtime/core/random.h).
-uint64_t Fnv1a64(std::string_view text);
-/// 16 lower-case hex digits.
+/// 16 lower-case hex digits (of Fnv1a64, lang/hash.h).
 std::string HashHex(uint64_t hash);
 /// The seed of run k: SplitMix64 of the experiment seed mixed with k.
 uint64_t DeriveRunSeed(uint64_t experiment_seed, int k);

@@ -7,15 +7,16 @@
 #include <random>
 #include <string_view>
 
+#include "lang/hash.h"
+
 namespace srl::runtime {
 
 /// The engine's output sequence is fixed by the C++ standard.
 using Rng = std::mt19937_64;
 
-/// FNV-1a, 64 bit, of the bytes of `text`.
-uint64_t Fnv1a64(std::string_view text);
-/// One SplitMix64 output for state `x`: a good mixer of nearby integers.
-uint64_t SplitMix64(uint64_t x);
+/// The hashes of lang/hash.h, the same functions the language keys runs and seeds with.
+using lang::Fnv1a64;
+using lang::SplitMix64;
 
 /// Seed of the child stream `name` of a stream seeded with `parent`.
 uint64_t DeriveSeed(uint64_t parent, std::string_view name);

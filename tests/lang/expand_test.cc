@@ -132,9 +132,7 @@ TEST(ExpandTest, HugeExpansionsAreRejectedWithoutExpanding) {
       << result.diagnostics;
 }
 
-TEST(ExpandTest, HashIsFnv1a) {
-  EXPECT_EQ(Fnv1a64(""), 0xcbf29ce484222325ULL);
-  EXPECT_EQ(Fnv1a64("a"), 0xaf63dc4c8601ec8cULL);
+TEST(ExpandTest, HashHexHasSixteenDigits) {
   EXPECT_EQ(HashHex(0xaf63dc4c8601ec8cULL), "af63dc4c8601ec8c");
   EXPECT_EQ(HashHex(1), "0000000000000001");
 }
