@@ -7,7 +7,6 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <ostream>
@@ -145,13 +144,6 @@ std::string SelfPath() {
   return ec ? std::string("srl") : self.string();
 }
 
-// Iterations a running run has completed, from its curve.csv (header and iteration 0 aside).
-int IterationsDone(const std::string& folder) {
-  std::ifstream in(fs::path(folder) / "curve.csv");
-  const long lines = std::count(std::istreambuf_iterator<char>(in), {}, '\n');
-  return static_cast<int>(std::max(0L, lines - 2));
-}
-
 // Progress on standard error: one rewritten line on a terminal (jobs done of total, the
 // running runs with their iteration, ETA), one line per finished job otherwise.
 class BatchProgress : public batch::BatchObserver {
@@ -230,7 +222,7 @@ void BatchProgress::OnTick(const std::vector<batch::RunningRun>& running) {
   line << "[" << done_ << "/" << total_ << "]";
   for (const batch::RunningRun& run : running) {
     const batch::Job& job = plan_.jobs[run.job];
-    line << "  " << job.name << " " << IterationsDone(job.outputs.front()) << "/"
+    line << "  " << job.name << " " << UpdatesRecorded(job.outputs.front()) << "/"
          << job.run->iterations;
   }
   line << "  ETA " << Eta();

@@ -1,10 +1,22 @@
 #include "cli/progress.h"
 
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <ostream>
 #include <sstream>
 
+#include "runtime/report/csv_cells.h"
+
 namespace srl::cli {
+
+int UpdatesRecorded(const std::string& folder) {
+  std::ifstream in(std::filesystem::path(folder) / "curve.csv", std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return std::max(0, static_cast<int>(runtime::SplitCsvLines(text.str()).size()) - 2);
+}
 
 std::string FormatDuration(double seconds) {
   const long s = static_cast<long>(seconds + 0.5);

@@ -40,4 +40,8 @@ class ProgressPrinter : public runtime::RunObserver {
 /// "1h02m", "3m05s", "12s".
 std::string FormatDuration(double seconds);
 
+/// Updates (iterations >= 1) in the curve.csv of the run folder `folder` so far: its records
+/// after the header and iteration 0; 0 when there is none yet.
+int UpdatesRecorded(const std::string& folder);
+
 }  // namespace srl::cli

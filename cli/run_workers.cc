@@ -32,15 +32,6 @@ std::string ReadWhole(const fs::path& path) {
   return text.str();
 }
 
-// Updates (iterations >= 1) a run folder's curve.csv records so far; its header and
-// iteration 0 are not updates.
-int UpdatesDone(const fs::path& folder) {
-  std::ifstream in(folder / "curve.csv");
-  int lines = 0;
-  for (std::string line; std::getline(in, line);) lines += line.empty() ? 0 : 1;
-  return std::max(0, lines - 2);
-}
-
 struct Worker {
   size_t index = 0;
   pid_t pid = -1;
@@ -110,7 +101,7 @@ std::vector<WorkerRunOutcome> ExecuteRunsInWorkers(const std::vector<const lang:
     folders.push_back(fs::path(options.out) / run->name);
     fs::create_directories(folders.back());
     updates_total += run->iterations;
-    updates_at_start += UpdatesDone(folders.back());
+    updates_at_start += UpdatesRecorded(folders.back());
   }
   std::vector<Worker> active;
   size_t next = 0, finished = 0;
@@ -119,7 +110,7 @@ std::vector<WorkerRunOutcome> ExecuteRunsInWorkers(const std::vector<const lang:
   auto report = [&](bool force) {
     if (options.progress == WorkerJobOptions::Progress::kQuiet) return;
     int updates = 0;
-    for (const fs::path& folder : folders) updates += UpdatesDone(folder);
+    for (const fs::path& folder : folders) updates += UpdatesRecorded(folder);
     const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
     const std::optional<double> eta = JobEtaSeconds(
         elapsed, updates - updates_at_start, updates_total - updates, static_cast<int>(active.size()));

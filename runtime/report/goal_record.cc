@@ -51,7 +51,12 @@ std::optional<std::vector<GoalRolloutRecord>> ParseGoalCsv(const std::string& te
   }
   std::vector<GoalRolloutRecord> records;
   for (size_t i = 1; i < lines.size(); ++i) {
-    const std::vector<std::string> cells = SplitCsvCells(lines[i]);
+    const std::optional<std::vector<std::string>> row = SplitCsvCells(lines[i]);
+    if (!row) {
+      Fail(error, i + 1, "malformed quoted cell");
+      return std::nullopt;
+    }
+    const std::vector<std::string>& cells = *row;
     if (cells.size() != kColumns) {
       Fail(error, i + 1,
            std::to_string(cells.size()) + " cells, expected " + std::to_string(kColumns));

@@ -5,6 +5,7 @@
 #include <map>
 
 #include "runtime/report/iteration_record.h"
+#include "runtime/report/csv_cells.h"
 #include "runtime/report/table_text.h"
 
 namespace srl::runtime {

@@ -5,6 +5,8 @@
 #include <functional>
 #include <sstream>
 
+#include "runtime/report/csv_cells.h"
+
 namespace srl::runtime {
 namespace {
 
@@ -83,21 +85,6 @@ const std::vector<Column>& Columns() {
 #undef SRL_INT_COLUMN
 #undef SRL_DOUBLE_COLUMN
 
-std::vector<std::string> SplitCsvLine(const std::string& line) {
-  std::vector<std::string> cells;
-  std::string cell;
-  for (char c : line) {
-    if (c == ',') {
-      cells.push_back(cell);
-      cell.clear();
-    } else {
-      cell += c;
-    }
-  }
-  cells.push_back(cell);
-  return cells;
-}
-
 }  // namespace
 
 std::string FormatDouble(double value) {
@@ -128,23 +115,22 @@ std::string CurveCsv(const std::vector<IterationRecord>& records) {
 
 std::optional<std::vector<IterationRecord>> ParseCurveCsv(const std::string& text,
                                                           std::string* error) {
-  std::istringstream in(text);
-  std::string line;
+  const std::vector<std::string> lines = SplitCsvLines(text);
   const auto& columns = Columns();
-  if (!std::getline(in, line) || SplitCsvLine(line).size() != columns.size()) {
+  std::optional<std::vector<std::string>> header;
+  if (!lines.empty()) header = SplitCsvCells(lines[0]);
+  if (!header || header->size() != columns.size()) {
     *error = "missing or unexpected header";
     return std::nullopt;
   }
   std::vector<IterationRecord> records;
-  int line_number = 1;
-  while (std::getline(in, line)) {
-    ++line_number;
-    const std::vector<std::string> cells = SplitCsvLine(line);
+  for (size_t i = 1; i < lines.size(); ++i) {
+    const auto cells = SplitCsvCells(lines[i]);
     IterationRecord record;
-    bool ok = cells.size() == columns.size();
-    for (size_t c = 0; ok && c < columns.size(); ++c) ok = columns[c].set(cells[c], record);
+    bool ok = cells && cells->size() == columns.size();
+    for (size_t c = 0; ok && c < columns.size(); ++c) ok = columns[c].set((*cells)[c], record);
     if (!ok) {
-      *error = "malformed row at line " + std::to_string(line_number);
+      *error = "malformed row at line " + std::to_string(i + 1);
       return std::nullopt;
     }
     records.push_back(record);

@@ -26,7 +26,7 @@ std::string LatentName(int index) {
 // The header: z1..zd, then at least zero state names; fills the latent width and the names.
 bool ParseHeader(const std::string& line, int& latent_dims, std::vector<std::string>& names,
                  std::string* error) {
-  const std::vector<std::string> cells = SplitCsvCells(line);
+  const std::vector<std::string> cells = SplitCsvCells(line).value_or(std::vector<std::string>{});
   latent_dims = 0;
   while (latent_dims < static_cast<int>(cells.size()) &&
          cells[latent_dims] == LatentName(latent_dims)) {
@@ -110,7 +110,9 @@ std::optional<LatentRecord> ParseLatentCsv(const std::string& text, std::string*
   record.states.resize(n, columns - dims);
   for (Eigen::Index i = 0; i < n; ++i) {
     const int line_number = static_cast<int>(i) + 2;
-    const std::vector<std::string> cells = SplitCsvCells(lines[i + 1]);
+    const std::optional<std::vector<std::string>> row = SplitCsvCells(lines[i + 1]);
+    if (!row) return Fail(error, line_number, "malformed quoted cell"), std::nullopt;
+    const std::vector<std::string>& cells = *row;
     if (static_cast<int>(cells.size()) != columns) {
       Fail(error, line_number,
            std::to_string(cells.size()) + " cells, expected " + std::to_string(columns));

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <map>
 
+#include "runtime/report/csv_cells.h"
 #include "runtime/report/table_text.h"
 
 namespace srl::runtime {

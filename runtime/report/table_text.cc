@@ -15,16 +15,6 @@ void MeanStd(const std::vector<double>& values, double& mean, double& std) {
   std = std::sqrt(sum_squares / (values.size() - 1));
 }
 
-std::string CsvField(const std::string& text) {
-  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"') out += '"';
-    out += c;
-  }
-  return out + "\"";
-}
-
 std::string LatexEscape(const std::string& text) {
   std::string out;
   for (char c : text) {

@@ -1,5 +1,5 @@
-// Cell text shared by the summary and goal tables: statistics over seeds, CSV fields and
-// LaTeX escapes.
+// Cell text shared by the summary and goal tables: statistics over seeds and LaTeX escapes
+// (CSV fields: csv_cells.h).
 #pragma once
 
 #include <string>
@@ -9,9 +9,6 @@ namespace srl::runtime {
 
 /// Mean and sample standard deviation (0 for fewer than two values; both 0 for none).
 void MeanStd(const std::vector<double>& values, double& mean, double& std);
-
-/// RFC 4180: a field holding a comma, quote or line break is quoted, quotes doubled.
-std::string CsvField(const std::string& text);
 
 /// _ % & # $ { } escaped with a backslash; backslash, ~ and ^ as text commands.
 std::string LatexEscape(const std::string& text);

@@ -3,11 +3,12 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
-#include <sstream>
 
 #include "runtime/core/atomic_file.h"
+#include "runtime/report/csv_cells.h"
 
 namespace srl::runtime {
 namespace {
@@ -33,18 +34,13 @@ class SimulateTactileTest : public ::testing::Test {
 
   // Column `name` of trajectory.csv.
   std::vector<double> Column(const std::string& name) {
-    std::istringstream in(ReadFile((folder_ / "trajectory.csv").string()));
-    std::string line, cell;
-    std::getline(in, line);
-    std::istringstream header(line);
-    int index = 0, wanted = -1;
-    while (std::getline(header, cell, ',')) wanted = cell == name ? index : wanted, ++index;
+    const std::vector<std::string> lines =
+        SplitCsvLines(ReadFile((folder_ / "trajectory.csv").string()));
+    const std::vector<std::string> header = SplitCsvCells(lines.at(0)).value();
+    const size_t wanted = std::find(header.begin(), header.end(), name) - header.begin();
     std::vector<double> values;
-    while (std::getline(in, line)) {
-      std::istringstream row(line);
-      for (int k = 0; k <= wanted; ++k) std::getline(row, cell, ',');
-      values.push_back(std::stod(cell));
-    }
+    for (size_t i = 1; i < lines.size(); ++i)
+      values.push_back(std::stod(SplitCsvCells(lines[i]).value().at(wanted)));
     return values;
   }
 

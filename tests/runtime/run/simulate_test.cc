@@ -6,10 +6,10 @@
 #include <cmath>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
-#include <sstream>
 #include <tuple>
 
 #include "runtime/core/atomic_file.h"
+#include "runtime/report/csv_cells.h"
 
 namespace srl::runtime {
 namespace {
@@ -39,12 +39,7 @@ class SimulateTest : public ::testing::Test {
   fs::path folder_;
 };
 
-std::vector<std::string> Lines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
+std::vector<std::string> Lines(const std::string& text) { return SplitCsvLines(text); }
 
 TEST_F(SimulateTest, WritesTrajectoryFramesAndSheets) {
   PendulumConfig world;
@@ -127,10 +122,7 @@ std::vector<std::vector<std::string>> Rows(const std::string& csv) {
   std::vector<std::vector<std::string>> rows;
   const std::vector<std::string> lines = Lines(csv);
   for (size_t i = 1; i < lines.size(); ++i) {
-    std::vector<std::string> fields;
-    std::istringstream in(lines[i]);
-    for (std::string field; std::getline(in, field, ',');) fields.push_back(field);
-    rows.push_back(fields);
+    rows.push_back(SplitCsvCells(lines[i]).value());
   }
   return rows;
 }
