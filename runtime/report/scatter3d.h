@@ -6,7 +6,6 @@
 #include <string>
 
 #include "runtime/report/canvas.h"
-#include "runtime/report/figures.h"
 
 namespace srl::runtime {
 
