@@ -230,7 +230,6 @@ void BM_Dual(benchmark::State& state) {
   state.counters["dual_value"] = s.dual_value;
   state.counters["kl"] = s.kl;
   state.counters["violation"] = s.max_feature_violation;
-  state.counters["accepted"] = s.accepted ? 1 : 0;
   state.counters["rank"] = s.subspace_rank;
   state.counters["gap_bound"] = s.subspace_gap_bound;
 }

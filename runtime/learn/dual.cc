@@ -11,6 +11,25 @@
 #include "runtime/learn/dual_subspace.h"
 
 namespace srl::runtime::learn {
+
+std::string ToString(const DualStatus& status) {
+  std::string text = status.ipopt;
+  switch (status.fallback) {
+    case DualFallback::kNotUsed:
+      break;
+    case DualFallback::kConverged:
+      text += "+newton_converged";
+      break;
+    case DualFallback::kStalled:
+      text += "+newton_stalled";
+      break;
+    case DualFallback::kStopped:
+      text += "+newton_stopped";
+      break;
+  }
+  return status.kl_slack ? text + "+kl_slack" : text;
+}
+
 namespace {
 
 double SampleStd(const Eigen::VectorXd& v) {
@@ -136,11 +155,18 @@ struct Candidate {
   Eigen::VectorXd alpha;
 };
 
+// A point of the scaled problem in the problem's units, with the acceptance test's verdict.
+struct Described {
+  DualSolution solution;
+  bool accepted = false;
+};
+
 // Fills everything but the solver fields from a point of the scaled problem.
-DualSolution Describe(const DualProblem& problem, const DualProblem& scaled, double scale,
-                      double shift, const Candidate& point, double eta_min,
-                      const DualSolverOptions& options) {
-  DualSolution out;
+Described Describe(const DualProblem& problem, const DualProblem& scaled, double scale,
+                   double shift, const Candidate& point, double eta_min,
+                   const DualSolverOptions& options) {
+  Described described;
+  DualSolution& out = described.solution;
   const DualEvaluation at = EvaluateDual(scaled, point.eta, point.alpha, false);
   out.eta = point.eta * scale;
   out.alpha = point.alpha * scale;
@@ -154,10 +180,10 @@ DualSolution Describe(const DualProblem& problem, const DualProblem& scaled, dou
   out.dual_value = at.value * scale + shift;
   const bool kl_ok = std::abs(out.kl - problem.epsilon) <= options.kl_tolerance * problem.epsilon ||
                      (out.kl < problem.epsilon && point.eta <= eta_min * (1.0 + 1e-6));
-  out.accepted = kl_ok && out.max_stationarity_violation <= options.feature_tolerance &&
-                 std::isfinite(out.dual_value);
-  out.kl_slack = out.kl < problem.epsilon && point.eta <= eta_min * (1.0 + 1e-6);
-  return out;
+  described.accepted = kl_ok && out.max_stationarity_violation <= options.feature_tolerance &&
+                       std::isfinite(out.dual_value);
+  out.status.kl_slack = out.kl < problem.epsilon && point.eta <= eta_min * (1.0 + 1e-6);
+  return described;
 }
 
 }  // namespace
@@ -168,7 +194,7 @@ namespace {
 // damped-Newton fall-back when Ipopt's point fails the acceptance test on the full problem.
 // `lift` maps the reduced variables to the full alpha.
 struct ReducedSolve {
-  DualSolution described;
+  Described described;
   Eigen::VectorXd reduced_alpha;  // on the scaled problem
   double eta = 0.0;               // on the scaled problem
   std::string ipopt_status;
@@ -186,30 +212,31 @@ ReducedSolve SolveReduced(const DualProblem& problem, const DualProblem& scaled,
   ReducedSolve out;
   out.described = Describe(problem, scaled, scale, shift, {run.eta, lift(run.alpha)}, eta_min,
                            options);
-  out.described.solver_status = run.status;
-  out.described.solver_iterations = run.iterations;
+  out.described.solution.status.ipopt = run.status;
+  out.described.solution.solver_iterations = run.iterations;
   out.reduced_alpha = run.alpha;
   out.eta = run.eta;
   out.ipopt_status = run.status;
   out.ipopt_iterations = run.iterations;
   out.converged = run.converged;
   if (out.described.accepted || options.fallback_iterations <= 0) return out;
-  const bool ipopt_point_usable = std::isfinite(out.described.dual_value) && run.alpha.allFinite();
+  const bool ipopt_point_usable =
+      std::isfinite(out.described.solution.dual_value) && run.alpha.allFinite();
   const internal::NewtonDualOutcome newton = internal::RunDampedNewtonDual(
       reduced, ipopt_point_usable ? run.eta : eta_start,
       ipopt_point_usable ? run.alpha : alpha_start, eta_min, eta_max, options.tolerance,
       options.fallback_iterations);
-  DualSolution fallback = Describe(problem, scaled, scale, shift,
-                                   {newton.eta, lift(newton.alpha)}, eta_min, options);
-  if (std::isfinite(out.described.dual_value) &&
-      !(fallback.dual_value <= out.described.dual_value)) {
+  Described fallback = Describe(problem, scaled, scale, shift, {newton.eta, lift(newton.alpha)},
+                                eta_min, options);
+  if (std::isfinite(out.described.solution.dual_value) &&
+      !(fallback.solution.dual_value <= out.described.solution.dual_value)) {
     return out;
   }
-  fallback.solver_status = run.status + (newton.converged ? "+newton_converged"
-                                         : newton.stalled ? "+newton_stalled"
-                                                          : "+newton_stopped");
-  fallback.solver_iterations = run.iterations + newton.iterations;
-  fallback.used_fallback = true;
+  fallback.solution.status.ipopt = run.status;
+  fallback.solution.status.fallback = newton.converged ? DualFallback::kConverged
+                                      : newton.stalled ? DualFallback::kStalled
+                                                       : DualFallback::kStopped;
+  fallback.solution.solver_iterations = run.iterations + newton.iterations;
   out.described = std::move(fallback);
   out.reduced_alpha = newton.alpha;
   out.eta = newton.eta;
@@ -274,7 +301,7 @@ DualSolution SolveDual(const DualProblem& problem, const DualSolverOptions& opti
       a.solve = SolveReduced(
           problem, scaled, reduced, scale, shift, eta_start, beta_start, eta_min, eta_max, options,
           [&](const Eigen::VectorXd& beta) { return Eigen::VectorXd(basis.v * beta); });
-      ipopt_iterations += a.solve.described.solver_iterations;
+      ipopt_iterations += a.solve.described.solution.solver_iterations;
       // g_restricted - g* <= ||grad_alpha g||^2 / (2 rho), the gradient taken in all of R^m.
       const Eigen::VectorXd alpha = basis.v * a.solve.reduced_alpha;
       const DualEvaluation at = EvaluateDual(scaled, a.solve.eta, alpha, false);
@@ -290,7 +317,7 @@ DualSolution SolveDual(const DualProblem& problem, const DualSolverOptions& opti
       beta_start.resize(basis.v.cols());
       beta_start << a.solve.reduced_alpha, 0.0;
     }
-    a.solve.described.solver_iterations = ipopt_iterations;
+    a.solve.described.solution.solver_iterations = ipopt_iterations;
     return a;
   };
   double eta_min = std::max(options.eta_min / scale, options.eta_min_relative);
@@ -299,7 +326,7 @@ DualSolution SolveDual(const DualProblem& problem, const DualSolverOptions& opti
   // the bound falls. Where the solve could not reach stationarity there, the bound rises
   // tenfold (at most to eta_min_relative_max std(r)) until it can: each such answer is a
   // valid step, with KL below epsilon.
-  while (!attempt.solve.described.accepted && attempt.solve.described.kl_slack &&
+  while (!attempt.solve.described.accepted && attempt.solve.described.solution.status.kl_slack &&
          10.0 * eta_min <= options.eta_min_relative_max * (1.0 + 1e-9)) {
     eta_min *= 10.0;
     attempt = solve_with(eta_min);
@@ -308,19 +335,19 @@ DualSolution SolveDual(const DualProblem& problem, const DualSolverOptions& opti
   const double start = attempt.start;
   const int rank = attempt.rank;
   const double gap_bound = attempt.gap_bound;
-  DualSolution out = std::move(solve.described);
-  if (out.kl_slack) out.solver_status += "+kl_slack";
+  DualSolution out = std::move(solve.described.solution);
   out.start_eta = start * scale;
   out.subspace_rank = rank;
   out.subspace_gap_bound = gap_bound * scale;
   out.bellman_effective_rank = effective_rank;
-  if (!out.accepted && !solve.converged) {
+  if (!solve.described.accepted) {
     std::ostringstream message;
     message << "Ipopt returned " << solve.ipopt_status << " after " << solve.ipopt_iterations
             << " iterations";
-    if (out.used_fallback) {
-      message << ", the damped-Newton fall-back did not converge (" << out.solver_status << ", "
-              << out.solver_iterations << " iterations in all)";
+    if (out.status.fallback != DualFallback::kNotUsed) {
+      message << ", the damped-Newton fall-back "
+              << (solve.converged ? "converged" : "did not converge") << " ("
+              << ToString(out.status) << ", " << out.solver_iterations << " iterations in all)";
     }
     message << ", and the solution fails the acceptance test (KL = "
             << out.kl << " for epsilon = " << problem.epsilon << ", eta = " << out.eta

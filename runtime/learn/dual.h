@@ -89,7 +89,29 @@ struct DualSolverOptions {
   double feature_tolerance = 1e-3;
 };
 
-/// The solved dual in the problem's own (unscaled) reward units.
+/// The damped-Newton fall-back, when its result was taken (docs/learner.md).
+enum class DualFallback {
+  kNotUsed,    ///< Ipopt's result was kept
+  kConverged,  ///< the gradient's max norm reached the tolerance
+  kStalled,    ///< g no longer decreased
+  kStopped,    ///< the step limit
+};
+
+/// How a dual was solved.
+struct DualStatus {
+  /// Ipopt's return status by name, e.g. "Solve_Succeeded".
+  std::string ipopt;
+  DualFallback fallback = DualFallback::kNotUsed;
+  /// eta at its lower bound with KL < epsilon: the KL bound does not bind (a valid optimum).
+  bool kl_slack = false;
+};
+/// The status as curve.csv's solver_status records it: Ipopt's status, then
+/// "+newton_converged", "+newton_stalled" or "+newton_stopped" when the fall-back's result was
+/// taken, then "+kl_slack", e.g. "Maximum_Iterations_Exceeded+newton_converged".
+std::string ToString(const DualStatus& status);
+
+/// The solved dual in the problem's own (unscaled) reward units; it passed the acceptance
+/// test (SolveDual throws for one that does not).
 struct DualSolution {
   double eta = 0.0;
   Eigen::VectorXd alpha;
@@ -105,13 +127,9 @@ struct DualSolution {
   /// max_j |(D^T p + rho alpha)_j| / std_j(D): the alpha gradient, 0 at the optimum.
   double max_stationarity_violation = 0.0;
   double dual_value = 0.0;
-  /// Ipopt's return status by name (e.g. "Solve_Succeeded"), followed by
-  /// "+newton_converged" or "+newton_stopped" when the fall-back ran.
-  std::string solver_status;
+  DualStatus status;
   /// Ipopt's iterations plus the fall-back's steps.
   int solver_iterations = 0;
-  /// Whether the damped-Newton fall-back ran (and its result was taken).
-  bool used_fallback = false;
   /// Start point: eta from the KL bisection at alpha = 0.
   double start_eta = 0.0;
   /// Dimension of alpha's subspace (m when solved in all variables) and the bound on how far
@@ -121,10 +139,6 @@ struct DualSolution {
   /// exp of the entropy of D's normalised squared singular values s_k^2 / sum s^2 over the
   /// captured spectrum (0 when solved in all variables): how many directions carry D.
   double bellman_effective_rank = 0.0;
-  /// Whether the acceptance test passed.
-  bool accepted = false;
-  /// eta at its lower bound with KL < epsilon: the KL bound does not bind (a valid optimum).
-  bool kl_slack = false;
 };
 
 /// max_j |(D^T p)_j| / std_j(D), std over the rows of D (columns of zero spread are skipped).
@@ -139,10 +153,10 @@ double MaxStationarityViolation(const Eigen::MatrixXd& bellman, const Eigen::Vec
 /// thread-safe); callers must not solve concurrently.
 /// The acceptance test is applied whatever Ipopt's status; when Ipopt's result fails it, the
 /// damped-Newton fall-back continues from Ipopt's last point and the better of the two is
-/// kept. A result that still fails the test is returned with accepted = false when either
-/// solver converged, and is an error otherwise.
-/// @throws NumericalError("learn.dual") on non-finite rewards or D, or when neither solver
-/// converged and the result fails the acceptance test (message names Ipopt's status).
+/// kept. A result that still fails the test is a failed dual: it reaches the caller only as
+/// the exception, never as a returned solution.
+/// @throws NumericalError("learn.dual") on non-finite rewards or D, or when the result fails
+/// the acceptance test (the message names Ipopt's status, the fall-back's and the test).
 DualSolution SolveDual(const DualProblem& problem, const DualSolverOptions& options = {});
 
 }  // namespace srl::runtime::learn

@@ -112,9 +112,9 @@ void RecordDual(const DualSolution& solution, UpdateReport& report) {
   report.ess = solution.ess;
   report.max_feature_violation = solution.max_feature_violation;
   report.dual_value = solution.dual_value;
-  report.solver_status = solution.solver_status;
+  report.solver_status = ToString(solution.status);
   report.solver_iterations = solution.solver_iterations;
-  report.dual_accepted = solution.accepted;
+  report.dual_accepted = true;  // SolveDual raises a dual that fails the acceptance test
   report.weights = solution.weights;
   report.bellman_rank = solution.subspace_rank;
   report.bellman_effective_rank = solution.bellman_effective_rank;

@@ -85,7 +85,7 @@ TEST(DualSubspaceTest, AgreesWithTheSolveInAllVariables) {
   const DualSolution sub = SolveDual(problem);
   EXPECT_EQ(full.subspace_rank, problem.bellman.cols());
   EXPECT_LT(sub.subspace_rank, problem.bellman.cols());
-  EXPECT_TRUE(sub.accepted) << sub.solver_status;
+  EXPECT_LT(sub.max_stationarity_violation, 1e-3) << ToString(sub.status);
   EXPECT_NEAR(sub.dual_value, full.dual_value, 1e-6 * std::abs(full.dual_value));
   // The restriction can only lose, and by no more than its bound (plus solver tolerance).
   EXPECT_GE(sub.dual_value, full.dual_value - 1e-7 * std::abs(full.dual_value));
@@ -111,7 +111,7 @@ TEST(DualSubspaceTest, CoarseBasisGrowsUntilTheBoundHolds) {
   const DualSolution full = SolveDual(problem, all);
   EXPECT_GT(s.subspace_rank, start_rank);
   EXPECT_NEAR(s.dual_value, full.dual_value, 1e-6 * std::abs(full.dual_value));
-  EXPECT_TRUE(s.accepted) << s.solver_status;
+  EXPECT_LT(s.max_stationarity_violation, 1e-3) << ToString(s.status);
 }
 
 // D with full row rank (n < m): the values can absorb any rewards, so the KL bound cannot
@@ -127,14 +127,13 @@ TEST(DualSubspaceTest, SlackKlBoundIsAcceptedAtEtasLowerBound) {
     const DualSolution s = SolveDual(problem, options);
     const double std_r = std::sqrt((problem.rewards.array() - problem.rewards.mean()).square().sum() /
                                    (problem.rewards.size() - 1));
-    EXPECT_TRUE(s.accepted) << s.solver_status << ", ridge " << ridge;
-    EXPECT_TRUE(s.kl_slack) << "ridge " << ridge;
+    EXPECT_TRUE(s.status.kl_slack) << ToString(s.status) << ", ridge " << ridge;
     EXPECT_LT(s.kl, problem.epsilon) << "ridge " << ridge;
     // eta sits at one of the bounds 1e-4, 1e-3, 1e-2 or 1e-1 times std(r).
     const double decade = std::log10(s.eta / (options.eta_min_relative * std_r));
     EXPECT_NEAR(decade, std::round(decade), 1e-6) << "ridge " << ridge;
     EXPECT_LE(s.eta, options.eta_min_relative_max * std_r * (1 + 1e-9)) << "ridge " << ridge;
-    EXPECT_NE(s.solver_status.find("+kl_slack"), std::string::npos) << s.solver_status;
+    EXPECT_NE(ToString(s.status).find("+kl_slack"), std::string::npos) << ToString(s.status);
     EXPECT_LT(s.max_stationarity_violation, 1e-3) << "ridge " << ridge;
     // A larger eta is worse: g increases along eta (dg/deta = epsilon - KL > 0).
     const DualEvaluation here = EvaluateDual(problem, s.eta, s.alpha, false);

@@ -88,7 +88,7 @@ TEST(DualTest, IpoptAgreesWithReferenceSolver) {
     const testing::ReferenceSolution reference = SolveReference(problem);
     EXPECT_NEAR(ipopt.dual_value, reference.value, 1e-6 * std::abs(reference.value))
         << "seed " << seed;
-    EXPECT_TRUE(ipopt.accepted) << "seed " << seed;
+    EXPECT_LT(ipopt.max_stationarity_violation, 1e-3) << "seed " << seed;
     EXPECT_NEAR(ipopt.eta, reference.eta, 1e-3 * reference.eta) << "seed " << seed;
   }
 }
@@ -96,7 +96,8 @@ TEST(DualTest, IpoptAgreesWithReferenceSolver) {
 TEST(DualTest, SolutionMeetsKlBoundAndFeatureMatching) {
   const DualProblem problem = RandomDual(20, 80, 10, 5.0);
   const DualSolution s = SolveDual(problem);
-  EXPECT_EQ(s.solver_status, "Solve_Succeeded");
+  EXPECT_EQ(ToString(s.status), "Solve_Succeeded");
+  EXPECT_EQ(s.status.fallback, DualFallback::kNotUsed);
   EXPECT_GT(s.solver_iterations, 0);
   EXPECT_LE(s.kl, 1.1 * problem.epsilon);
   EXPECT_NEAR(s.kl, problem.epsilon, 1e-3 * problem.epsilon);
@@ -116,7 +117,7 @@ TEST(DualTest, LimitedMemoryReachesSameValue) {
   options.hessian = HessianMode::kLimitedMemory;
   const DualSolution lbfgs = SolveDual(problem, options);
   EXPECT_NEAR(lbfgs.dual_value, exact.dual_value, 1e-6 * std::abs(exact.dual_value));
-  EXPECT_TRUE(lbfgs.accepted);
+  EXPECT_LT(lbfgs.max_stationarity_violation, 1e-3);
 }
 
 TEST(DualTest, RewardScaleOnlyScalesEtaAndAlpha) {
@@ -150,9 +151,10 @@ TEST(DualTest, FallbackFinishesWhatIpoptStopped) {
   DualSolverOptions options;
   options.max_iterations = 1;
   const DualSolution s = SolveDual(problem, options);
-  EXPECT_TRUE(s.used_fallback);
-  EXPECT_EQ(s.solver_status, "Maximum_Iterations_Exceeded+newton_converged");
-  EXPECT_TRUE(s.accepted);
+  EXPECT_EQ(s.status.ipopt, "Maximum_Iterations_Exceeded");
+  EXPECT_EQ(s.status.fallback, DualFallback::kConverged);
+  EXPECT_EQ(ToString(s.status), "Maximum_Iterations_Exceeded+newton_converged");
+  EXPECT_LT(s.max_stationarity_violation, 1e-3);
   const ReferenceSolution reference = SolveReference(problem);
   EXPECT_NEAR(s.dual_value, reference.value, 1e-6 * std::abs(reference.value));
 }
@@ -162,7 +164,48 @@ TEST(DualTest, FallbackThatDoesNotConvergeIsNumericalError) {
   DualSolverOptions options;
   options.max_iterations = 1;
   options.fallback_iterations = 1;
-  EXPECT_THROW(SolveDual(problem, options), NumericalError);
+  try {
+    SolveDual(problem, options);
+    FAIL() << "expected NumericalError";
+  } catch (const NumericalError& error) {
+    EXPECT_EQ(error.stage(), "learn.dual");
+    const std::string what = error.what();
+    EXPECT_EQ(what.rfind("Ipopt returned Maximum_Iterations_Exceeded after ", 0), 0u) << what;
+    EXPECT_NE(what.find("the solution fails the acceptance test"), std::string::npos) << what;
+  }
+}
+
+// A converged solve whose result fails the acceptance test is a failed dual like any other:
+// it is raised, not returned (here the test asks for exact stationarity).
+TEST(DualTest, ConvergedSolveThatFailsTheAcceptanceTestIsNumericalError) {
+  const DualProblem problem = RandomDual(20, 80, 10, 5.0);
+  DualSolverOptions options;
+  options.feature_tolerance = 0.0;
+  try {
+    SolveDual(problem, options);
+    FAIL() << "expected NumericalError";
+  } catch (const NumericalError& error) {
+    EXPECT_EQ(error.stage(), "learn.dual");
+    const std::string what = error.what();
+    EXPECT_EQ(what.rfind("Ipopt returned Solve_Succeeded after ", 0), 0u) << what;
+    EXPECT_NE(what.find("the solution fails the acceptance test"), std::string::npos) << what;
+  }
+}
+
+TEST(DualTest, StatusTextNamesIpoptThenTheFallbackThenTheSlackBound) {
+  DualStatus status;
+  status.ipopt = "Solve_Succeeded";
+  EXPECT_EQ(ToString(status), "Solve_Succeeded");
+  status.kl_slack = true;
+  EXPECT_EQ(ToString(status), "Solve_Succeeded+kl_slack");
+  status.ipopt = "Maximum_Iterations_Exceeded";
+  status.fallback = DualFallback::kConverged;
+  EXPECT_EQ(ToString(status), "Maximum_Iterations_Exceeded+newton_converged+kl_slack");
+  status.kl_slack = false;
+  status.fallback = DualFallback::kStalled;
+  EXPECT_EQ(ToString(status), "Maximum_Iterations_Exceeded+newton_stalled");
+  status.fallback = DualFallback::kStopped;
+  EXPECT_EQ(ToString(status), "Maximum_Iterations_Exceeded+newton_stopped");
 }
 
 // Rows d_i that all lean one way: 0 is outside their convex hull, g falls without bound along
@@ -178,7 +221,6 @@ TEST(DualTest, OneSidedFeaturesReachTheRidgedOptimum) {
   const DualProblem problem = OneSidedDual(31, 200, 20);
   const DualSolution s = SolveDual(problem);
   const ReferenceSolution reference = SolveReference(problem);
-  EXPECT_TRUE(s.accepted) << s.solver_status;
   EXPECT_NEAR(s.dual_value, reference.value, 1e-6 * std::abs(reference.value));
   EXPECT_LT(s.max_stationarity_violation, 1e-3);
   // At the optimum D^T p = -rho alpha: the features match only up to the ridge's pull.
@@ -193,7 +235,7 @@ TEST(DualTest, DampedNewtonAloneAgreesWithIpopt) {
     DualSolverOptions options;
     options.max_iterations = 0;  // Ipopt returns its start point: the fall-back does the work
     const DualSolution newton = SolveDual(problem, options);
-    EXPECT_TRUE(newton.used_fallback) << "seed " << seed;
+    EXPECT_NE(newton.status.fallback, DualFallback::kNotUsed) << "seed " << seed;
     EXPECT_NEAR(newton.dual_value, ipopt.dual_value, 1e-6 * std::abs(ipopt.dual_value))
         << "seed " << seed;
     EXPECT_NEAR(newton.eta, ipopt.eta, 1e-4 * ipopt.eta) << "seed " << seed;
