@@ -27,48 +27,6 @@ namespace {
 namespace fs = std::filesystem;
 namespace batch = runtime::batch;
 
-const std::vector<FlagSpec>& BatchFlags() {
-  static const std::vector<FlagSpec> flags = {
-      {"out", "DIR", "results folder (default: results)"},
-      {"jobs", "N", "run N worker processes at a time (default 1)", 'j'},
-      {"dry-run", "", "list every job as fresh, stale (why) or missing, with a cost estimate"},
-      {"shard", "K/N|auto", "execute only shard K of N of the runs; no tables or figures"},
-      {"emit", "slurm", "print a Slurm job-array script for the batch instead of running it"},
-      {"only", "TEXT", "execute only the runs whose name contains TEXT (repeatable)"},
-      {"retry-failed", "", "run again the runs whose manifest records a failure"},
-      {"no-runs", "", "execute no run: tables and figures from the runs already done"},
-      {"quick", "", "a small profile to try the batch in minutes: 1 seed, 1 update, 10 "
-                    "evaluation roll-outs per run, into results-quick/ by default"},
-      {"quiet", "", "print only failures"},
-      IncludeDirFlag(),
-  };
-  return flags;
-}
-
-constexpr const char* kBatchHelp =
-    "usage: srl batch DIR|FILE... [--out DIR] [-j N] [--dry-run] [--shard K/N|auto]\n"
-    "                 [--emit slurm] [--only TEXT]... [--retry-failed] [--no-runs] [--quick]\n"
-    "                 [--quiet] [--include-dir DIR]...\n\n"
-    "Regenerates every result of the experiments in DIR (its *.srl files that declare an\n"
-    "experiment) or in the files given: each run into OUT/runs/<run name>/ as a separate\n"
-    "worker process, then each experiment's tables and figures into OUT/<experiment>/, then\n"
-    "OUT/README.md. Only jobs whose inputs changed are executed (configuration, seed,\n"
-    "algorithm or srl version for runs; the runs read for tables and figures); a run that\n"
-    "failed stays failed until --retry-failed. Exit code 1 if any run failed, 2 on bad\n"
-    "input (nothing runs), 4 when the system stopped a job (a file it could not write, a\n"
-    "worker killed by a signal or unable to start: not recorded as failed, the next batch\n"
-    "executes it again), 130 when interrupted; a shard exits 0 when its runs failed.\n"
-    "With --no-runs the tables and figures show what is done so far: runs not yet done are\n"
-    "counted (\"m ± s (3 of 5 runs)\", \"n/a (not run yet)\") and left out of curves.\n"
-    "--quick runs every experiment with 1 seed, 1 update and 10 evaluation roll-outs into\n"
-    "results-quick/: the whole batch in minutes, to try it; its numbers are not results.\n"
-    "Workers and the tasks of --emit slurm get the same --include-dir folders.\n\n"
-    "examples:\n"
-    "  srl batch experiments/ -j 2\n"
-    "  srl batch experiments/ --dry-run\n"
-    "  srl batch experiments/fig4_encoders.srl --shard 2/4 --out /shared/results\n"
-    "  srl batch experiments/ --emit slurm > batch.sh && bash batch.sh\n\n";
-
 // The experiment files named by the arguments: folders give their *.srl files (not
 // recursive) that declare an experiment. A file that declares none is an include whose
 // syntax must still be sound (ParsesCleanly), or a broken experiment file would be skipped
@@ -332,40 +290,30 @@ int Execute(const batch::BatchPlan& plan, const batch::BatchOptions& options,
 
 }  // namespace
 
-int RunBatch(const Invocation& in) {
+int RunBatch(const Invocation& in, const ParsedFlags& flags) {
   std::string error;
-  const auto flags = ParseFlags(in.args, BatchFlags(), &error);
-  if (!flags) {
-    in.err << "srl batch: error: " << error << "\n";
-    return kExitBadInput;
-  }
-  if (flags->Has("help")) {
-    in.out << kBatchHelp << FlagsHelp(BatchFlags());
-    return kExitOk;
-  }
   batch::BatchOptions options;
   options.worker = SelfPath();
-  options.retry_failed = flags->Has("retry-failed");
-  const std::optional<long> parallel = ParseCount(flags->Value("jobs").value_or("1"));
-  const std::optional<std::string> emit = flags->Value("emit");
-  if (!parallel || *parallel < 1 || (emit && *emit != "slurm") || flags->positional.empty()) {
+  options.retry_failed = flags.Has("retry-failed");
+  const std::optional<long> parallel = ParseCount(flags.Value("jobs").value_or("1"));
+  const std::optional<std::string> emit = flags.Value("emit");
+  if (!parallel || *parallel < 1 || (emit && *emit != "slurm")) {
     in.err << "srl batch: error: "
-           << (flags->positional.empty()  ? "no experiment folder or file given"
-               : emit && *emit != "slurm" ? "--emit knows only 'slurm'"
-                                          : "-j expects a positive number")
+           << (emit && *emit != "slurm" ? "--emit knows only 'slurm'"
+                                        : "-j expects a positive number")
            << "\n";
     return kExitBadInput;
   }
   options.parallel = static_cast<int>(*parallel);
   lang::IncludeOptions includes;
-  if (!ReadIncludeOptions(*flags, "batch", &includes, in.err)) return kExitBadInput;
+  if (!ReadIncludeOptions(flags, "batch", &includes, in.err)) return kExitBadInput;
   // Absolute, so a worker or a Slurm task started elsewhere reads the same folders.
   for (const std::string& dir : includes.include_dirs)
     options.include_dirs.push_back(fs::absolute(dir).lexically_normal().string());
   std::vector<std::string> files;
   LoadedExperiments loaded;
-  if (flags->Has("quick")) options.overrides = QuickProfile();
-  if (!ExperimentFiles(flags->positional, &files, in.err) ||
+  if (flags.Has("quick")) options.overrides = QuickProfile();
+  if (!ExperimentFiles(flags.positional, &files, in.err) ||
       !LoadAll(files, options.overrides, includes, loaded, in.err))
     return kExitBadInput;
   if (files.empty()) {
@@ -373,7 +321,7 @@ int RunBatch(const Invocation& in) {
     return kExitBadInput;
   }
   const std::string out =
-      flags->Value("out").value_or(flags->Has("quick") ? "results-quick" : "results");
+      flags.Value("out").value_or(flags.Has("quick") ? "results-quick" : "results");
   std::vector<const lang::CheckedExperiment*> experiments;
   for (const lang::CheckedExperiment& experiment : loaded.experiments)
     experiments.push_back(&experiment);
@@ -384,7 +332,7 @@ int RunBatch(const Invocation& in) {
     in.err << "srl batch: error: " << e.what() << "\n";
     return kExitBadInput;
   }
-  if (!SelectRuns(plan, *flags, options, &error)) {
+  if (!SelectRuns(plan, flags, options, &error)) {
     in.err << "srl batch: error: " << error << "\n";
     return kExitBadInput;
   }
@@ -392,15 +340,15 @@ int RunBatch(const Invocation& in) {
     // One task per run that is computed: copies of identical runs are made by the aggregation.
     const int tasks = std::max<int>(1, static_cast<int>(batch::ShardRunJobs(plan, 1, 1).size()));
     const std::string arguments =
-        EmitArguments(flags->positional, options.include_dirs, out, flags->Has("quick"));
+        EmitArguments(flags.positional, options.include_dirs, out, flags.Has("quick"));
     in.out << batch::SlurmScript({SelfPath(), arguments, out, tasks});
     return kExitOk;
   }
-  if (flags->Has("dry-run")) {
+  if (flags.Has("dry-run")) {
     in.out << batch::DryRunText(plan, options);
     return kExitOk;
   }
-  return Execute(plan, options, *flags, in);
+  return Execute(plan, options, flags, in);
 }
 
 }  // namespace srl::cli

@@ -10,54 +10,16 @@
 #include "runtime/core/atomic_file.h"
 
 namespace srl::cli {
-namespace {
-
-const std::vector<FlagSpec>& FmtFlags() {
-  static const std::vector<FlagSpec> flags = {
-      {"check", "", "print nothing; list files not in canonical layout and exit 1 if any"},
-      {"write", "", "rewrite files in place (atomically) instead of printing them"},
-      // Taken so one set of options serves every command; fmt reads only the files named.
-      IncludeDirFlag(),
-  };
-  return flags;
-}
-
-constexpr const char* kFmtHelp =
-    "usage: srl fmt FILE... [--check | --write]\n\n"
-    "Prints each file in the canonical layout (docs/grammar.md): one entry per line, two\n"
-    "spaces of indentation, comments kept. Files with syntax errors are reported and left\n"
-    "alone (exit code 2). Includes are not followed: each file is formatted on its own.\n\n"
-    "examples:\n"
-    "  srl fmt experiments/pendulum.srl\n"
-    "  srl fmt --check experiments/*.srl\n"
-    "  srl fmt --write experiments/*.srl\n\n";
-
-}  // namespace
-
-int RunFmt(const Invocation& in) {
-  std::string error;
-  const auto flags = ParseFlags(in.args, FmtFlags(), &error);
-  if (!flags) {
-    in.err << "srl fmt: error: " << error << "\n";
-    return kExitBadInput;
-  }
-  if (flags->Has("help")) {
-    in.out << kFmtHelp << FlagsHelp(FmtFlags());
-    return kExitOk;
-  }
-  if (flags->positional.empty()) {
-    in.err << "srl fmt: error: no file given\n" << kFmtHelp;
-    return kExitBadInput;
-  }
+int RunFmt(const Invocation& in, const ParsedFlags& flags) {
   lang::IncludeOptions includes;
-  if (!ReadIncludeOptions(*flags, "fmt", &includes, in.err)) return kExitBadInput;
-  const bool check = flags->Has("check"), write = flags->Has("write");
+  if (!ReadIncludeOptions(flags, "fmt", &includes, in.err)) return kExitBadInput;
+  const bool check = flags.Has("check"), write = flags.Has("write");
   if (check && write) {
     in.err << "srl fmt: error: --check and --write exclude each other\n";
     return kExitBadInput;
   }
   bool bad_input = false, unformatted = false;
-  for (const std::string& path : flags->positional) {
+  for (const std::string& path : flags.positional) {
     std::string load_error;
     std::optional<lang::SourceFile> file = lang::SourceFile::Load(path, &load_error);
     if (!file) {

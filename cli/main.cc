@@ -59,7 +59,7 @@ int Main(int argc, char** argv) {
     if (name == command.name) {
       Invocation invocation{std::vector<std::string>(args.begin() + 1, args.end()), std::cout,
                             std::cerr, isatty(STDOUT_FILENO) == 1, isatty(STDERR_FILENO) == 1};
-      return command.run(invocation);
+      return RunCommand(command, invocation);
     }
     names.push_back(command.name);
   }

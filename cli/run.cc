@@ -23,38 +23,6 @@ namespace {
 static_assert(kExitEnvironmentFault == runtime::batch::kExitEnvironmentFault);
 static_assert(kExitInterrupted == runtime::batch::kExitInterruptedBySignal);
 
-const std::vector<FlagSpec>& RunFlags() {
-  static const std::vector<FlagSpec> flags = {
-      {"set", "KEY=VALUE", "override a value, checked like the file's own (repeatable)"},
-      {"out", "DIR", "output folder (default: runs)"},
-      {"only", "TEXT", "run only the runs whose name contains TEXT (repeatable)"},
-      {"run", "NAME", "run only the run named exactly NAME (repeatable)"},
-      {"fresh", "", "ignore checkpoints and start every run from the beginning"},
-      {"quiet", "", "print only the summary table and failures"},
-      {"jobs", "N", "run up to N runs at once, each in its own process (default: the cores)", 'j'},
-      IncludeDirFlag(),
-      {"status-fd", "N", "report to file descriptor N what stopped a run (used by srl batch)"},
-  };
-  return flags;
-}
-
-constexpr const char* kRunHelp =
-    "usage: srl run FILE [--set KEY=VALUE]... [--out DIR] [--only TEXT]... [--run NAME]...\n"
-    "               [--fresh] [--quiet] [--include-dir DIR]... [-j N]\n\n"
-    "Trains and evaluates every run of the experiment (variants x sweep points x seeds), up to\n"
-    "N at a time in worker processes (-j, default the number of cores; each run's records are\n"
-    "the same as when it runs alone), writing DIR/<run name>/ with curve.csv, timings.csv,\n"
-    "manifest.json, log.txt (a worker's messages) and a\n"
-    "checkpoint; a run started again resumes from its checkpoint. Ends with a summary table\n"
-    "(final reward and area under the curve, mean ± std over seeds). Exit code 1 if any run\n"
-    "failed (the failure is in its manifest.json), 2 on bad input, 4 when the system refused\n"
-    "a file (disk full, no permission, read-only file system: the message names the file and\n"
-    "the reason; the run is not recorded as failed and resumes when started again).\n\n"
-    "examples:\n"
-    "  srl run experiments/pendulum_state.srl\n"
-    "  srl run experiments/pendulum.srl --set experiment.seeds=1 --set experiment.iterations=5\n"
-    "  srl run experiments/fig4_encoders.srl --only /pca5/ --out /tmp/fig4\n\n";
-
 bool Selected(const std::string& name, const std::vector<std::string>& only,
               const std::vector<std::string>& exact) {
   if (!exact.empty() && std::find(exact.begin(), exact.end(), name) == exact.end()) return false;
@@ -111,30 +79,16 @@ class ReportingPrinter : public ProgressPrinter {
 
 }  // namespace
 
-int RunRun(const Invocation& in) {
-  std::string error;
-  const auto flags = ParseFlags(in.args, RunFlags(), &error);
-  if (!flags) {
-    in.err << "srl run: error: " << error << "\n";
-    return kExitBadInput;
-  }
-  if (flags->Has("help")) {
-    in.out << kRunHelp << FlagsHelp(RunFlags());
-    return kExitOk;
-  }
-  if (flags->positional.size() != 1) {
-    in.err << "srl run: error: expected exactly one experiment file\n" << kRunHelp;
-    return kExitBadInput;
-  }
-  const std::string& path = flags->positional[0];
+int RunRun(const Invocation& in, const ParsedFlags& flags) {
+  const std::string& path = flags.positional[0];
   lang::IncludeOptions includes;
-  if (!ReadIncludeOptions(*flags, "run", &includes, in.err)) return kExitBadInput;
+  if (!ReadIncludeOptions(flags, "run", &includes, in.err)) return kExitBadInput;
   lang::SourceSet sources;
-  LoadResult loaded = LoadAndCompile(path, flags->Values("set"), includes, sources, in.err);
+  LoadResult loaded = LoadAndCompile(path, flags.Values("set"), includes, sources, in.err);
   if (!loaded.experiment) return kExitBadInput;
-  const std::string out = flags->Value("out").value_or("runs");
-  const std::vector<std::string> only = flags->Values("only");
-  const std::vector<std::string> exact = flags->Values("run");
+  const std::string out = flags.Value("out").value_or("runs");
+  const std::vector<std::string> only = flags.Values("only");
+  const std::vector<std::string> exact = flags.Values("run");
   std::vector<const lang::RunSpec*> runs;
   for (const lang::RunSpec& run : loaded.experiment->runs)
     if (Selected(run.name, only, exact)) runs.push_back(&run);
@@ -142,18 +96,18 @@ int RunRun(const Invocation& in) {
     in.err << "srl run: error: no run matches --only or --run (see srl check --list)\n";
     return kExitBadInput;
   }
-  const ProgressPrinter::Mode mode = flags->Has("quiet")  ? ProgressPrinter::Mode::kQuiet
+  const ProgressPrinter::Mode mode = flags.Has("quiet")  ? ProgressPrinter::Mode::kQuiet
                                      : in.err_is_terminal ? ProgressPrinter::Mode::kTerminal
                                                           : ProgressPrinter::Mode::kLines;
-  const std::optional<long> jobs = flags->Value("jobs")
-                                       ? ParseCount(*flags->Value("jobs"))
+  const std::optional<long> jobs = flags.Value("jobs")
+                                       ? ParseCount(*flags.Value("jobs"))
                                        : std::optional<long>(std::max(1u, std::thread::hardware_concurrency()));
   if (!jobs || *jobs < 1) {
     in.err << "srl run: error: -j takes a whole number of at least 1\n";
     return kExitBadInput;
   }
   int status_fd = -1;
-  if (const auto fd = flags->Value("status-fd")) {
+  if (const auto fd = flags.Value("status-fd")) {
     const std::optional<long> parsed = ParseCount(*fd);
     if (!parsed || *parsed > 1 << 20) {
       in.err << "srl run: error: --status-fd takes a file descriptor number\n";
@@ -179,11 +133,11 @@ int RunRun(const Invocation& in) {
     job.experiment_file = path;
     job.out = out;
     job.jobs = static_cast<int>(*jobs);
-    for (const std::string& set : flags->Values("set")) job.worker_flags.insert(job.worker_flags.end(), {"--set", set});
-    for (const std::string& dir : flags->Values("include-dir")) {
+    for (const std::string& set : flags.Values("set")) job.worker_flags.insert(job.worker_flags.end(), {"--set", set});
+    for (const std::string& dir : flags.Values("include-dir")) {
       job.worker_flags.insert(job.worker_flags.end(), {"--include-dir", dir});
     }
-    if (flags->Has("fresh")) job.worker_flags.push_back("--fresh");
+    if (flags.Has("fresh")) job.worker_flags.push_back("--fresh");
     job.progress = mode == ProgressPrinter::Mode::kQuiet      ? WorkerJobOptions::Progress::kQuiet
                    : mode == ProgressPrinter::Mode::kTerminal ? WorkerJobOptions::Progress::kTerminal
                                                               : WorkerJobOptions::Progress::kLines;
@@ -205,7 +159,7 @@ int RunRun(const Invocation& in) {
     const lang::RunSpec& run = *runs[i];
     runtime::RunOptions options;
     options.folder = (std::filesystem::path(out) / run.name).string();
-    options.resume = !flags->Has("fresh");
+    options.resume = !flags.Has("fresh");
     options.experiment_file = path;
     progress.BeginRun(static_cast<int>(i) + 1);
     runtime::RunOutcome outcome;

@@ -12,36 +12,6 @@
 namespace srl::cli {
 namespace {
 
-const std::vector<FlagSpec>& SimulateFlags() {
-  static const std::vector<FlagSpec> flags = {
-      {"set", "KEY=VALUE", "override a value (repeatable)"},
-      {"policy", "NAME", "zero, constant, random (default) or sine"},
-      {"steps", "N", "control steps in all, across resets (default 200)"},
-      {"amplitude", "X", "pendulum: torque scale in N*m (default 30); tactile: fraction of "
-                         "max_increment (default 1)"},
-      {"frequency", "HZ", "frequency of the sine policy (default 0.5)"},
-      {"seed", "N", "seed of the streams (default 0)"},
-      {"out", "DIR", "output folder (default: simulate/<experiment>)"},
-      {"upscale", "N", "pixel size of the upscaled frames (default 10)"},
-      IncludeDirFlag(),
-  };
-  return flags;
-}
-
-constexpr const char* kSimulateHelp =
-    "usage: srl simulate FILE [--policy zero|constant|random|sine] [--steps N] [--out DIR]\n\n"
-    "Runs the experiment's world and sensor under a simple policy, starting a new roll-out\n"
-    "after each reset, and writes trajectory.csv (time, state, action, reward, end reason;\n"
-    "pendulum: also the torque applied after clipping and control noise) and pictures.\n"
-    "Pendulum: frames/frame-NNNN.png (upscaled camera frames), frames-native/\n"
-    "(sensor resolution), contact_sheet.png and difference_sheet.png. Tactile: frames/ (the\n"
-    "scene from the side and the front, with the contact force) and electrodes.png (the\n"
-    "readings over time; the sine policy moves the finger on a circle).\n\n"
-    "examples:\n"
-    "  srl simulate experiments/pendulum.srl --policy random --steps 200\n"
-    "  srl simulate experiments/pendulum.srl --policy sine --amplitude 30 --frequency 0.6\n"
-    "  srl simulate experiments/tactile.srl --policy sine --steps 90\n\n";
-
 bool ParseNumberFlag(const ParsedFlags& flags, const std::string& name, double& out,
                      std::string* error) {
   const auto text = flags.Value(name);
@@ -96,23 +66,10 @@ int SimulateTactileWorld(const Invocation& in, const ParsedFlags& flags,
 
 }  // namespace
 
-int RunSimulate(const Invocation& in) {
+int RunSimulate(const Invocation& in, const ParsedFlags& flags) {
   std::string error;
-  const auto flags = ParseFlags(in.args, SimulateFlags(), &error);
-  if (!flags) {
-    in.err << "srl simulate: error: " << error << "\n";
-    return kExitBadInput;
-  }
-  if (flags->Has("help")) {
-    in.out << kSimulateHelp << FlagsHelp(SimulateFlags());
-    return kExitOk;
-  }
-  if (flags->positional.size() != 1) {
-    in.err << "srl simulate: error: expected exactly one experiment file\n" << kSimulateHelp;
-    return kExitBadInput;
-  }
   runtime::SimulateOptions options;
-  if (auto policy = flags->Value("policy")) {
+  if (auto policy = flags.Value("policy")) {
     const auto parsed = runtime::ParseSimulatePolicy(*policy);
     if (!parsed) {
       in.err << "srl simulate: error: unknown policy '" << *policy
@@ -123,7 +80,7 @@ int RunSimulate(const Invocation& in) {
   }
   for (const auto& [name, field] : {std::pair<const char*, int*>{"steps", &options.steps},
                                     {"upscale", &options.upscale}}) {
-    if (auto text = flags->Value(name)) {
+    if (auto text = flags.Value(name)) {
       const auto count = ParseCount(*text);
       if (!count || *count < 1 || *count > 1000000) {
         in.err << "srl simulate: error: --" << name << " needs a positive count, got '"
@@ -133,7 +90,7 @@ int RunSimulate(const Invocation& in) {
       *field = static_cast<int>(*count);
     }
   }
-  if (auto text = flags->Value("seed")) {
+  if (auto text = flags.Value("seed")) {
     const auto seed = ParseCount(*text);
     if (!seed) {
       in.err << "srl simulate: error: --seed needs a non-negative integer\n";
@@ -141,29 +98,29 @@ int RunSimulate(const Invocation& in) {
     }
     options.seed = static_cast<uint64_t>(*seed);
   }
-  if (!ParseNumberFlag(*flags, "amplitude", options.amplitude_nm, &error) ||
-      !ParseNumberFlag(*flags, "frequency", options.frequency_hz, &error)) {
+  if (!ParseNumberFlag(flags, "amplitude", options.amplitude_nm, &error) ||
+      !ParseNumberFlag(flags, "frequency", options.frequency_hz, &error)) {
     in.err << "srl simulate: error: " << error << "\n";
     return kExitBadInput;
   }
   lang::IncludeOptions includes;
-  if (!ReadIncludeOptions(*flags, "simulate", &includes, in.err)) return kExitBadInput;
+  if (!ReadIncludeOptions(flags, "simulate", &includes, in.err)) return kExitBadInput;
   lang::SourceSet sources;
   LoadResult loaded =
-      LoadAndCompile(flags->positional[0], flags->Values("set"), includes, sources, in.err);
+      LoadAndCompile(flags.positional[0], flags.Values("set"), includes, sources, in.err);
   if (!loaded.experiment) return kExitBadInput;
   const lang::RunSpec& run = loaded.experiment->runs.front();
   const lang::ComponentSpec& world = run.Only("world");
   const lang::ComponentSpec* camera = nullptr;
   for (const lang::ComponentSpec& c : run.components)
     if (c.keyword == "sensor" && c.type == "camera") camera = &c;
-  if (world.type == "tactile") return SimulateTactileWorld(in, *flags, options, loaded, run);
+  if (world.type == "tactile") return SimulateTactileWorld(in, flags, options, loaded, run);
   if (world.type != "pendulum") {
     in.err << "srl simulate: error: world type '" << world.type
            << "' cannot be simulated by this build yet\n";
     return kExitRunFailed;
   }
-  options.output_dir = flags->Value("out").value_or("simulate/" + loaded.experiment->name);
+  options.output_dir = flags.Value("out").value_or("simulate/" + loaded.experiment->name);
   const runtime::PendulumConfig world_config = runtime::ReadConfig<runtime::PendulumConfig>(world);
   const runtime::CameraConfig camera_config =
       camera ? runtime::ReadConfig<runtime::CameraConfig>(*camera) : runtime::CameraConfig{};

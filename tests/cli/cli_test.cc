@@ -108,6 +108,21 @@ TEST_F(CliTest, EveryCommandHasHelp) {
   }
 }
 
+// Each command's help, and its error when the files are missing (the same text for every
+// command's flags is parsed in one place: cli/commands.cc).
+TEST_F(CliTest, EveryCommandsHelpAndMissingFileErrorAreGolden) {
+  for (const std::string command : {"run", "check", "fmt", "graph", "simulate", "batch"}) {
+    const Result help = Srl(command + " --help");
+    EXPECT_EQ(help.exit_code, 0) << command;
+    EXPECT_EQ(help.err, "") << command;
+    ExpectGolden(help.out, "help_" + command + ".golden.stdout");
+    const Result bare = Srl(command);
+    EXPECT_EQ(bare.exit_code, 2) << command;
+    EXPECT_EQ(bare.out, "") << command;
+    ExpectGolden(bare.err, "no_file_" + command + ".golden.stderr");
+  }
+}
+
 TEST_F(CliTest, CheckReportsEveryErrorOfAFileAtOnce) {
   const Result r = Srl("check tests/cli/testdata/bad_units.srl");
   EXPECT_EQ(r.exit_code, 2);
