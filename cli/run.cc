@@ -13,7 +13,6 @@
 #include "runtime/batch/worker_report.h"
 #include "runtime/core/atomic_file.h"
 #include "runtime/report/summary_table.h"
-#include "runtime/run/run_key.h"
 #include "runtime/run/run_loop.h"
 
 namespace srl::cli {
@@ -30,31 +29,6 @@ bool Selected(const std::string& name, const std::vector<std::string>& only,
   for (const std::string& text : only)
     if (name.find(text) != std::string::npos) return true;
   return false;
-}
-
-// A run that cannot be set up still leaves a manifest saying so, so that `srl batch` records
-// the failure instead of retrying the run every time.
-void WriteSetupFailure(const lang::RunSpec& run, const runtime::RunOptions& options,
-                       const runtime::RunFailure& failure) {
-  runtime::Manifest manifest;
-  manifest.run_name = run.name;
-  manifest.experiment = run.experiment;
-  manifest.experiment_file = options.experiment_file;
-  manifest.variant = run.variant;
-  manifest.seed_index = run.seed_index;
-  manifest.seed = run.seed;
-  manifest.config_hash = lang::HashHex(runtime::RunConfigHash(run));
-  manifest.canonical_config = run.canonical_config;
-  manifest.iterations_planned = run.iterations;
-  runtime::FillBuildInfo(manifest);
-  manifest.algorithm_version = std::string(runtime::kAlgorithmVersion);
-  manifest.host = runtime::HostName();
-  manifest.started_at = runtime::UtcNowIso8601();
-  manifest.finished_at = manifest.started_at;
-  manifest.status = runtime::RunStatus::kFailed;
-  manifest.failure = failure;
-  runtime::WriteFileAtomically((std::filesystem::path(options.folder) / "manifest.json").string(),
-                               runtime::ManifestJson(manifest));
 }
 
 // Progress, and the worker's report to the batch that started it (runtime/batch/
@@ -171,7 +145,7 @@ int RunRun(const Invocation& in, const ParsedFlags& flags) {
         // the others go on.
         outcome.status = runtime::RunStatus::kFailed;
         outcome.failure = runtime::RunFailure{"setup", e.what(), -1};
-        WriteSetupFailure(run, options, *outcome.failure);
+        runtime::WriteSetupFailure(run, options, *outcome.failure);
       }
     } catch (const std::exception& e) {
       if (!runtime::batch::IsSystemFault(e)) throw;

@@ -77,22 +77,10 @@ class RunLoop {
 };
 
 void RunLoop::StartManifest() {
-  manifest_.run_name = spec_.name;
-  manifest_.experiment = spec_.experiment;
-  manifest_.experiment_file = options_.experiment_file;
-  manifest_.variant = spec_.variant;
-  manifest_.seed_index = spec_.seed_index;
-  manifest_.seed = spec_.seed;
-  manifest_.config_hash = lang::HashHex(config_hash_);
-  manifest_.canonical_config = spec_.canonical_config;
-  manifest_.iterations_planned = setup_.loop.iterations;
-  FillBuildInfo(manifest_);
-  manifest_.algorithm_version = kAlgorithmVersion;
+  manifest_ = StartingManifest(spec_, options_);
   manifest_.libraries = {{"eigen", EigenVersion()},     {"ipopt", IpoptVersion()},
                          {"sundials", SundialsVersion()}, {"opencv", OpenCvVersion()},
                          {"bullet", BulletVersion()}, {"blas", LoadedBlas()}};
-  manifest_.host = HostName();
-  manifest_.started_at = UtcNowIso8601();
   WriteFileAtomically(Path("manifest.json"), ManifestJson(manifest_));
 }
 
@@ -371,6 +359,34 @@ RunOutcome RunLoop::Run() {
 }
 
 }  // namespace
+
+Manifest StartingManifest(const lang::RunSpec& run, const RunOptions& options) {
+  Manifest manifest;
+  manifest.run_name = run.name;
+  manifest.experiment = run.experiment;
+  manifest.experiment_file = options.experiment_file;
+  manifest.variant = run.variant;
+  manifest.seed_index = run.seed_index;
+  manifest.seed = run.seed;
+  manifest.config_hash = lang::HashHex(RunConfigHash(run));
+  manifest.canonical_config = run.canonical_config;
+  manifest.iterations_planned = run.iterations;
+  FillBuildInfo(manifest);
+  manifest.algorithm_version = kAlgorithmVersion;
+  manifest.host = HostName();
+  manifest.started_at = UtcNowIso8601();
+  return manifest;
+}
+
+void WriteSetupFailure(const lang::RunSpec& run, const RunOptions& options,
+                       const RunFailure& failure) {
+  Manifest manifest = StartingManifest(run, options);
+  manifest.finished_at = manifest.started_at;
+  manifest.status = RunStatus::kFailed;
+  manifest.failure = failure;
+  WriteFileAtomically((std::filesystem::path(options.folder) / "manifest.json").string(),
+                      ManifestJson(manifest));
+}
 
 RunOutcome ExecuteRun(const lang::RunSpec& run, const RunOptions& options,
                       RunObserver& observer) {

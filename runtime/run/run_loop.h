@@ -39,6 +39,17 @@ struct RunOutcome {
   int resumed_at = -1;  // the iteration the run resumed after, -1 when it started fresh
 };
 
+/// The manifest of `run` as it starts: what runs (names, configuration and its hash, seed,
+/// iterations planned), with what (build, algorithm version, host) and since when. The one
+/// place a run's manifest is filled in; ExecuteRun adds the libraries it loaded.
+Manifest StartingManifest(const lang::RunSpec& run, const RunOptions& options);
+
+/// Writes the manifest of a run that could not be set up (StartingManifest, failed with
+/// `failure`, no libraries): `srl batch` then records the failure instead of retrying the run
+/// every time.
+void WriteSetupFailure(const lang::RunSpec& run, const RunOptions& options,
+                       const RunFailure& failure);
+
 /// Runs `run` to the end, writing its folder as it goes. Numerical faults (NumericalError:
 /// solver failure, NaN) end the run as failed, recorded in manifest.json with stage and
 /// iteration; they are not rethrown. A damaged checkpoint or weight file is not trusted: the

@@ -12,6 +12,7 @@
 #include "runtime/core/atomic_file.h"
 #include "runtime/report/goal_record.h"
 #include "runtime/report/manifest.h"
+#include "runtime/run/run_key.h"
 #include "runtime/run/run_outputs.h"
 
 namespace srl::runtime {
@@ -88,6 +89,30 @@ RunOutcome Execute(const lang::RunSpec& run, const std::string& folder, RunObser
   options.resume = resume;
   options.experiment_file = "experiments/tiny/pendulum_state.srl";
   return ExecuteRun(run, options, observer);
+}
+
+// A run that cannot be set up leaves the manifest a run starts with, marked failed: the same
+// identity, build and configuration fields, no libraries and no iterations.
+TEST_F(RunLoopTest, SetupFailureManifestIsTheStartingManifestFailed) {
+  const lang::RunSpec run = LoadRun({"experiment.iterations=3"});
+  RunOptions options;
+  options.folder = Folder("setup-failure");
+  options.experiment_file = "experiments/tiny/pendulum_state.srl";
+  WriteSetupFailure(run, options, RunFailure{"setup", "no such encoder", -1});
+  std::string error;
+  const std::optional<Manifest> written =
+      ParseManifestJson(ReadFile(options.folder + "/manifest.json"), &error);
+  ASSERT_TRUE(written) << error;
+  Manifest expected = StartingManifest(run, options);
+  EXPECT_EQ(expected.run_name, run.name);
+  EXPECT_EQ(expected.iterations_planned, 3);
+  EXPECT_EQ(expected.config_hash, lang::HashHex(RunConfigHash(run)));
+  expected.started_at = expected.finished_at = written->started_at;
+  expected.status = RunStatus::kFailed;
+  expected.failure = RunFailure{"setup", "no such encoder", -1};
+  EXPECT_EQ(ManifestJson(*written), ManifestJson(expected));
+  EXPECT_TRUE(written->libraries.empty());
+  EXPECT_EQ(written->failure->stage, "setup");
 }
 
 TEST_F(RunLoopTest, SameSeedGivesBitIdenticalCurves) {
