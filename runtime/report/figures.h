@@ -67,7 +67,7 @@ void WriteLatentScatter(const LatentScatter& scatter, const std::string& stem);
 void WriteLatentScatters(const std::vector<LatentScatter>& scatters, const std::string& stem);
 
 /// How reconstruction grids map intensities to grey levels (the semantics of PngOptions in
-/// runtime/sense/image_io.h).
+/// runtime/report/image_io.h).
 struct ReconstructionGridOptions {
   int upscale = 4;         // each pixel becomes upscale x upscale pixels (nearest neighbour)
   bool is_signed = false;  // true: [-range, range] -> black..white, 0 at mid-grey

@@ -8,9 +8,9 @@
 #include <stdexcept>
 
 #include "runtime/core/atomic_file.h"
+#include "runtime/report/simulation_pictures.h"
 #include "runtime/run/rollout.h"
 #include "runtime/sense/camera.h"
-#include "runtime/sense/image_io.h"
 #include "runtime/world/pendulum.h"
 
 namespace srl::runtime {
@@ -95,13 +95,6 @@ SimulateSummary SummarizeRollouts(const std::vector<Rollout>& rollouts) {
   return summary;
 }
 
-std::string FrameName(long step, long steps) {
-  const size_t digits = std::max<size_t>(4, std::to_string(steps - 1).size());
-  std::string number = std::to_string(step);
-  number.insert(0, digits - std::min(digits, number.size()), '0');
-  return "frame-" + number + ".png";
-}
-
 std::string_view ToString(SimulatePolicy policy) {
   switch (policy) {
     case SimulatePolicy::kZero:
@@ -139,42 +132,22 @@ SimulateSummary Simulate(const PendulumConfig& world, const CameraConfig& camera
   WriteFileAtomically(csv_path, TrajectoryCsv(rollouts, pendulum.dt_s()));
   summary.files.push_back(csv_path);
 
+  // The camera's view at the start of each step; the pictures are drawn by report/.
   std::vector<Image> images, differences;
-  PngOptions frame_options;
-  frame_options.upscale = options.upscale;
   for (const Rollout& r : rollouts) {
     for (int t = 0; t < r.steps(); ++t) {
       const Eigen::VectorXd observation = r.observations.row(t).transpose();
       images.push_back(camera.ImagePart(observation));
       if (camera_config.difference) differences.push_back(camera.DifferencePart(observation));
-      const std::string name = FrameName(static_cast<long>(images.size()) - 1, summary.steps);
-      const std::string path = (folder / "frames" / name).string();
-      WritePng(images.back(), path, frame_options);
-      summary.files.push_back(path);
-      // The same frame at the sensor's own resolution: what the encoder is given.
-      const std::string native = (folder / "frames-native" / name).string();
-      WritePng(images.back(), native);
-      summary.files.push_back(native);
     }
   }
-
-  ContactSheetOptions sheet;
-  sheet.columns = options.sheet_columns;
-  sheet.png.upscale = options.sheet_upscale;
-  const std::string sheet_path = (folder / "contact_sheet.png").string();
-  WriteContactSheet(images, sheet_path, sheet);
-  summary.files.push_back(sheet_path);
-  if (camera_config.difference) {
-    // Differences are small next to the image: map the largest one to black/white.
-    double largest = 0.0;
-    for (const Image& d : differences) largest = std::max(largest, d.pixels.abs().maxCoeff());
-    summary.difference_range = std::max(largest, 1e-12);
-    sheet.png.is_signed = true;
-    sheet.png.range = summary.difference_range;
-    const std::string difference_path = (folder / "difference_sheet.png").string();
-    WriteContactSheet(differences, difference_path, sheet);
-    summary.files.push_back(difference_path);
-  }
+  CameraFramesOptions pictures;
+  pictures.upscale = options.upscale;
+  pictures.sheet_upscale = options.sheet_upscale;
+  pictures.sheet_columns = options.sheet_columns;
+  const std::vector<std::string> files = WriteCameraFrames(
+      images, differences, options.output_dir, pictures, &summary.difference_range);
+  summary.files.insert(summary.files.end(), files.begin(), files.end());
   return summary;
 }
 

@@ -1,5 +1,6 @@
 // `srl simulate`: runs the pendulum and its camera under a simple policy and writes the
-// trajectory as CSV and the camera's frames as PNG files, to look at the world directly.
+// trajectory as CSV and the camera's frames as PNG files (drawn by
+// runtime/report/simulation_pictures.h), to look at the world directly.
 #pragma once
 
 #include <cstdint>
@@ -55,8 +56,6 @@ std::vector<Rollout> RunSimulationRollouts(const Environment& world, const Senso
                                            int max_steps, bool time_feature);
 /// Steps, roll-outs, resets and reward per step of `rollouts` (files left empty).
 SimulateSummary SummarizeRollouts(const std::vector<Rollout>& rollouts);
-/// "frame-NNNN.png" with at least four digits, as many as `steps - 1` needs.
-std::string FrameName(long step, long steps);
 
 /// Runs `steps` control steps of the pendulum seen by its camera. When the reset coin ends a
 /// roll-out a new one starts (roll-out indices 0, 1, ... with the streams of RolloutStreams);

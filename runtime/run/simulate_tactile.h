@@ -1,5 +1,6 @@
 // `srl simulate` for the tactile task: the platform, pole and fingertip under a simple policy,
-// drawn from the side and from the front, and the electrode readings over time as a picture.
+// drawn from the side and from the front, and the electrode readings over time as a picture
+// (drawn by runtime/report/simulation_pictures.h).
 #pragma once
 
 #include <cstdint>

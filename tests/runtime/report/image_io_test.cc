@@ -1,4 +1,4 @@
-#include "runtime/sense/image_io.h"
+#include "runtime/report/image_io.h"
 
 #include <gtest/gtest.h>
 
