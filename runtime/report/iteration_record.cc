@@ -7,6 +7,8 @@
 #include <functional>
 #include <sstream>
 
+#include "runtime/report/csv_cells.h"
+
 namespace srl::runtime {
 namespace {
 
@@ -87,21 +89,6 @@ const std::vector<Column>& Columns() {
 #undef SRL_INT_COLUMN
 #undef SRL_DOUBLE_COLUMN
 
-std::vector<std::string> SplitCsvLine(const std::string& line) {
-  std::vector<std::string> cells;
-  std::string cell;
-  for (char c : line) {
-    if (c == ',') {
-      cells.push_back(cell);
-      cell.clear();
-    } else {
-      cell += c;
-    }
-  }
-  cells.push_back(cell);
-  return cells;
-}
-
 }  // namespace
 
 std::string FormatDouble(double value) {
@@ -132,24 +119,21 @@ std::string CurveCsv(const std::vector<IterationRecord>& records) {
 
 std::optional<std::vector<IterationRecord>> ParseCurveCsv(const std::string& text,
                                                           std::string* error) {
-  std::istringstream in(text);
-  std::string line;
+  const std::vector<std::string> lines = SplitCsvLines(text);
   const auto& columns = Columns();
   // The header names the columns, so a record written before a column was added still reads
   // (the missing column keeps its default); an unknown or repeated name is an error.
-  if (!std::getline(in, line)) {
-    *error = "missing or unexpected header";
-    return std::nullopt;
-  }
+  std::optional<std::vector<std::string>> header;
+  if (!lines.empty()) header = SplitCsvCells(lines[0]);
   std::vector<const Column*> order;
-  for (const std::string& name : SplitCsvLine(line)) {
+  for (const std::string& name : header ? *header : std::vector<std::string>{}) {
     const Column* found = nullptr;
     for (const Column& column : columns) {
       if (name == column.name) found = &column;
     }
     if (found == nullptr || std::find(order.begin(), order.end(), found) != order.end()) {
-      *error = "missing or unexpected header";
-      return std::nullopt;
+      order.clear();
+      break;
     }
     order.push_back(found);
   }
@@ -158,15 +142,13 @@ std::optional<std::vector<IterationRecord>> ParseCurveCsv(const std::string& tex
     return std::nullopt;
   }
   std::vector<IterationRecord> records;
-  int line_number = 1;
-  while (std::getline(in, line)) {
-    ++line_number;
-    const std::vector<std::string> cells = SplitCsvLine(line);
+  for (size_t i = 1; i < lines.size(); ++i) {
+    const auto cells = SplitCsvCells(lines[i]);
     IterationRecord record;
-    bool ok = cells.size() == order.size();
-    for (size_t c = 0; ok && c < order.size(); ++c) ok = order[c]->set(cells[c], record);
+    bool ok = cells && cells->size() == order.size();
+    for (size_t c = 0; ok && c < order.size(); ++c) ok = order[c]->set((*cells)[c], record);
     if (!ok) {
-      *error = "malformed row at line " + std::to_string(line_number);
+      *error = "malformed row at line " + std::to_string(i + 1);
       return std::nullopt;
     }
     records.push_back(record);

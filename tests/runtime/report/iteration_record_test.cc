@@ -80,9 +80,9 @@ TEST(IterationRecordTest, ParseReadsTheColumnsItsHeaderNames) {
   a.gp_std_ratio = 1.25;
   const std::string csv = CurveCsv({a});
   const size_t header_end = csv.find('\n');
-  std::vector<std::string> names = SplitCsvCells(csv.substr(0, header_end));
+  std::vector<std::string> names = *SplitCsvCells(csv.substr(0, header_end));
   std::vector<std::string> cells =
-      SplitCsvCells(csv.substr(header_end + 1, csv.size() - header_end - 2));
+      *SplitCsvCells(csv.substr(header_end + 1, csv.size() - header_end - 2));
   ASSERT_EQ(names.size(), cells.size());
   auto without = [&](const std::string& dropped) {
     std::string head, row;
