@@ -170,7 +170,7 @@ TEST(DualTest, FallbackThatDoesNotConvergeIsNumericalError) {
   } catch (const NumericalError& error) {
     EXPECT_EQ(error.stage(), "learn.dual");
     const std::string what = error.what();
-    EXPECT_EQ(what.rfind("Ipopt returned Maximum_Iterations_Exceeded after ", 0), 0u) << what;
+    EXPECT_EQ(what.rfind("learn.dual: Ipopt returned Maximum_Iterations_Exceeded after ", 0), 0u) << what;
     EXPECT_NE(what.find("the solution fails the acceptance test"), std::string::npos) << what;
   }
 }
@@ -187,7 +187,7 @@ TEST(DualTest, ConvergedSolveThatFailsTheAcceptanceTestIsNumericalError) {
   } catch (const NumericalError& error) {
     EXPECT_EQ(error.stage(), "learn.dual");
     const std::string what = error.what();
-    EXPECT_EQ(what.rfind("Ipopt returned Solve_Succeeded after ", 0), 0u) << what;
+    EXPECT_EQ(what.rfind("learn.dual: Ipopt returned Solve_Succeeded after ", 0), 0u) << what;
     EXPECT_NE(what.find("the solution fails the acceptance test"), std::string::npos) << what;
   }
 }
