@@ -1,7 +1,5 @@
 #include "runtime/learn/gp_policy.h"
 
-#include <stdexcept>
-#include <string>
 #include <utility>
 #include <vector>
 
@@ -17,31 +15,20 @@ GpPolicy::GpPolicy(WeightedGp gp, int input_size, int action_size, Eigen::Vector
       action_limit_(std::move(action_limit)),
       bound_mean_(bound_mean) {}
 
-void GpPolicy::Check(const Eigen::MatrixXd& features, std::span<Rng> rngs, bool explore) const {
-  if (features.cols() != input_size_) {
-    throw std::invalid_argument("learn.policy: features have " + std::to_string(features.cols()) +
-                                " columns, policy expects " + std::to_string(input_size_));
-  }
-  if (explore && static_cast<Eigen::Index>(rngs.size()) < features.rows()) {
-    throw std::invalid_argument("learn.policy: " + std::to_string(rngs.size()) + " rngs for " +
-                                std::to_string(features.rows()) + " rows");
-  }
-}
-
 Eigen::MatrixXd GpPolicy::Mean(const Eigen::MatrixXd& features) const {
-  Check(features, {}, false);
+  CheckPolicyRows(features, input_size_, {}, false);
   const Eigen::MatrixXd mean = gp_.Mean(features);
   return bound_mean_ ? ClipActions(mean, action_limit_) : mean;
 }
 
 Eigen::VectorXd GpPolicy::Variance(const Eigen::MatrixXd& features) const {
-  Check(features, {}, false);
+  CheckPolicyRows(features, input_size_, {}, false);
   return gp_.Variance(features);
 }
 
 Eigen::MatrixXd GpPolicy::Act(const Eigen::MatrixXd& features, std::span<Rng> rngs,
                               bool explore) const {
-  Check(features, rngs, explore);
+  CheckPolicyRows(features, input_size_, rngs, explore);
   const Eigen::MatrixXd mean = Mean(features);
   if (!explore) return mean;
   const Eigen::VectorXd row_std = Variance(features).array().sqrt().matrix();

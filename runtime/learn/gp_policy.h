@@ -31,8 +31,6 @@ class GpPolicy : public GaussianPolicy {
   Eigen::VectorXd Variance(const Eigen::MatrixXd& features) const override;
 
  private:
-  void Check(const Eigen::MatrixXd& features, std::span<Rng> rngs, bool explore) const;
-
   WeightedGp gp_;
   int input_size_;
   int action_size_;

@@ -43,17 +43,6 @@ Posterior FactorPosterior(const Eigen::MatrixXd& phi, const Eigen::MatrixXd& act
   return out;
 }
 
-void CheckRows(const Eigen::MatrixXd& features, int input_size, std::span<Rng> rngs, bool explore) {
-  if (features.cols() != input_size) {
-    throw std::invalid_argument("learn.policy: features have " + std::to_string(features.cols()) +
-                                " columns, policy expects " + std::to_string(input_size));
-  }
-  if (explore && static_cast<Eigen::Index>(rngs.size()) < features.rows()) {
-    throw std::invalid_argument("learn.policy: " + std::to_string(rngs.size()) + " rngs for " +
-                                std::to_string(features.rows()) + " rows");
-  }
-}
-
 // Theta of the policy search -> (multiplier, sigma_p, sigma_n), inside a generous box.
 struct PolicyParameterBox {
   double noise_floor;
@@ -104,6 +93,17 @@ double HeldOutLogDensity(const RandomFourierFeatures& rff, const Eigen::MatrixXd
 }
 
 }  // namespace
+
+void CheckPolicyRows(const Eigen::MatrixXd& features, int input_size, std::span<Rng> rngs, bool explore) {
+  if (features.cols() != input_size) {
+    throw std::invalid_argument("learn.policy: features have " + std::to_string(features.cols()) +
+                                " columns, policy expects " + std::to_string(input_size));
+  }
+  if (explore && static_cast<Eigen::Index>(rngs.size()) < features.rows()) {
+    throw std::invalid_argument("learn.policy: " + std::to_string(rngs.size()) + " rngs for " +
+                                std::to_string(features.rows()) + " rows");
+  }
+}
 
 Eigen::MatrixXd DrawGaussian(const Eigen::MatrixXd& mean, const Eigen::VectorXd& row_std,
                              const Eigen::VectorXd& column_std, std::span<Rng> rngs) {
@@ -249,7 +249,7 @@ Eigen::VectorXd RffPolicy::Variance(const Eigen::MatrixXd& features) const {
 
 Eigen::MatrixXd RffPolicy::Act(const Eigen::MatrixXd& features, std::span<Rng> rngs,
                                bool explore) const {
-  CheckRows(features, features_.input_size(), rngs, explore);
+  CheckPolicyRows(features, features_.input_size(), rngs, explore);
   const Eigen::MatrixXd phi = Features(features);
   const Eigen::MatrixXd mean = MeanOf(phi);
   if (!explore) return mean;
@@ -259,7 +259,7 @@ Eigen::MatrixXd RffPolicy::Act(const Eigen::MatrixXd& features, std::span<Rng> r
 
 bool RffPolicy::Distribution(const Eigen::MatrixXd& features, Eigen::MatrixXd* mean,
                              Eigen::MatrixXd* std) const {
-  CheckRows(features, features_.input_size(), {}, false);
+  CheckPolicyRows(features, features_.input_size(), {}, false);
   const Eigen::MatrixXd phi = Features(features);
   *mean = MeanOf(phi);
   *std = PredictiveVariance(fit_, phi).array().sqrt().matrix().replicate(1, mean->cols());

@@ -71,6 +71,11 @@ class GaussianPolicy : public Policy {
   virtual Eigen::VectorXd Variance(const Eigen::MatrixXd& features) const = 0;
 };
 
+/// @throws std::invalid_argument when `features` is not input_size wide, or (with explore)
+/// there are fewer rngs than rows.
+void CheckPolicyRows(const Eigen::MatrixXd& features, int input_size, std::span<Rng> rngs,
+                     bool explore);
+
 /// Row i of the result: mean.row(i) + row_std[i] * column_std .* z, z ~ N(0, I) from rngs[i].
 Eigen::MatrixXd DrawGaussian(const Eigen::MatrixXd& mean, const Eigen::VectorXd& row_std,
                              const Eigen::VectorXd& column_std, std::span<Rng> rngs);

@@ -39,6 +39,14 @@ bool ParseInt(const std::string& text, int& out) {
   Column{#field, [](const IterationRecord& r) { return FormatDouble(r.field); }, \
          [](const std::string& s, IterationRecord& r) { return ParseDouble(s, r.field); }}
 
+// A space-separated list of numbers, kept as its text (no comma, quote or line break).
+#define SRL_LIST_COLUMN(field)                                               \
+  Column{#field, [](const IterationRecord& r) { return r.field; },           \
+         [](const std::string& s, IterationRecord& r) {                      \
+           r.field = s;                                                      \
+           return s.find_first_of(",\"\n") == std::string::npos;            \
+         }}
+
 const std::vector<Column>& Columns() {
   static const std::vector<Column> columns = {
       SRL_INT_COLUMN(iteration),
@@ -68,16 +76,8 @@ const std::vector<Column>& Columns() {
       SRL_DOUBLE_COLUMN(policy_kl),
       SRL_DOUBLE_COLUMN(gp_mean_gap),
       SRL_DOUBLE_COLUMN(gp_std_ratio),
-      Column{"state_lengths", [](const IterationRecord& r) { return r.state_lengths; },
-             [](const std::string& s, IterationRecord& r) {
-               r.state_lengths = s;
-               return s.find_first_of(",\"\n") == std::string::npos;
-             }},
-      Column{"embedding_lengths", [](const IterationRecord& r) { return r.embedding_lengths; },
-             [](const std::string& s, IterationRecord& r) {
-               r.embedding_lengths = s;
-               return s.find_first_of(",\"\n") == std::string::npos;
-             }},
+      SRL_LIST_COLUMN(state_lengths),
+      SRL_LIST_COLUMN(embedding_lengths),
       SRL_INT_COLUMN(bellman_rank),
       SRL_DOUBLE_COLUMN(bellman_effective_rank),
       SRL_DOUBLE_COLUMN(encoder_loss),
@@ -88,6 +88,7 @@ const std::vector<Column>& Columns() {
 
 #undef SRL_INT_COLUMN
 #undef SRL_DOUBLE_COLUMN
+#undef SRL_LIST_COLUMN
 
 }  // namespace
 

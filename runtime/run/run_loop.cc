@@ -23,6 +23,13 @@
 namespace srl::runtime {
 namespace {
 
+// Numbers as FormatDouble writes them, space-separated (the record's list columns).
+std::string JoinNumbers(const Eigen::VectorXd& values) {
+  std::string out;
+  for (Eigen::Index k = 0; k < values.size(); ++k) out += (k ? " " : "") + FormatDouble(values[k]);
+  return out;
+}
+
 using Clock = std::chrono::steady_clock;
 
 double SecondsSince(Clock::time_point start) {
@@ -297,14 +304,11 @@ void RunLoop::Iteration(int iteration) {
   record.policy_noise_std = report.policy.noise_std;
   record.gp_mean_gap = report.gp_mean_gap;
   record.gp_std_ratio = report.gp_std_ratio;
-  for (Eigen::Index k = 0; k < report.state_kernel_lengths.size(); ++k) {
-    record.state_lengths += (k ? " " : "") + FormatDouble(report.state_kernel_lengths[k]);
-  }
-  const Eigen::Index state_dims = report.embedding_state_lengths.size();
-  for (Eigen::Index k = 0; k < state_dims + report.embedding_action_lengths.size(); ++k) {
-    const double l = k < state_dims ? report.embedding_state_lengths[k]
-                                    : report.embedding_action_lengths[k - state_dims];
-    record.embedding_lengths += (k ? " " : "") + FormatDouble(l);
+  record.state_lengths = JoinNumbers(report.state_kernel_lengths);
+  const std::string action_lengths = JoinNumbers(report.embedding_action_lengths);
+  record.embedding_lengths = JoinNumbers(report.embedding_state_lengths);
+  if (!action_lengths.empty()) {
+    record.embedding_lengths += (record.embedding_lengths.empty() ? "" : " ") + action_lengths;
   }
   record.bellman_rank = report.bellman_rank;
   record.bellman_effective_rank = report.bellman_effective_rank;
