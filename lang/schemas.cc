@@ -353,6 +353,10 @@ std::vector<FieldSchema> NprepsKeys() {
           "range of the policy's mean: free (the regression's mean) or bounded (clipped to the "
           "action limit, so draws stay on both sides of it)")
           .Enum({"free", "bounded"}),
+      Key("warm_start",
+          "start of each update's two hyper-parameter searches: off (median rule and fixed "
+          "values) or on (the previous update's optima, smaller simplex, fewer evaluations)")
+          .Enum({"off", "on"}),
   };
 }
 

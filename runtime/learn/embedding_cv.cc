@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 #include "runtime/learn/kernels.h"
 #include "runtime/learn/nelder_mead.h"
@@ -144,13 +145,20 @@ EmbeddingCvResult CrossValidateEmbedding(const Eigen::MatrixXd& x, const Eigen::
   const EmbeddingCvObjective objective(x, actions, x_next, rollouts, state_group,
                                        base_state_lengths, base_action_lengths,
                                        SelectRows(representers, evaluation), ks_lengths, options);
+  if (options.start.size() != 0 && options.start.size() != objective.parameter_count()) {
+    throw std::invalid_argument("learn.cv: a start of " + std::to_string(options.start.size()) +
+                                " parameters for a search of " +
+                                std::to_string(objective.parameter_count()));
+  }
+  const Eigen::VectorXd start =
+      options.start.size() == 0 ? objective.Start() : objective.Clamp(options.start);
   NelderMeadOptions nm;
   nm.max_evaluations = options.max_evaluations;
-  nm.initial_step = 0.7;
+  nm.initial_step = options.initial_step;
   nm.value_tolerance = options.value_tolerance;
   nm.point_tolerance = options.point_tolerance;
   const NelderMeadResult best = MinimiseNelderMead(
-      [&](const Eigen::VectorXd& theta) { return objective(theta); }, objective.Start(), nm);
+      [&](const Eigen::VectorXd& theta) { return objective(theta); }, start, nm);
   EmbeddingCvResult result;
   result.theta = objective.Clamp(best.point);
   result.parameters = objective.Decode(result.theta);

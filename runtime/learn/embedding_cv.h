@@ -23,6 +23,11 @@ struct EmbeddingCvOptions {
   double point_tolerance = 1e-2;
   /// Bandwidth multipliers stay within exp(+-bound) of the median rule.
   double log_multiplier_bound = 6.0;
+  /// Where Nelder-Mead starts: empty = Start() (the median rule and lambda_start); a theta of
+  /// parameter_count() entries (a previous optimum) is clamped into the box and used instead.
+  Eigen::VectorXd start;
+  /// Edge of the initial simplex along each coordinate (log units).
+  double initial_step = 0.7;
 };
 
 /// The CV error as a function of theta = (log state-group multipliers..., log action multiplier,
@@ -77,6 +82,7 @@ struct EmbeddingCvResult {
 
 /// Runs the CV. Unblocked layouts share one multiplier over all state dimensions; blocked
 /// layouts get one per block. The evaluation subset of the representers is drawn from `seed`.
+/// @throws std::invalid_argument when options.start is neither empty nor of parameter_count().
 EmbeddingCvResult CrossValidateEmbedding(const Eigen::MatrixXd& x, const Eigen::MatrixXd& actions,
                                          const Eigen::MatrixXd& x_next, const Rollouts& rollouts,
                                          const std::vector<int>& state_group,

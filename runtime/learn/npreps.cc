@@ -1,5 +1,6 @@
 #include "runtime/learn/npreps.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -88,21 +89,50 @@ std::vector<int> CvStateGroups(const FeatureLayout& layout, int dimension) {
   return std::vector<int>(dimension, 0);
 }
 
-EmbeddingCvOptions CvOptions(const NpRepsConfig& config) {
+// Warm start (warm_start = on). Both searches carry theta, i.e. the k_sa and policy bandwidths
+// as multipliers of the median rule, not as absolute bandwidths: the median rule follows the
+// scale of the window's features (which a retrained encoder changes between updates, and the
+// visited states change too), and the multiplier is what the search chooses against that
+// scale; sigma_p, sigma_n (action units) and lambda carry as they are. The previous optimum
+// is in the interior of the new basin but not at its bottom: the window has moved by a few
+// roll-outs. The initial simplex is kWarmStep on each coordinate (a factor 1.22 on a
+// bandwidth or lambda), a third of the cold CV's edge and under half the policy's: large
+// against the stopping diameter (0.01), so the simplex still sees the new slope, while
+// expansions (factor 2 each) reach an optimum that moved further. The evaluation budget
+// bounds the search when the objective is flat along some coordinate (lambda often is).
+constexpr double kWarmStep = 0.2;
+constexpr int kWarmEvaluations = 45;
+
+bool Fits(const Eigen::VectorXd& theta, Eigen::Index size) {
+  return theta.size() == size && theta.allFinite();
+}
+
+EmbeddingCvOptions CvOptions(const NpRepsConfig& config, const SearchOptimum& previous,
+                             Eigen::Index parameters) {
   EmbeddingCvOptions cv;
   cv.evaluation_representers = config.cv_representers;
   cv.max_evaluations = config.cv_evaluations;
   cv.lambda_min = config.lambda_min;
   cv.lambda_max = config.lambda_max;
+  if (config.warm_start == WarmStart::kOn && Fits(previous.cv_theta, parameters)) {
+    cv.start = previous.cv_theta;
+    cv.initial_step = kWarmStep;
+    cv.max_evaluations = std::min(config.cv_evaluations, kWarmEvaluations);
+  }
   return cv;
 }
 
-RffPolicyOptions PolicyOptions(const NpRepsConfig& config) {
+RffPolicyOptions PolicyOptions(const NpRepsConfig& config, const SearchOptimum& previous) {
   RffPolicyOptions policy;
   policy.feature_count = config.rff_features;
   policy.method = config.policy_fit;
   policy.noise_floor_fraction = config.noise_floor_fraction;
   policy.mean_range = config.policy_mean;
+  if (config.warm_start == WarmStart::kOn && Fits(previous.policy_theta, 3)) {
+    policy.start = previous.policy_theta;
+    policy.initial_step = kWarmStep;
+    policy.max_evaluations = std::min(policy.max_evaluations, kWarmEvaluations);
+  }
   return policy;
 }
 
@@ -173,6 +203,13 @@ std::optional<PolicyMeanRange> ParsePolicyMeanRange(std::string_view text) {
   return std::nullopt;
 }
 
+std::string_view ToString(WarmStart start) { return start == WarmStart::kOn ? "on" : "off"; }
+std::optional<WarmStart> ParseWarmStart(std::string_view text) {
+  if (text == "off") return WarmStart::kOff;
+  if (text == "on") return WarmStart::kOn;
+  return std::nullopt;
+}
+
 std::vector<std::string> NpRepsConfig::Validate() const {
   std::vector<std::string> out;
   auto positive = [&](const char* key, double value) {
@@ -198,7 +235,8 @@ std::vector<std::string> NpRepsConfig::Validate() const {
 }
 
 UpdateResult NpRepsUpdate(const NpRepsConfig& config, const SampleBatch& batch,
-                          const Eigen::VectorXd& action_limit, uint64_t seed) {
+                          const Eigen::VectorXd& action_limit, uint64_t seed,
+                          const SearchOptimum& previous) {
   CheckBatch(config, batch, action_limit);
   const int d = static_cast<int>(batch.x.cols());
   UpdateResult result;
@@ -223,15 +261,20 @@ UpdateResult NpRepsUpdate(const NpRepsConfig& config, const SampleBatch& batch,
   report.m = static_cast<int>(representers.rows());
   timer.Lap(report.seconds.kernels, report.cpu_seconds.kernels);
 
-  // CV of the k_sa bandwidths and lambda.
+  // CV of the k_sa bandwidths and lambda: theta = (group multipliers..., action, lambda).
+  const std::vector<int> cv_groups = CvStateGroups(batch.layout, d);
+  const Eigen::Index cv_parameters =
+      (cv_groups.empty() ? 0 : *std::max_element(cv_groups.begin(), cv_groups.end()) + 1) + 2;
   const EmbeddingCvResult chosen = CrossValidateEmbedding(
-      batch.x, batch.actions, batch.x_next, rollouts, CvStateGroups(batch.layout, d), median_state,
-      median_action, representers, ks_lengths, CvOptions(config), DeriveSeed(seed, "cv"));
+      batch.x, batch.actions, batch.x_next, rollouts, cv_groups, median_state, median_action,
+      representers, ks_lengths, CvOptions(config, previous, cv_parameters),
+      DeriveSeed(seed, "cv"));
   report.embedding_state_lengths = chosen.parameters.state_lengths;
   report.embedding_action_lengths = chosen.parameters.action_lengths;
   report.lambda = chosen.parameters.lambda;
   report.cv_error = chosen.error;
   report.cv_evaluations = chosen.evaluations;
+  report.optimum.cv_theta = chosen.theta;
   timer.Lap(report.seconds.cv, report.cpu_seconds.cv);
 
   // Embedding and Bellman-error matrix.
@@ -261,9 +304,11 @@ UpdateResult NpRepsUpdate(const NpRepsConfig& config, const SampleBatch& batch,
                                                                solution.weights.maxCoeff())
                                              : solution.weights;
   RffPolicyFit fit = FitRffPolicy(batch.x, target, policy_weights, rollouts, median_state,
-                                  action_limit, PolicyOptions(config), DeriveSeed(seed, "rff"));
+                                  action_limit, PolicyOptions(config, previous),
+                                  DeriveSeed(seed, "rff"));
   result.policy = std::move(fit.policy);
   report.policy = fit.hyper;
+  report.optimum.policy_theta = fit.hyper.theta;
   timer.Lap(report.seconds.policy, report.cpu_seconds.policy);
   return result;
 }

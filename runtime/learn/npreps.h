@@ -35,6 +35,17 @@ std::optional<PolicyWeightScale> ParsePolicyWeightScale(std::string_view text);
 std::string_view ToString(PolicyMeanRange range);
 std::optional<PolicyMeanRange> ParsePolicyMeanRange(std::string_view text);
 
+/// Where an update's two hyper-parameter searches start: off = from the median rule and fixed
+/// values, every update; on = from the previous update's optima, with a smaller simplex and
+/// fewer evaluations (docs/learner.md, "Warm start").
+enum class WarmStart {
+  kOff,
+  kOn,
+};
+/// warm_start = off | on.
+std::string_view ToString(WarmStart start);
+std::optional<WarmStart> ParseWarmStart(std::string_view text);
+
 /// Learner settings; comments name the language key. Defaults: docs/algorithms.md 10.
 struct NpRepsConfig {
   double epsilon = 0.5;                                // epsilon: KL bound
@@ -53,6 +64,7 @@ struct NpRepsConfig {
   PolicyTarget policy_target = PolicyTarget::kSampled;     // policy_target
   PolicyWeightScale policy_weights = PolicyWeightScale::kMean;  // policy_weights
   PolicyMeanRange policy_mean = PolicyMeanRange::kFree;         // policy_mean
+  WarmStart warm_start = WarmStart::kOff;                       // warm_start
 
   /// One message per problem ("epsilon = -1: must be > 0"); empty when valid.
   std::vector<std::string> Validate() const;
@@ -76,6 +88,7 @@ struct NpRepsConfig {
     v("policy_target", policy_target);
     v("policy_weights", policy_weights);
     v("policy_mean", policy_mean);
+    v("warm_start", warm_start);
   }
 };
 
@@ -95,6 +108,15 @@ struct SampleBatch {
   double gamma = 0.98;
   /// Bandwidth sharing of the feature dimensions (raw images: {400, 400}).
   FeatureLayout layout;
+};
+
+/// The optima of an update's two hyper-parameter searches in their search coordinates:
+/// cv_theta = (log k_sa multipliers of the median rule..., log lambda) (EmbeddingCvResult),
+/// policy_theta = (log multiplier, log sigma_p, log sigma_n) (PolicyHyperParameters). Empty
+/// vectors: no previous update.
+struct SearchOptimum {
+  Eigen::VectorXd cv_theta;
+  Eigen::VectorXd policy_theta;
 };
 
 struct StageSeconds {
@@ -123,6 +145,8 @@ struct UpdateReport {
   double cv_error = 0.0;
   int cv_evaluations = 0;
   PolicyHyperParameters policy;
+  /// Both searches' optima, the `previous` of the next update with warm_start = on.
+  SearchOptimum optimum;
   /// Dimension of the dual's subspace and D's effective rank (DualSolution).
   int bellman_rank = 0;
   double bellman_effective_rank = 0.0;
@@ -142,11 +166,14 @@ struct UpdateResult {
 
 /// One NP-REPS update. Same config, batch and seed give a bit-identical policy and report
 /// (timings aside); RFF features are drawn from `seed`, so a run that passes the same seed
-/// every iteration keeps its features fixed.
+/// every iteration keeps its features fixed. With warm_start = on, each search whose
+/// `previous` optimum is given (of the right size; report.optimum of the previous update)
+/// starts there; with off, or without it, `previous` is ignored.
 /// @throws NumericalError naming the stage ("learn.kernels" for non-finite features or actions,
 /// "learn.dual" for non-finite rewards or a failed dual, "learn.embedding", "learn.policy").
 /// @throws std::invalid_argument on inconsistent sizes, an invalid config or < 2 roll-outs.
 UpdateResult NpRepsUpdate(const NpRepsConfig& config, const SampleBatch& batch,
-                          const Eigen::VectorXd& action_limit, uint64_t seed);
+                          const Eigen::VectorXd& action_limit, uint64_t seed,
+                          const SearchOptimum& previous = {});
 
 }  // namespace srl::runtime::learn

@@ -327,12 +327,19 @@ RffPolicyFit FitRffPolicy(const Eigen::MatrixXd& x, const Eigen::MatrixXd& actio
     }
     return -HeldOutLogDensity(rff, projection, actions, weights, folds, h);
   };
+  if (options.start.size() != 0 && options.start.size() != 3) {
+    throw std::invalid_argument("learn.policy: a start of " +
+                                std::to_string(options.start.size()) +
+                                " parameters for a search of 3");
+  }
   NelderMeadOptions nm;
   nm.max_evaluations = options.max_evaluations;
-  nm.initial_step = 0.5;
+  nm.initial_step = options.initial_step;
   nm.value_tolerance = options.value_tolerance;
   nm.point_tolerance = options.point_tolerance;
-  const Eigen::VectorXd start = Eigen::Map<const Eigen::Vector3d>(box.centre.data());
+  const Eigen::VectorXd start = options.start.size() == 0
+                                    ? Eigen::VectorXd(Eigen::Map<const Eigen::Vector3d>(box.centre.data()))
+                                    : options.start;
   const NelderMeadResult best = MinimiseNelderMead(objective, start, nm);
   const std::array<double, 3> h = box.Decode(best.point);
 
@@ -343,6 +350,9 @@ RffPolicyFit FitRffPolicy(const Eigen::MatrixXd& x, const Eigen::MatrixXd& actio
   out.hyper.noise_std = h[2];
   out.hyper.objective = -best.value;
   out.hyper.evaluations = best.evaluations;
+  // The decoded values, not best.point: a point past the box or below the noise floor would
+  // start the next search where the objective is flat along that coordinate.
+  out.hyper.theta = Eigen::Vector3d(std::log(h[0]), std::log(h[1]), std::log(h[2]));
   BayesianLinearFit fit = FitTemperedRegression(rff.FromProjection(projection, 1.0 / h[0]), actions,
                                                 weights, h[1], h[2]);
   out.policy = std::make_unique<RffPolicy>(std::move(rff), out.hyper.lengths, std::move(fit),

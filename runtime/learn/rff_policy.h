@@ -158,6 +158,11 @@ struct RffPolicyOptions {
   double point_tolerance = 1e-2;
   /// sigma_n >= noise_floor_fraction * min_k action_limit_k.
   double noise_floor_fraction = 1e-3;
+  /// Where Nelder-Mead starts: empty = (0, log std(a), log 0.5 std(a)); otherwise the theta of
+  /// a previous fit (PolicyHyperParameters::theta).
+  Eigen::VectorXd start;
+  /// Edge of the initial simplex along each coordinate (log units).
+  double initial_step = 0.5;
 };
 
 /// Chosen hyper-parameters: bandwidths l_pi = multiplier * base lengths, sigma_p, sigma_n.
@@ -169,6 +174,9 @@ struct PolicyHyperParameters {
   /// Held-out log predictive density or log evidence at the optimum.
   double objective = 0.0;
   int evaluations = 0;
+  /// The optimum in search coordinates: (log multiplier, log sigma_p, log sigma_n) of the
+  /// values above, a start for the next fit.
+  Eigen::VectorXd theta;
 };
 
 struct RffPolicyFit {
@@ -179,6 +187,7 @@ struct RffPolicyFit {
 /// Fits the policy to (x, actions) with importance weights (mean 1): Nelder-Mead in log space
 /// over (log multiplier, log sigma_p, log sigma_n) from (0, std(a), 0.5 std(a)), folds by
 /// alternate roll-outs, then a refit on all data. Features are drawn from `seed`.
+/// @throws std::invalid_argument when options.start is neither empty nor of size 3.
 RffPolicyFit FitRffPolicy(const Eigen::MatrixXd& x, const Eigen::MatrixXd& actions,
                           const Eigen::VectorXd& weights, const Rollouts& rollouts,
                           const Eigen::VectorXd& base_lengths, const Eigen::VectorXd& action_limit,

@@ -149,12 +149,14 @@ std::optional<std::vector<IterationRecord>> ParseCurveCsv(const std::string& tex
 
 std::string TimingsCsv(const std::vector<StageTimes>& times) {
   std::ostringstream out;
-  out << "iteration,encoder_s,kernels_s,cv_s,embedding_s,dual_s,policy_s,evaluate_s,collect_s\n";
+  out << "iteration,encoder_s,kernels_s,cv_s,embedding_s,dual_s,policy_s,evaluate_s,collect_s,"
+         "cv_evaluations,policy_evaluations\n";
   for (const StageTimes& t : times) {
     out << t.iteration << ',' << FormatDouble(t.encoder_s) << ',' << FormatDouble(t.kernels_s)
         << ',' << FormatDouble(t.cv_s) << ',' << FormatDouble(t.embedding_s) << ','
         << FormatDouble(t.dual_s) << ',' << FormatDouble(t.policy_s) << ','
-        << FormatDouble(t.evaluate_s) << ',' << FormatDouble(t.collect_s) << '\n';
+        << FormatDouble(t.evaluate_s) << ',' << FormatDouble(t.collect_s) << ','
+        << t.cv_evaluations << ',' << t.policy_evaluations << '\n';
   }
   return out.str();
 }

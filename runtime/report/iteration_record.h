@@ -44,6 +44,9 @@ struct StageTimes {
   int iteration = 0;
   double encoder_s = 0, kernels_s = 0, cv_s = 0, embedding_s = 0, dual_s = 0, policy_s = 0,
          evaluate_s = 0, collect_s = 0;
+  // Objective evaluations of the update's two hyper-parameter searches (the embedding CV and
+  // the policy fit): their cost in a unit that does not depend on the machine's load.
+  int cv_evaluations = 0, policy_evaluations = 0;
 };
 
 /// CSV with a header row; numbers in the shortest form that reads back to the same double.

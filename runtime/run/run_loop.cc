@@ -279,9 +279,16 @@ void RunLoop::Iteration(int iteration) {
   times.encoder_s = SecondsSince(encoder_start);
   const std::vector<const StoredRollout*> window = Window(iteration);
   const learn::SampleBatch batch = WindowBatch(window);
-  learn::UpdateResult update = learn::NpRepsUpdate(
-      setup_.learner, batch, setup_.world->action_limit(), DeriveSeed(setup_.seed, "learner"));
+  learn::UpdateResult update =
+      learn::NpRepsUpdate(setup_.learner, batch, setup_.world->action_limit(),
+                          DeriveSeed(setup_.seed, "learner"),
+                          learn::SearchOptimum{state_.cv_theta, state_.policy_theta});
   const learn::UpdateReport& report = update.report;
+  // Carried in the checkpoint, so that a resumed run warm-starts as the uninterrupted one.
+  state_.cv_theta = report.optimum.cv_theta;
+  state_.policy_theta = report.optimum.policy_theta;
+  times.cv_evaluations = report.cv_evaluations;
+  times.policy_evaluations = report.policy.evaluations;
   times.kernels_s = report.seconds.kernels;
   times.cv_s = report.seconds.cv;
   times.embedding_s = report.seconds.embedding;

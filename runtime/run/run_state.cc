@@ -10,7 +10,10 @@ namespace {
 
 constexpr char kMagic[8] = {'S', 'R', 'L', 'C', 'K', 'P', 'T', '1'};
 // 2: roll-outs carry the sampled (pre-clip) actions and the policy's distribution.
-constexpr uint32_t kFormatVersion = 2;
+// 3: the optima of the last update's hyper-parameter searches and, per iteration, the
+//    evaluation counts of both searches.
+constexpr uint32_t kFormatVersion = 3;
+constexpr uint32_t kOldestReadableVersion = 2;
 
 class Writer {
  public:
@@ -73,6 +76,13 @@ class Reader {
   size_t pos_ = 0;
 };
 
+// A column vector (an empty one is stored as 0 x 1).
+Eigen::VectorXd GetVector(Reader& r) {
+  const Eigen::MatrixXd m = r.GetMatrix();
+  if (m.cols() != 1) throw std::runtime_error("search optimum is not a vector");
+  return m.col(0);
+}
+
 }  // namespace
 
 Eigen::MatrixXd ReplayObservations(const Sensor& sensor, const Eigen::MatrixXd& states,
@@ -114,8 +124,12 @@ std::string SerializeRunState(const RunState& state, uint64_t config_hash) {
     for (double s : {t.encoder_s, t.kernels_s, t.cv_s, t.embedding_s, t.dual_s, t.policy_s,
                      t.evaluate_s, t.collect_s})
       w.Put(s);
+    w.Put<int32_t>(t.cv_evaluations);
+    w.Put<int32_t>(t.policy_evaluations);
   }
   w.PutString(state.encoder_file);
+  w.PutMatrix(state.cv_theta);
+  w.PutMatrix(state.policy_theta);
   w.Put<uint64_t>(Fnv1a64(w.bytes()));
   return std::move(w.bytes());
 }
@@ -136,7 +150,10 @@ bool DeserializeRunState(const std::string& bytes, uint64_t config_hash, const S
   }
   try {
     Reader r(payload.substr(sizeof(kMagic)));
-    if (r.Get<uint32_t>() != kFormatVersion) throw std::runtime_error("other format version");
+    const uint32_t version = r.Get<uint32_t>();
+    if (version < kOldestReadableVersion || version > kFormatVersion) {
+      throw std::runtime_error("other format version");
+    }
     if (r.Get<uint64_t>() != config_hash) throw std::runtime_error("other configuration");
     RunState loaded;
     loaded.completed_iterations = r.Get<int32_t>();
@@ -169,9 +186,17 @@ bool DeserializeRunState(const std::string& bytes, uint64_t config_hash, const S
       for (double* s : {&t.encoder_s, &t.kernels_s, &t.cv_s, &t.embedding_s, &t.dual_s,
                         &t.policy_s, &t.evaluate_s, &t.collect_s})
         *s = r.Get<double>();
+      if (version >= 3) {
+        t.cv_evaluations = r.Get<int32_t>();
+        t.policy_evaluations = r.Get<int32_t>();
+      }
       loaded.times.push_back(t);
     }
     loaded.encoder_file = r.GetString();
+    if (version >= 3) {
+      loaded.cv_theta = GetVector(r);
+      loaded.policy_theta = GetVector(r);
+    }
     if (!r.at_end()) throw std::runtime_error("trailing bytes");
     *state = std::move(loaded);
     return true;

@@ -23,15 +23,21 @@ struct RunState {
   std::vector<IterationRecord> records;
   std::vector<StageTimes> times;
   std::string encoder_file;  // weights of the encoder after the last completed iteration
+  // Optima of the last update's hyper-parameter searches (learn::SearchOptimum), where the
+  // next update starts them with warm_start = on; empty before the first update.
+  Eigen::VectorXd cv_theta;
+  Eigen::VectorXd policy_theta;
 };
 
 /// Binary checkpoint of a run state, tagged with the run's configuration hash. Observations
 /// are not stored: they are re-observed from the states with each roll-out's own sensor
-/// stream, which gives exactly the values collected.
+/// stream, which gives exactly the values collected. The search optima are stored bit for bit,
+/// so that a resumed run starts its next warm search exactly where the uninterrupted one does.
 std::string SerializeRunState(const RunState& state, uint64_t config_hash);
 
 /// Reads a checkpoint; false with *error set when it is corrupt, truncated, of another
-/// format version or of another configuration. `sensor` re-creates the observations.
+/// format version or of another configuration. Format 2 (before the search optima and the
+/// evaluation counts) reads with both empty and the counts 0. `sensor` re-creates the observations.
 bool DeserializeRunState(const std::string& bytes, uint64_t config_hash, const Sensor& sensor,
                          RunState* state, std::string* error);
 

@@ -45,6 +45,9 @@ bool ParseEnumValue(std::string_view text, learn::PolicyWeightScale& out) {
 bool ParseEnumValue(std::string_view text, learn::PolicyMeanRange& out) {
   return ParseWith(learn::ParsePolicyMeanRange, text, out);
 }
+bool ParseEnumValue(std::string_view text, learn::WarmStart& out) {
+  return ParseWith(learn::ParseWarmStart, text, out);
+}
 
 void SpecReader::operator()(std::string_view key, int& rows, int& cols) {
   const std::vector<int64_t>& dims = Read(key).Dims(key);

@@ -25,6 +25,7 @@ bool ParseEnumValue(std::string_view text, learn::PolicyFitMethod& out);
 bool ParseEnumValue(std::string_view text, learn::PolicyTarget& out);
 bool ParseEnumValue(std::string_view text, learn::PolicyWeightScale& out);
 bool ParseEnumValue(std::string_view text, learn::PolicyMeanRange& out);
+bool ParseEnumValue(std::string_view text, learn::WarmStart& out);
 
 /// Visitor for `Config::Visit`: reads each visited key from the spec. Remembers the keys it
 /// read, so tests can compare them with the schema.

@@ -78,6 +78,57 @@ TEST(EmbeddingCvTest, LambdaStaysInBox) {
   EXPECT_LE(cv.parameters.lambda, 2.0);
 }
 
+// The CV of a pendulum window, with the inputs an update gives it.
+struct PendulumCv {
+  SampleBatch batch;
+  Rollouts rollouts;
+  Eigen::MatrixXd reps;
+  Eigen::VectorXd ks, base_action;
+
+  explicit PendulumCv(int first) : batch(testing::PendulumBatch(5, first, 16, 30)) {
+    rollouts = SplitRollouts(batch.rollout_id);
+    reps = RepresenterStates(batch.x, batch.x_next, rollouts, RepresenterSet::kAll);
+    ks = MedianRuleGroupLengths(batch.x, FeatureLayout{}, 1.0, 1);
+    base_action = MedianRuleGroupLengths(batch.actions, FeatureLayout{}, 1.0, 1);
+  }
+  EmbeddingCvResult Run(const EmbeddingCvOptions& options) const {
+    return CrossValidateEmbedding(batch.x, batch.actions, batch.x_next, rollouts, {0, 0, 0}, ks,
+                                  base_action, reps, ks, options, 3);
+  }
+};
+
+// A warm start (a previous optimum, the simplex edge and budget of warm_start = on) finds the
+// cold search's optimum, to the stopping rule's tolerances, with fewer evaluations: from the
+// optimum itself and from the optimum of the window four roll-outs earlier.
+TEST(EmbeddingCvTest, WarmStartFindsTheColdOptimumWithFewerEvaluations) {
+  const PendulumCv now(4), before(0);
+  const EmbeddingCvOptions cold_options;
+  const EmbeddingCvResult cold = now.Run(cold_options);
+  const EmbeddingCvResult previous = before.Run(cold_options);
+  ASSERT_EQ(cold.theta.size(), 3);
+  EXPECT_GT((previous.theta - cold.theta).lpNorm<Eigen::Infinity>(), 0.02);  // truly elsewhere
+  for (const Eigen::VectorXd& start : {cold.theta, previous.theta}) {
+    EmbeddingCvOptions options;
+    options.start = start;
+    options.initial_step = 0.2;
+    options.max_evaluations = 45;
+    const EmbeddingCvResult warm = now.Run(options);
+    EXPECT_LE(warm.error, cold.error * (1.0 + cold_options.value_tolerance)) << start.transpose();
+    EXPECT_LE((warm.theta - cold.theta).lpNorm<Eigen::Infinity>(), 0.1) << warm.theta.transpose();
+    EXPECT_LT(warm.evaluations, cold.evaluations);
+    EXPECT_LE(warm.evaluations, 45);
+  }
+}
+
+TEST(EmbeddingCvTest, StartOfAnotherSizeIsInvalidArgument) {
+  const CvFixture f;
+  EmbeddingCvOptions options;
+  options.start = Eigen::VectorXd::Zero(2);
+  EXPECT_THROW(CrossValidateEmbedding(f.batch.x, f.batch.actions, f.batch.x_next, f.rollouts,
+                                      {0, 0}, f.ks, f.base_action, f.reps, f.ks, options, 3),
+               std::invalid_argument);
+}
+
 TEST(EmbeddingCvTest, NeedsTwoRollouts) {
   const SampleBatch batch = LinearBatch(1, 1, 10);
   const Rollouts rollouts = SplitRollouts(batch.rollout_id);

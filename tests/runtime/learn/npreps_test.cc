@@ -77,6 +77,42 @@ TEST(NpRepsTest, SameSeedGivesBitIdenticalResult) {
   EXPECT_FALSE(a.policy->Mean(batch.x) == c.policy->Mean(batch.x));
 }
 
+// warm_start = on changes nothing without a previous optimum (the first update of a run);
+// with one, both searches start from it; warm_start = off ignores it.
+TEST(NpRepsTest, WarmStartUsesThePreviousOptimaOnlyWhenOn) {
+  const SampleBatch first = LinearBatch(3, 6, 15), second = LinearBatch(4, 6, 15);
+  NpRepsConfig on = SmallConfig();
+  on.warm_start = WarmStart::kOn;
+  const UpdateReport cold = NpRepsUpdate(SmallConfig(), first, kLimit, 5).report;
+  const UpdateReport fresh = NpRepsUpdate(on, first, kLimit, 5).report;
+  EXPECT_EQ(fresh.lambda, cold.lambda);
+  EXPECT_EQ(fresh.cv_evaluations, cold.cv_evaluations);
+  EXPECT_EQ(fresh.policy.evaluations, cold.policy.evaluations);
+  EXPECT_TRUE(fresh.weights == cold.weights);
+  EXPECT_TRUE(fresh.optimum.cv_theta == cold.optimum.cv_theta);
+  EXPECT_TRUE(fresh.optimum.policy_theta == cold.optimum.policy_theta);
+  ASSERT_EQ(cold.optimum.cv_theta.size(), 3);  // one state multiplier, the action's, lambda
+  EXPECT_EQ(cold.optimum.cv_theta[2], std::log(cold.lambda));
+  EXPECT_EQ(cold.optimum.policy_theta.size(), 3);
+
+  const UpdateReport next_cold = NpRepsUpdate(SmallConfig(), second, kLimit, 5).report;
+  const UpdateReport ignored = NpRepsUpdate(SmallConfig(), second, kLimit, 5, cold.optimum).report;
+  EXPECT_EQ(ignored.lambda, next_cold.lambda);
+  EXPECT_EQ(ignored.cv_evaluations, next_cold.cv_evaluations);
+  EXPECT_TRUE(ignored.weights == next_cold.weights);
+  const UpdateReport warm = NpRepsUpdate(on, second, kLimit, 5, cold.optimum).report;
+  EXPECT_LE(warm.cv_evaluations, 45);
+  EXPECT_LE(warm.policy.evaluations, 45);
+  EXPECT_NE(warm.lambda, next_cold.lambda);
+  // A previous optimum of another search (another feature layout) is not used.
+  SearchOptimum other = cold.optimum;
+  other.cv_theta = Eigen::VectorXd::Zero(5);
+  other.policy_theta = Eigen::VectorXd();
+  const UpdateReport mismatched = NpRepsUpdate(on, second, kLimit, 5, other).report;
+  EXPECT_EQ(mismatched.lambda, next_cold.lambda);
+  EXPECT_EQ(mismatched.policy.evaluations, next_cold.policy.evaluations);
+}
+
 // Average reward per step of `policy` on the linear system, common random numbers per seed.
 double AverageReward(const Policy& policy, const testing::LinearSystem& system, uint64_t seed) {
   Rng rng(seed);
@@ -232,13 +268,18 @@ TEST(NpRepsTest, ConfigValidatesAndNamesParse) {
                                             "cv_representers", "cv_evaluations", "lambda_min",
                                             "lambda_max", "ridge", "hessian", "rff_features",
                                             "policy_fit", "initial_std", "noise_floor",
-                                            "policy_target", "policy_weights", "policy_mean"}));
+                                            "policy_target", "policy_weights", "policy_mean",
+                                            "warm_start"}));
   EXPECT_EQ(ParsePolicyTarget(ToString(PolicyTarget::kSampled)), PolicyTarget::kSampled);
   EXPECT_EQ(ParsePolicyWeightScale(ToString(PolicyWeightScale::kMax)), PolicyWeightScale::kMax);
   EXPECT_EQ(ParsePolicyTarget("unclipped"), std::nullopt);
   EXPECT_EQ(ParsePolicyMeanRange(ToString(PolicyMeanRange::kBounded)), PolicyMeanRange::kBounded);
   EXPECT_EQ(ParsePolicyMeanRange(ToString(PolicyMeanRange::kFree)), PolicyMeanRange::kFree);
   EXPECT_EQ(ParsePolicyMeanRange("clipped"), std::nullopt);
+  EXPECT_EQ(ParseWarmStart(ToString(WarmStart::kOn)), WarmStart::kOn);
+  EXPECT_EQ(ParseWarmStart(ToString(WarmStart::kOff)), WarmStart::kOff);
+  EXPECT_EQ(ParseWarmStart("true"), std::nullopt);
+  EXPECT_EQ(NpRepsConfig{}.warm_start, WarmStart::kOff);
 }
 
 }  // namespace

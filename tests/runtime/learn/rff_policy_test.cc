@@ -9,6 +9,7 @@
 
 #include "runtime/learn/embedding.h"
 #include "runtime/learn/kernels.h"
+#include "tests/runtime/learn/synthetic_data.h"
 
 namespace srl::runtime::learn {
 namespace {
@@ -257,6 +258,53 @@ TEST(RffPolicyTest, FitHonoursTheMeanRange) {
   EXPECT_GT(free.policy->Mean(edge)(0, 0), 2.5);
   EXPECT_EQ(bounded.policy->Mean(edge)(0, 0), 2.0);
   EXPECT_EQ(bounded.hyper.noise_std, free.hyper.noise_std);  // the fit itself is unchanged
+}
+
+// The policy fit of a pendulum window after an update: weights favouring the samples near
+// upright, as the dual's would.
+struct PendulumFit {
+  SampleBatch batch;
+  Eigen::VectorXd weights, base;
+
+  explicit PendulumFit(int first) : batch(testing::PendulumBatch(5, first, 16, 30)) {
+    const Eigen::VectorXd score = batch.rewards / 20.0;
+    weights = (score.array() - score.maxCoeff()).exp().matrix();
+    weights *= static_cast<double>(weights.size()) / weights.sum();
+    base = MedianRuleGroupLengths(batch.x, FeatureLayout{}, 1.0, 1);
+  }
+  RffPolicyFit Run(const RffPolicyOptions& options) const {
+    return FitRffPolicy(batch.x, batch.sampled_actions, weights, SplitRollouts(batch.rollout_id),
+                        base, Eigen::VectorXd::Constant(1, 30.0), options, 9);
+  }
+};
+
+// As the CV's warm start (embedding_cv_test.cc): the cold optimum, to the stopping rule's
+// tolerances, in fewer evaluations, from that optimum and from the previous window's.
+TEST(RffPolicyTest, WarmStartFindsTheColdOptimumWithFewerEvaluations) {
+  const PendulumFit now(4), before(0);
+  RffPolicyOptions cold_options;
+  cold_options.feature_count = 100;
+  const RffPolicyFit cold = now.Run(cold_options);
+  const RffPolicyFit previous = before.Run(cold_options);
+  ASSERT_EQ(cold.hyper.theta.size(), 3);
+  EXPECT_EQ(cold.hyper.theta[0], std::log(cold.hyper.length_multiplier));
+  EXPECT_EQ(cold.hyper.theta[2], std::log(cold.hyper.noise_std));
+  EXPECT_GT((previous.hyper.theta - cold.hyper.theta).lpNorm<Eigen::Infinity>(), 0.02);
+  for (const Eigen::VectorXd& start : {cold.hyper.theta, previous.hyper.theta}) {
+    RffPolicyOptions options = cold_options;
+    options.start = start;
+    options.initial_step = 0.2;
+    options.max_evaluations = 45;
+    const RffPolicyFit warm = now.Run(options);
+    // Maximised: the held-out log density, at least the cold one's to the relative tolerance.
+    EXPECT_GE(warm.hyper.objective,
+              cold.hyper.objective - cold_options.value_tolerance * std::abs(cold.hyper.objective))
+        << start.transpose();
+    EXPECT_LE((warm.hyper.theta - cold.hyper.theta).lpNorm<Eigen::Infinity>(), 0.1)
+        << warm.hyper.theta.transpose() << " vs " << cold.hyper.theta.transpose();
+    EXPECT_LT(warm.hyper.evaluations, cold.hyper.evaluations);
+    EXPECT_LE(warm.hyper.evaluations, 45);
+  }
 }
 
 TEST(RffPolicyTest, NoiseFloorHolds) {

@@ -182,6 +182,63 @@ TEST_F(RunLoopTest, InterruptedRunResumesToTheSameRecords) {
   EXPECT_EQ(ReadFile(whole + "/final_policy.csv"), ReadFile(broken + "/final_policy.csv"));
 }
 
+// timings.csv's evaluation counts of the two searches, per iteration.
+std::vector<std::pair<int, int>> SearchEvaluations(const std::string& folder) {
+  std::istringstream lines(ReadFile(folder + "/timings.csv"));
+  std::string line;
+  std::getline(lines, line);
+  EXPECT_EQ(line.substr(line.size() - 34), ",cv_evaluations,policy_evaluations");
+  std::vector<std::pair<int, int>> counts;
+  while (std::getline(lines, line)) {
+    const size_t policy = line.rfind(','), cv = line.rfind(',', policy - 1);
+    counts.emplace_back(std::stoi(line.substr(cv + 1, policy - cv - 1)),
+                        std::stoi(line.substr(policy + 1)));
+  }
+  return counts;
+}
+
+// warm_start = on: the first update is the cold one; the later ones start both searches from
+// the previous update's optima, within the warm budget; a run interrupted and resumed starts
+// them from the same optima, read back from the checkpoint, so its records are the same.
+TEST_F(RunLoopTest, WarmStartedRunResumesToTheSameRecords) {
+  const std::vector<std::string> settings = {"experiment.iterations=4",
+                                             "npreps.cv_evaluations=150"};
+  std::vector<std::string> warm_settings = settings;
+  warm_settings.push_back("npreps.warm_start=on");
+  const lang::RunSpec cold = LoadRun(settings), warm = LoadRun(warm_settings);
+  NullObserver observer;
+  const std::string cold_folder = Folder("cold"), whole = Folder("warm-whole"),
+                    broken = Folder("warm-broken");
+  const RunOutcome cold_outcome = Execute(cold, cold_folder, observer);
+  const RunOutcome warm_outcome = Execute(warm, whole, observer);
+  ASSERT_EQ(warm_outcome.status, RunStatus::kCompleted);
+  InterruptingObserver interrupt(2);
+  EXPECT_THROW(Execute(warm, broken, interrupt), Interrupted);
+  const RunOutcome resumed = Execute(warm, broken, observer);
+  EXPECT_EQ(resumed.resumed_at, 2);
+  EXPECT_EQ(ReadFile(whole + "/curve.csv"), ReadFile(broken + "/curve.csv"));
+  EXPECT_EQ(ReadFile(whole + "/final_policy.csv"), ReadFile(broken + "/final_policy.csv"));
+  EXPECT_EQ(SearchEvaluations(whole), SearchEvaluations(broken));
+
+  ASSERT_EQ(cold_outcome.records.size(), 5u);
+  ASSERT_EQ(warm_outcome.records.size(), 5u);
+  EXPECT_EQ(warm_outcome.records[1].lambda, cold_outcome.records[1].lambda);
+  EXPECT_EQ(warm_outcome.records[1].eval_reward, cold_outcome.records[1].eval_reward);
+  EXPECT_NE(warm_outcome.records[2].lambda, cold_outcome.records[2].lambda);
+  const auto cold_counts = SearchEvaluations(cold_folder), warm_counts = SearchEvaluations(whole);
+  ASSERT_EQ(warm_counts.size(), 5u);
+  EXPECT_EQ(warm_counts[0], std::make_pair(0, 0));  // the initial policy: no update
+  EXPECT_EQ(warm_counts[1], cold_counts[1]);
+  int cold_total = 0, warm_total = 0;
+  for (size_t k = 2; k < warm_counts.size(); ++k) {
+    EXPECT_LE(warm_counts[k].first, 45) << k;
+    EXPECT_LE(warm_counts[k].second, 45) << k;
+    cold_total += cold_counts[k].first + cold_counts[k].second;
+    warm_total += warm_counts[k].first + warm_counts[k].second;
+  }
+  EXPECT_LT(warm_total, cold_total);
+}
+
 TEST_F(RunLoopTest, ResumingAFinishedRunRestoresItsFolder) {
   const lang::RunSpec run = LoadRun({"experiment.iterations=2"});
   NullObserver observer;
