@@ -337,9 +337,8 @@ RffPolicyFit FitRffPolicy(const Eigen::MatrixXd& x, const Eigen::MatrixXd& actio
   nm.initial_step = options.initial_step;
   nm.value_tolerance = options.value_tolerance;
   nm.point_tolerance = options.point_tolerance;
-  const Eigen::VectorXd start = options.start.size() == 0
-                                    ? Eigen::VectorXd(Eigen::Map<const Eigen::Vector3d>(box.centre.data()))
-                                    : options.start;
+  const Eigen::VectorXd centre = Eigen::Map<const Eigen::Vector3d>(box.centre.data());
+  const Eigen::VectorXd start = options.start.size() == 0 ? centre : options.start;
   const NelderMeadResult best = MinimiseNelderMead(objective, start, nm);
   const std::array<double, 3> h = box.Decode(best.point);
 

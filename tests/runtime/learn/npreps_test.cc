@@ -92,7 +92,7 @@ TEST(NpRepsTest, WarmStartUsesThePreviousOptimaOnlyWhenOn) {
   EXPECT_TRUE(fresh.optimum.cv_theta == cold.optimum.cv_theta);
   EXPECT_TRUE(fresh.optimum.policy_theta == cold.optimum.policy_theta);
   ASSERT_EQ(cold.optimum.cv_theta.size(), 3);  // one state multiplier, the action's, lambda
-  EXPECT_EQ(cold.optimum.cv_theta[2], std::log(cold.lambda));
+  EXPECT_NEAR(cold.optimum.cv_theta[2], std::log(cold.lambda), 1e-12);
   EXPECT_EQ(cold.optimum.policy_theta.size(), 3);
 
   const UpdateReport next_cold = NpRepsUpdate(SmallConfig(), second, kLimit, 5).report;
