@@ -357,6 +357,10 @@ std::vector<FieldSchema> NprepsKeys() {
           "acting policy: rff (random Fourier features, the papers' form) or gp (the exact "
           "weighted GP it approximates, at the same hyper-parameters)")
           .Enum({"rff", "gp"}),
+      Key("warm_start",
+          "start of each update's two hyper-parameter searches: off (median rule and fixed "
+          "values) or on (the previous update's optima, smaller simplex, fewer evaluations)")
+          .Enum({"off", "on"}),
   };
 }
 
