@@ -14,6 +14,7 @@ std::vector<FlagSpec> RunFlags() {
       {"only", "TEXT", "run only the runs whose name contains TEXT (repeatable)"},
       {"run", "NAME", "run only the run named exactly NAME (repeatable)"},
       {"fresh", "", "ignore checkpoints and start every run from the beginning"},
+      {"save-windows", "", "also write each update's data window, window-<iteration>.csv"},
       {"quiet", "", "print only the summary table and failures"},
       {"jobs", "N", "run up to N runs at once, each in its own process (default: the cores)", 'j'},
       IncludeDirFlag(),
@@ -23,12 +24,12 @@ std::vector<FlagSpec> RunFlags() {
 
 constexpr const char* kRunHelp =
     "usage: srl run FILE [--set KEY=VALUE]... [--out DIR] [--only TEXT]... [--run NAME]...\n"
-    "               [--fresh] [--quiet] [--include-dir DIR]... [-j N]\n\n"
+    "               [--fresh] [--save-windows] [--quiet] [--include-dir DIR]... [-j N]\n\n"
     "Trains and evaluates every run of the experiment (variants x sweep points x seeds), up to\n"
     "N at a time in worker processes (-j, default the number of cores; each run's records are\n"
     "the same as when it runs alone), writing DIR/<run name>/ with curve.csv, timings.csv,\n"
-    "manifest.json, log.txt (a worker's messages) and a\n"
-    "checkpoint; a run started again resumes from its checkpoint. Ends with a summary table\n"
+    "manifest.json, log.txt (a worker's messages) and a checkpoint (with --save-windows also\n"
+    "window-<k>.csv, the transitions update k learned from); a run started again resumes from its checkpoint. Ends with a summary table\n"
     "(final reward and area under the curve, mean ± std over seeds). Exit code 1 if any run\n"
     "failed (the failure is in its manifest.json), 2 on bad input, 4 when the system refused\n"
     "a file (disk full, no permission, read-only file system: the message names the file and\n"

@@ -112,6 +112,7 @@ int RunRun(const Invocation& in, const ParsedFlags& flags) {
       job.worker_flags.insert(job.worker_flags.end(), {"--include-dir", dir});
     }
     if (flags.Has("fresh")) job.worker_flags.push_back("--fresh");
+    if (flags.Has("save-windows")) job.worker_flags.push_back("--save-windows");
     job.progress = mode == ProgressPrinter::Mode::kQuiet      ? WorkerJobOptions::Progress::kQuiet
                    : mode == ProgressPrinter::Mode::kTerminal ? WorkerJobOptions::Progress::kTerminal
                                                               : WorkerJobOptions::Progress::kLines;
@@ -134,6 +135,7 @@ int RunRun(const Invocation& in, const ParsedFlags& flags) {
     runtime::RunOptions options;
     options.folder = (std::filesystem::path(out) / run.name).string();
     options.resume = !flags.Has("fresh");
+    options.save_windows = flags.Has("save-windows");
     options.experiment_file = path;
     progress.BeginRun(static_cast<int>(i) + 1);
     runtime::RunOutcome outcome;

@@ -17,6 +17,7 @@
 #include "runtime/run/run_key.h"
 #include "runtime/run/run_outputs.h"
 #include "runtime/run/run_state.h"
+#include "runtime/run/window_file.h"
 #include "runtime/sense/library_versions.h"
 #include "runtime/world/library_versions.h"
 
@@ -274,6 +275,9 @@ void RunLoop::Iteration(int iteration) {
   times.encoder_s = SecondsSince(encoder_start);
   const std::vector<const StoredRollout*> window = Window(iteration);
   const learn::SampleBatch batch = WindowBatch(window);
+  if (options_.save_windows) {
+    WriteFileAtomically(Path("window-" + std::to_string(iteration) + ".csv"), WindowCsv(batch));
+  }
   learn::UpdateResult update =
       learn::NpRepsUpdate(setup_.learner, batch, setup_.world->action_limit(),
                           DeriveSeed(setup_.seed, "learner"),

@@ -30,6 +30,8 @@ struct RunOptions {
   std::string folder;  // the run's output folder (curve.csv, manifest.json, ...)
   bool resume = true;  // continue from checkpoint.bin when it matches the configuration
   std::string experiment_file;
+  /// Also write each update's data window as window-<iteration>.csv (window_file.h).
+  bool save_windows = false;
 };
 
 struct RunOutcome {
