@@ -19,9 +19,14 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
+#include <optional>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
+#include "runtime/core/atomic_file.h"
 #include "runtime/core/errors.h"
 #include "runtime/core/random.h"
 #include "runtime/learn/dual.h"
@@ -31,6 +36,7 @@
 #include "runtime/learn/npreps.h"
 #include "runtime/learn/rff_policy.h"
 #include "runtime/learn/weighted_gp.h"
+#include "runtime/run/window_file.h"
 
 namespace srl::runtime::learn {
 namespace {
@@ -138,13 +144,34 @@ const SampleBatch& ImageBatch() {
   return batch;
 }
 
-void RunUpdate(benchmark::State& state, const SampleBatch& batch, HessianMode mode) {
+// A converged window of a real run, as `srl run --save-windows` wrote it: pendulum_state
+// seed-3 (run seed 12773366489153039575), the window of update 20, where the run's eta was
+// 0.74 (15-20 in the first updates) and the dual took 97 Ipopt iterations with the Newton
+// fall-back (10 in the first updates). The run's learner seed is used, so the CV chooses what
+// it chose in the run.
+constexpr uint64_t kConvergedRunSeed = 12773366489153039575ull;
+const SampleBatch& ConvergedBatch() {
+  static const SampleBatch batch = [] {
+    std::string error;
+    const std::string path = SRL_SOURCE_DIR "/bench/learn/data/pendulum_state_converged.csv";
+    std::optional<SampleBatch> b = ParseWindowCsv(ReadFile(path), &error);
+    if (!b) throw std::runtime_error(path + ": " + error);
+    b->gamma = 0.98;
+    return *b;
+  }();
+  return batch;
+}
+uint64_t ConvergedLearnerSeed() { return DeriveSeed(kConvergedRunSeed, "learner"); }
+
+void RunUpdate(benchmark::State& state, const SampleBatch& batch, HessianMode mode,
+               uint64_t seed = 11) {
   NpRepsConfig config;
   config.hessian = mode;
   StageSeconds total;
   UpdateReport last;
   for (auto _ : state) {
-    UpdateResult result = NpRepsUpdate(config, batch, Eigen::VectorXd::Constant(1, kMaxTorque), 11);
+    UpdateResult result =
+        NpRepsUpdate(config, batch, Eigen::VectorXd::Constant(1, kMaxTorque), seed);
     benchmark::DoNotOptimize(result.policy);
     const StageSeconds& s = result.report.cpu_seconds;
     total.kernels += s.kernels;
@@ -183,28 +210,39 @@ void BM_NpRepsUpdateLatent(benchmark::State& state) {
 void BM_NpRepsUpdateImage(benchmark::State& state) {
   RunUpdate(state, ImageBatch(), static_cast<HessianMode>(state.range(0)));
 }
+void BM_NpRepsUpdateConverged(benchmark::State& state) {
+  RunUpdate(state, ConvergedBatch(), static_cast<HessianMode>(state.range(0)),
+            ConvergedLearnerSeed());
+}
 
-// The dual alone on the latent window's D (CV'd embedding), exact vs limited-memory Hessian.
+// The dual alone on a window's D (CV'd embedding as the update chooses it).
+DualProblem DualOf(const SampleBatch& batch, uint64_t seed) {
+  NpRepsConfig config;
+  const UpdateReport report =
+      NpRepsUpdate(config, batch, Eigen::VectorXd::Constant(1, kMaxTorque), seed).report;
+  const Rollouts rollouts = SplitRollouts(batch.rollout_id);
+  const Eigen::MatrixXd representers =
+      RepresenterStates(batch.x, batch.x_next, rollouts, RepresenterSet::kAll);
+  const Eigen::VectorXd ks = ExpandGroupLengths(batch.layout, static_cast<int>(batch.x.cols()),
+                                               report.state_kernel_lengths);
+  const BellmanBlocks blocks =
+      ComputeBellmanBlocks(batch.x, batch.x_next, rollouts, representers, ks);
+  const TransitionEmbedding embedding(
+      batch.x, batch.actions,
+      {report.embedding_state_lengths, report.embedding_action_lengths, report.lambda});
+  DualProblem p;
+  p.bellman = BellmanErrorMatrix(embedding, blocks, batch.gamma);
+  p.rewards = batch.rewards;
+  return p;
+}
+// The latent window's dual (the exploration window: eta about 20).
 const DualProblem& LatentDual() {
-  static const DualProblem problem = [] {
-    const SampleBatch& batch = LatentBatch();
-    NpRepsConfig config;
-    const UpdateReport report =
-        NpRepsUpdate(config, batch, Eigen::VectorXd::Constant(1, kMaxTorque), 11).report;
-    const Rollouts rollouts = SplitRollouts(batch.rollout_id);
-    const Eigen::MatrixXd representers =
-        RepresenterStates(batch.x, batch.x_next, rollouts, RepresenterSet::kAll);
-    const Eigen::VectorXd ks = ExpandGroupLengths(batch.layout, 5, report.state_kernel_lengths);
-    const BellmanBlocks blocks =
-        ComputeBellmanBlocks(batch.x, batch.x_next, rollouts, representers, ks);
-    const TransitionEmbedding embedding(
-        batch.x, batch.actions,
-        {report.embedding_state_lengths, report.embedding_action_lengths, report.lambda});
-    DualProblem p;
-    p.bellman = BellmanErrorMatrix(embedding, blocks, batch.gamma);
-    p.rewards = batch.rewards;
-    return p;
-  }();
+  static const DualProblem problem = DualOf(LatentBatch(), 11);
+  return problem;
+}
+// The converged window's dual (eta about 0.7).
+const DualProblem& ConvergedDual() {
+  static const DualProblem problem = DualOf(ConvergedBatch(), ConvergedLearnerSeed());
   return problem;
 }
 
@@ -224,14 +262,45 @@ void BM_Dual(benchmark::State& state) {
       state.SkipWithError(error.what());
       return;
     }
-    benchmark::DoNotOptimize(s.eta);
+    // The whole struct: given a double, GCC may pass the asm a register and garble it.
+    benchmark::DoNotOptimize(s);
   }
   state.counters["iterations"] = s.solver_iterations;
+  state.counters["eta"] = s.eta;
   state.counters["dual_value"] = s.dual_value;
   state.counters["kl"] = s.kl;
   state.counters["violation"] = s.max_feature_violation;
   state.counters["rank"] = s.subspace_rank;
   state.counters["gap_bound"] = s.subspace_gap_bound;
+}
+
+// The dual of the converged window with the run's options (Ipopt's 50 iterations, then the
+// Newton fall-back), at the default cut of D's spectrum and at the earlier 1e-7.
+void BM_DualConverged(benchmark::State& state) {
+  const DualProblem& problem = ConvergedDual();
+  DualSolverOptions options;
+  options.hessian = static_cast<HessianMode>(state.range(0));
+  // 0: the default cut of D's spectrum (1e-4 s_1); k > 0: 10^-k.
+  if (state.range(1) > 0)
+    options.subspace_tolerance = std::pow(10.0, -static_cast<double>(state.range(1)));
+  DualSolution s;
+  for (auto _ : state) {
+    try {
+      s = SolveDual(problem, options);
+    } catch (const NumericalError& error) {
+      state.SkipWithError(error.what());
+      return;
+    }
+    // The whole struct: given a double, GCC may pass the asm a register and garble it.
+    benchmark::DoNotOptimize(s);
+  }
+  state.counters["iterations"] = s.solver_iterations;
+  state.counters["eta"] = s.eta;
+  state.counters["g"] = s.dual_value;
+  state.counters["gap"] = s.subspace_gap_bound;
+  state.counters["kl"] = s.kl;
+  state.counters["rank"] = s.subspace_rank;
+  state.counters["newton"] = s.status.fallback == DualFallback::kNotUsed ? 0 : 1;
 }
 
 // The subspace of alpha alone: a randomised range finder of D's row space (docs/learner.md).
@@ -323,6 +392,17 @@ BENCHMARK(BM_Dual)
 BENCHMARK(BM_NpRepsUpdateLatent)
     ->Args({static_cast<int>(HessianMode::kExact), kRollouts})
     ->Args({static_cast<int>(HessianMode::kExact), 2 * kRollouts})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->Repetitions(3);
+BENCHMARK(BM_DualConverged)
+    ->Args({static_cast<int>(HessianMode::kExact), 0})
+    ->Args({static_cast<int>(HessianMode::kExact), 7})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->Repetitions(3);
+BENCHMARK(BM_NpRepsUpdateConverged)
+    ->Arg(static_cast<int>(HessianMode::kExact))
     ->Unit(benchmark::kSecond)
     ->Iterations(1)
     ->Repetitions(3);
