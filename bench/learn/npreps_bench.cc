@@ -10,9 +10,12 @@
 //              -> about 1.6e9 per evaluation, 2.5e11 for 150 evaluations
 //   embedding: Ksa 2 n^2 (d + k), Cholesky n^3/3 = 1.1e9, solve with m right-hand sides
 //              2 n^2 m = 6.9e9
-//   dual:      per Ipopt iteration: exact Hessian n (1+m)^2 = 3.5e9 (rank update) plus MUMPS on
-//              a dense (1+m)^2 matrix (about m^3/3 = 1.2e9 in Ipopt's reference BLAS);
-//              limited memory: 2 n m = 4.6e6 per evaluation plus the L-BFGS update
+//   dual:      subspace basis of D (r columns): sketch 2 n m w (w = 384: 1.8e9) and the Gram
+//              eigenvectors; then per Ipopt iteration the exact Hessian n (1+r)^2 (rank update;
+//              r = 191 on the latent window: 5.5e7, r = 342 on the converged one: 1.8e8) plus a
+//              dense (1+r)^3/3 factorisation in MUMPS; the least-squares start one r x r
+//              Cholesky. In all m variables it would be n (1+m)^2 = 3.5e9 per iteration.
+//              Limited memory: 2 n r per evaluation plus the L-BFGS update
 //   policy:    projection 2 n d F once; per evaluation and fold 2 nA F^2 + F^3/3 = 1.4e8
 //              -> about 4e10 for 150 evaluations
 #include <benchmark/benchmark.h>

@@ -1,5 +1,6 @@
 #include "runtime/learn/dual.h"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -279,18 +280,35 @@ DualSolution SolveDual(const DualProblem& problem, const DualSolverOptions& opti
     double gap_bound = 0.0;
     double start = 0.0;
   };
+  // The start: alpha at the dual's large-eta end, where g -> mean(delta) + var(delta) / (2 eta)
+  // is minimised by the ridge least-squares fit of the Bellman errors to the rewards, and eta
+  // from the KL bound at that alpha. Near convergence (eta small against the reward spread) g
+  // is close to a max over samples, and Newton steps from alpha = 0 are cut short for tens of
+  // iterations; from this start the solve takes 19 (docs/learner.md, "The dual's start").
+  auto least_squares_start = [&](const Eigen::MatrixXd& d) {
+    Eigen::MatrixXd gram = d.transpose() * d;
+    gram.diagonal().array() += scaled.ridge;
+    const Eigen::LLT<Eigen::MatrixXd> llt(gram);
+    const Eigen::VectorXd alpha = -llt.solve(d.transpose() * scaled.rewards);
+    return llt.info() == Eigen::Success && alpha.allFinite()
+               ? alpha
+               : Eigen::VectorXd(Eigen::VectorXd::Zero(d.cols()));
+  };
   auto solve_with = [&](double eta_min) {
     Attempt a;
-    a.start = SolveEtaForKl(scaled.rewards, problem.epsilon, eta_min, eta_max);
     a.rank = static_cast<int>(m);
     if (!subspace) {
-      a.solve = SolveReduced(problem, scaled, scaled, scale, shift, a.start,
-                             Eigen::VectorXd::Zero(m), eta_min, eta_max, options,
-                             [](const Eigen::VectorXd& alpha) { return alpha; });
+      const Eigen::VectorXd alpha_start = least_squares_start(scaled.bellman);
+      a.start = SolveEtaForKl(scaled.rewards + scaled.bellman * alpha_start, problem.epsilon,
+                              eta_min, eta_max);
+      a.solve = SolveReduced(problem, scaled, scaled, scale, shift, a.start, alpha_start, eta_min,
+                             eta_max, options, [](const Eigen::VectorXd& alpha) { return alpha; });
       return a;
     }
+    Eigen::VectorXd beta_start = least_squares_start(basis.dv);
+    a.start = SolveEtaForKl(scaled.rewards + basis.dv * beta_start, problem.epsilon, eta_min,
+                            eta_max);
     double eta_start = a.start;
-    Eigen::VectorXd beta_start = Eigen::VectorXd::Zero(basis.v.cols());
     int ipopt_iterations = 0;
     for (int extension = 0;; ++extension) {
       DualProblem reduced;

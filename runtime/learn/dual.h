@@ -75,7 +75,7 @@ struct DualSolverOptions {
   /// convexity in alpha); while that bound exceeds subspace_gap_tolerance (1 + |g|) on the
   /// reward-scaled problem the basis gains that gradient's direction and the solve resumes
   /// from its last point, at most subspace_extensions times.
-  double subspace_tolerance = 1e-7;
+  double subspace_tolerance = 1e-4;
   int subspace_width = 384;
   int subspace_power_iterations = 0;
   double subspace_gap_tolerance = 1e-9;
@@ -130,7 +130,8 @@ struct DualSolution {
   DualStatus status;
   /// Ipopt's iterations plus the fall-back's steps.
   int solver_iterations = 0;
-  /// Start point: eta from the KL bisection at alpha = 0.
+  /// Start point: eta from the KL bisection at the least-squares alpha (the ridge fit of the
+  /// Bellman errors to the rewards, g's minimiser as eta grows large).
   double start_eta = 0.0;
   /// Dimension of alpha's subspace (m when solved in all variables) and the bound on how far
   /// the restricted minimum can lie above the full one, in reward units.
