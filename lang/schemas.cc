@@ -358,9 +358,9 @@ std::vector<FieldSchema> NprepsKeys() {
           "weighted GP it approximates, at the same hyper-parameters)")
           .Enum({"rff", "gp"}),
       Key("warm_start",
-          "start of each update's two hyper-parameter searches: off (median rule and fixed "
-          "values) or on (the previous update's optima, smaller simplex, fewer evaluations)")
-          .Enum({"off", "on"}),
+          "start of each update's two hyper-parameter searches: on (the previous update's "
+          "optima, smaller simplex, fewer evaluations) or off (median rule and fixed values)")
+          .Enum({"on", "off"}),
   };
 }
 

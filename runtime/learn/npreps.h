@@ -67,7 +67,7 @@ struct NpRepsConfig {
   PolicyWeightScale policy_weights = PolicyWeightScale::kMean;  // policy_weights
   PolicyMeanRange policy_mean = PolicyMeanRange::kFree;         // policy_mean
   PolicyKind policy = PolicyKind::kRff;                         // policy
-  WarmStart warm_start = WarmStart::kOff;                       // warm_start
+  WarmStart warm_start = WarmStart::kOn;                        // warm_start
 
   /// One message per problem ("epsilon = -1: must be > 0"); empty when valid.
   std::vector<std::string> Validate() const;

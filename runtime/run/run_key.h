@@ -13,7 +13,7 @@ namespace srl::runtime {
 /// Bumped whenever a change to the algorithms changes the numbers a run produces for the same
 /// configuration and seed (the learner, encoders, worlds, sensors or their random streams),
 /// so that results computed before the change are no longer taken as current.
-inline constexpr const char* kAlgorithmVersion = "4";
+inline constexpr const char* kAlgorithmVersion = "5";
 
 /// The hash of the run's canonical configuration and seed (manifest.json's config_hash; the
 /// checkpoint of a run is valid only for the same hash).

@@ -84,9 +84,10 @@ TEST(NpRepsTest, SameSeedGivesBitIdenticalResult) {
 // with one, both searches start from it; warm_start = off ignores it.
 TEST(NpRepsTest, WarmStartUsesThePreviousOptimaOnlyWhenOn) {
   const SampleBatch first = LinearBatch(3, 6, 15), second = LinearBatch(4, 6, 15);
-  NpRepsConfig on = SmallConfig();
+  NpRepsConfig on = SmallConfig(), off = SmallConfig();
   on.warm_start = WarmStart::kOn;
-  const UpdateReport cold = NpRepsUpdate(SmallConfig(), first, kLimit, 5).report;
+  off.warm_start = WarmStart::kOff;
+  const UpdateReport cold = NpRepsUpdate(off, first, kLimit, 5).report;
   const UpdateReport fresh = NpRepsUpdate(on, first, kLimit, 5).report;
   EXPECT_EQ(fresh.lambda, cold.lambda);
   EXPECT_EQ(fresh.cv_evaluations, cold.cv_evaluations);
@@ -98,8 +99,8 @@ TEST(NpRepsTest, WarmStartUsesThePreviousOptimaOnlyWhenOn) {
   EXPECT_NEAR(cold.optimum.cv_theta[2], std::log(cold.lambda), 1e-12);
   EXPECT_EQ(cold.optimum.policy_theta.size(), 3);
 
-  const UpdateReport next_cold = NpRepsUpdate(SmallConfig(), second, kLimit, 5).report;
-  const UpdateReport ignored = NpRepsUpdate(SmallConfig(), second, kLimit, 5, cold.optimum).report;
+  const UpdateReport next_cold = NpRepsUpdate(off, second, kLimit, 5).report;
+  const UpdateReport ignored = NpRepsUpdate(off, second, kLimit, 5, cold.optimum).report;
   EXPECT_EQ(ignored.lambda, next_cold.lambda);
   EXPECT_EQ(ignored.cv_evaluations, next_cold.cv_evaluations);
   EXPECT_TRUE(ignored.weights == next_cold.weights);
@@ -311,7 +312,7 @@ TEST(NpRepsTest, ConfigValidatesAndNamesParse) {
   EXPECT_EQ(ParseWarmStart(ToString(WarmStart::kOn)), WarmStart::kOn);
   EXPECT_EQ(ParseWarmStart(ToString(WarmStart::kOff)), WarmStart::kOff);
   EXPECT_EQ(ParseWarmStart("true"), std::nullopt);
-  EXPECT_EQ(NpRepsConfig{}.warm_start, WarmStart::kOff);
+  EXPECT_EQ(NpRepsConfig{}.warm_start, WarmStart::kOn);
 }
 
 }  // namespace

@@ -238,9 +238,9 @@ std::vector<std::pair<int, int>> SearchEvaluations(const std::string& folder) {
 // the previous update's optima, within the warm budget; a run interrupted and resumed starts
 // them from the same optima, read back from the checkpoint, so its records are the same.
 TEST_F(RunLoopTest, WarmStartedRunResumesToTheSameRecords) {
-  const std::vector<std::string> settings = {"experiment.iterations=4",
-                                             "npreps.cv_evaluations=150"};
-  std::vector<std::string> warm_settings = settings;
+  const std::vector<std::string> base = {"experiment.iterations=4", "npreps.cv_evaluations=150"};
+  std::vector<std::string> settings = base, warm_settings = base;
+  settings.push_back("npreps.warm_start=off");
   warm_settings.push_back("npreps.warm_start=on");
   const lang::RunSpec cold = LoadRun(settings), warm = LoadRun(warm_settings);
   NullObserver observer;
