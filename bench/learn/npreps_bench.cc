@@ -167,14 +167,14 @@ const SampleBatch& ConvergedBatch() {
 uint64_t ConvergedLearnerSeed() { return DeriveSeed(kConvergedRunSeed, "learner"); }
 
 void RunUpdate(benchmark::State& state, const SampleBatch& batch, HessianMode mode,
-               uint64_t seed = 11) {
+               uint64_t seed = 11, const SearchOptimum& previous = {}) {
   NpRepsConfig config;
   config.hessian = mode;
   StageSeconds total;
   UpdateReport last;
   for (auto _ : state) {
     UpdateResult result =
-        NpRepsUpdate(config, batch, Eigen::VectorXd::Constant(1, kMaxTorque), seed);
+        NpRepsUpdate(config, batch, Eigen::VectorXd::Constant(1, kMaxTorque), seed, previous);
     benchmark::DoNotOptimize(result.policy);
     const StageSeconds& s = result.report.cpu_seconds;
     total.kernels += s.kernels;
@@ -209,6 +209,15 @@ void RunUpdate(benchmark::State& state, const SampleBatch& batch, HessianMode mo
 void BM_NpRepsUpdateLatent(benchmark::State& state) {
   RunUpdate(state, LatentBatch(static_cast<int>(state.range(1))),
             static_cast<HessianMode>(state.range(0)));
+}
+// An update after a run's first (warm_start = on, the default): both searches start from the
+// previous update's optima, here those of the latent window drawn with another seed.
+void BM_NpRepsUpdateLatentWarm(benchmark::State& state) {
+  static const SearchOptimum previous =
+      NpRepsUpdate(NpRepsConfig{}, MakeBatch(LatentFeatures, 8),
+                   Eigen::VectorXd::Constant(1, kMaxTorque), 11)
+          .report.optimum;
+  RunUpdate(state, LatentBatch(), static_cast<HessianMode>(state.range(0)), 11, previous);
 }
 void BM_NpRepsUpdateImage(benchmark::State& state) {
   RunUpdate(state, ImageBatch(), static_cast<HessianMode>(state.range(0)));
@@ -405,6 +414,11 @@ BENCHMARK(BM_DualConverged)
     ->Iterations(1)
     ->Repetitions(3);
 BENCHMARK(BM_NpRepsUpdateConverged)
+    ->Arg(static_cast<int>(HessianMode::kExact))
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->Repetitions(3);
+BENCHMARK(BM_NpRepsUpdateLatentWarm)
     ->Arg(static_cast<int>(HessianMode::kExact))
     ->Unit(benchmark::kSecond)
     ->Iterations(1)
