@@ -317,10 +317,10 @@ void BM_DualConverged(benchmark::State& state) {
 
 // The subspace of alpha alone: a randomised range finder of D's row space (docs/learner.md).
 void BM_RowSpaceBasis(benchmark::State& state) {
-  const DualProblem& problem = LatentDual();
+  const DualProblem& problem = state.range(2) == 0 ? LatentDual() : ConvergedDual();
   internal::RowSpaceBasis basis;
   for (auto _ : state) {
-    basis = internal::ComputeRowSpaceBasis(problem.bellman, 1e-7, static_cast<int>(state.range(0)),
+    basis = internal::ComputeRowSpaceBasis(problem.bellman, DualSolverOptions{}.subspace_tolerance, static_cast<int>(state.range(0)),
                                            static_cast<int>(state.range(1)));
     benchmark::DoNotOptimize(basis.v.data());
   }
@@ -391,7 +391,10 @@ void BM_RffAgainstExactGp(benchmark::State& state) {
 
 BENCHMARK(BM_Dgemm)->Arg(1500)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RffAgainstExactGp)->Arg(300)->Arg(1000)->Arg(3000)->Unit(benchmark::kSecond)->Iterations(1);
-BENCHMARK(BM_RowSpaceBasis)->ArgsProduct({{256, 384, 512}, {0, 1, 2}})->Unit(benchmark::kMillisecond);
+// Sketch width x power iterations x window (0: latent, 1: converged).
+BENCHMARK(BM_RowSpaceBasis)
+    ->ArgsProduct({{192, 256, 384, 512}, {0, 1}, {0, 1}})
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Dual)
     ->Args({static_cast<int>(HessianMode::kExact), 0, 384})
     ->Args({static_cast<int>(HessianMode::kExact), 1, 384})
