@@ -258,14 +258,9 @@ const DualProblem& ConvergedDual() {
   return problem;
 }
 
-void BM_Dual(benchmark::State& state) {
-  const DualProblem& problem = LatentDual();
-  DualSolverOptions options;
-  options.hessian = static_cast<HessianMode>(state.range(0));
-  // L-BFGS needs thousands of iterations on kernel duals; allow them, to compare at equal g*.
-  options.max_iterations = 5000;
-  options.subspace_power_iterations = static_cast<int>(state.range(1));
-  options.subspace_width = static_cast<int>(state.range(2));
+// Solves `problem` once per iteration and reports the last solution's counters.
+void TimeDual(benchmark::State& state, const DualProblem& problem,
+              const DualSolverOptions& options) {
   DualSolution s;
   for (auto _ : state) {
     try {
@@ -284,35 +279,28 @@ void BM_Dual(benchmark::State& state) {
   state.counters["violation"] = s.max_feature_violation;
   state.counters["rank"] = s.subspace_rank;
   state.counters["gap_bound"] = s.subspace_gap_bound;
+  state.counters["newton"] = s.status.fallback == DualFallback::kNotUsed ? 0 : 1;
+}
+
+void BM_Dual(benchmark::State& state) {
+  DualSolverOptions options;
+  options.hessian = static_cast<HessianMode>(state.range(0));
+  // L-BFGS needs thousands of iterations on kernel duals; allow them, to compare at equal g*.
+  options.max_iterations = 5000;
+  options.subspace_power_iterations = static_cast<int>(state.range(1));
+  options.subspace_width = static_cast<int>(state.range(2));
+  TimeDual(state, LatentDual(), options);
 }
 
 // The dual of the converged window with the run's options (Ipopt's 50 iterations, then the
 // Newton fall-back), at the default cut of D's spectrum and at the earlier 1e-7.
 void BM_DualConverged(benchmark::State& state) {
-  const DualProblem& problem = ConvergedDual();
   DualSolverOptions options;
   options.hessian = static_cast<HessianMode>(state.range(0));
   // 0: the default cut of D's spectrum (1e-4 s_1); k > 0: 10^-k.
   if (state.range(1) > 0)
     options.subspace_tolerance = std::pow(10.0, -static_cast<double>(state.range(1)));
-  DualSolution s;
-  for (auto _ : state) {
-    try {
-      s = SolveDual(problem, options);
-    } catch (const NumericalError& error) {
-      state.SkipWithError(error.what());
-      return;
-    }
-    // The whole struct: given a double, GCC may pass the asm a register and garble it.
-    benchmark::DoNotOptimize(s);
-  }
-  state.counters["iterations"] = s.solver_iterations;
-  state.counters["eta"] = s.eta;
-  state.counters["g"] = s.dual_value;
-  state.counters["gap"] = s.subspace_gap_bound;
-  state.counters["kl"] = s.kl;
-  state.counters["rank"] = s.subspace_rank;
-  state.counters["newton"] = s.status.fallback == DualFallback::kNotUsed ? 0 : 1;
+  TimeDual(state, ConvergedDual(), options);
 }
 
 // The subspace of alpha alone: a randomised range finder of D's row space (docs/learner.md).
