@@ -60,6 +60,7 @@ set(SRL_MODULES
     runtime/encode
     runtime/learn
     runtime/report
+    runtime/kinds
     runtime/graph
     runtime/run
     runtime/batch

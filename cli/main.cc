@@ -11,6 +11,7 @@
 
 #include "cli/command.h"
 #include "lang/spelling.h"
+#include "runtime/kinds/catalog.h"
 #include "srl/build_info.h"
 
 namespace srl::cli {
@@ -78,6 +79,7 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, srl::cli::OnInterrupt);
   std::signal(SIGTERM, srl::cli::OnInterrupt);
   try {
+    srl::runtime::InstallComponentKinds();
     return srl::cli::Main(argc, argv);
   } catch (const std::system_error& e) {
     // A file the system refused (disk full, permissions): the message names it and the reason.

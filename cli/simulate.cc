@@ -7,7 +7,11 @@
 #include "runtime/core/errors.h"
 #include "runtime/run/simulate.h"
 #include "runtime/run/simulate_tactile.h"
-#include "runtime/run/spec_reader.h"
+#include "runtime/kinds/field_visitors.h"
+#include "runtime/sense/camera_config.h"
+#include "runtime/sense/tactile_array.h"
+#include "runtime/world/pendulum_config.h"
+#include "runtime/world/tactile_config.h"
 
 namespace srl::cli {
 namespace {
@@ -44,8 +48,8 @@ int SimulateTactileWorld(const Invocation& in, const ParsedFlags& flags,
   options.output_dir = flags.Value("out").value_or("simulate/" + loaded.experiment->name);
   try {
     const runtime::SimulateSummary summary = runtime::SimulateTactile(
-        runtime::ReadConfig<runtime::TactileConfig>(run.Only("world")),
-        sensor ? runtime::ReadConfig<runtime::TactileArrayConfig>(*sensor)
+        runtime::kinds::ReadConfig<runtime::TactileConfig>(run.Only("world")),
+        sensor ? runtime::kinds::ReadConfig<runtime::TactileArrayConfig>(*sensor)
                : runtime::TactileArrayConfig{},
         options);
     in.err << "simulated " << summary.steps << " steps in " << summary.rollouts
@@ -121,9 +125,9 @@ int RunSimulate(const Invocation& in, const ParsedFlags& flags) {
     return kExitRunFailed;
   }
   options.output_dir = flags.Value("out").value_or("simulate/" + loaded.experiment->name);
-  const runtime::PendulumConfig world_config = runtime::ReadConfig<runtime::PendulumConfig>(world);
+  const runtime::PendulumConfig world_config = runtime::kinds::ReadConfig<runtime::PendulumConfig>(world);
   const runtime::CameraConfig camera_config =
-      camera ? runtime::ReadConfig<runtime::CameraConfig>(*camera) : runtime::CameraConfig{};
+      camera ? runtime::kinds::ReadConfig<runtime::CameraConfig>(*camera) : runtime::CameraConfig{};
   try {
     const runtime::SimulateSummary summary =
         runtime::Simulate(world_config, camera_config, options);

@@ -1,5 +1,6 @@
 // Schemas of the experiment language: every block kind, its keys, their types, units,
-// defaults and allowed ranges. schemas.cc defines them all; the checker and docs read them.
+// defaults and allowed ranges. schemas.cc defines the language's own blocks; the component
+// blocks come from the runtime's catalog through InstallComponentSchemas.
 #pragma once
 
 #include <optional>
@@ -56,8 +57,14 @@ struct BlockSchema {
   std::string Title() const;
 };
 
-/// Every block kind and key of the language, in documentation order.
+/// Every block kind and key of the language, in documentation order: experiment, the
+/// installed component blocks, then evaluate, table, figure, variant.
+/// @throws std::logic_error before InstallComponentSchemas.
 const std::vector<BlockSchema>& Schemas();
+/// Installs the component blocks (world, sensor, encoder and learner kinds, in documentation
+/// order), replacing an earlier installation; references from Schemas() become invalid.
+/// runtime::InstallComponentKinds calls it with the catalog's blocks.
+void InstallComponentSchemas(std::vector<BlockSchema> components);
 /// The schema of `keyword` with `type` ("" for keyword-only blocks), or nullptr.
 const BlockSchema* FindSchema(std::string_view keyword, std::string_view type,
                               const std::vector<BlockSchema>& schemas = Schemas());

@@ -3,7 +3,7 @@
 function(srl_add_test)
   cmake_parse_arguments(T "" "NAME" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
-  target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} srl_test_main)
   target_compile_definitions(${T_NAME} PRIVATE SRL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                SRL_BINARY_DIR="${PROJECT_BINARY_DIR}")
   set(labels ${T_LABELS})
@@ -18,6 +18,10 @@ function(srl_add_test)
                        PROPERTIES LABELS "${labels}" TIMEOUT ${timeout} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# Every test binary's main: installs the component catalog's schemas, then runs the tests.
+add_library(srl_test_main STATIC test_main.cc)
+target_link_libraries(srl_test_main PUBLIC srl_kinds GTest::gtest)
+
 set(SRL_TEST_DIRS
     lang
     runtime/core
@@ -26,6 +30,7 @@ set(SRL_TEST_DIRS
     runtime/encode
     runtime/learn
     runtime/report
+    runtime/kinds
     runtime/graph
     runtime/run
     runtime/batch

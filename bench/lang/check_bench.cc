@@ -12,6 +12,7 @@
 #include "lang/frontend.h"
 #include "lang/parser.h"
 #include "lang/source.h"
+#include "runtime/kinds/catalog.h"
 
 namespace {
 
@@ -74,4 +75,11 @@ BENCHMARK(BM_Check10kLines)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  srl::runtime::InstallComponentKinds();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

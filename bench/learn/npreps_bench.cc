@@ -245,6 +245,8 @@ DualProblem DualOf(const SampleBatch& batch, uint64_t seed) {
   DualProblem p;
   p.bellman = BellmanErrorMatrix(embedding, blocks, batch.gamma);
   p.rewards = batch.rewards;
+  p.epsilon = NpRepsConfig{}.epsilon;
+  p.ridge = NpRepsConfig{}.ridge;
   return p;
 }
 // The latent window's dual (the exploration window: eta about 20).

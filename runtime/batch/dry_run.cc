@@ -5,14 +5,13 @@
 #include <cstdio>
 #include <sstream>
 
+#include "runtime/kinds/catalog.h"
+
 namespace srl::runtime::batch {
 namespace {
 
 // Cost model constants (docs/batch.md, "Cost model"): rough figures of one core of the
-// development machine.
-constexpr double kPendulumStepS = 20e-6;  // CVODE step plus policy and bookkeeping
-constexpr double kTactileStepS = 400e-6;  // Bullet control window with substeps
-constexpr double kRenderedPixelS = 4e-9;  // drawing, blurring and resizing one pixel
+// development machine; a world's and a sensor's cost per step are their kinds' (catalog).
 // One NP-REPS update on a window of 1500 samples (docs/learner.md, "Measurements"); the
 // dense linear algebra grows with the cube of the window.
 constexpr double kUpdateAt1500S = 28.0;
@@ -32,45 +31,29 @@ double NumberOr(const lang::ComponentSpec& block, const char* key, double fallba
   return fallback;
 }
 
-// Pixels the camera draws per observation (resolution x supersample squared), 0 without one.
-double RenderedPixels(const lang::RunSpec& run) {
-  double pixels = 0.0;
+// CPU seconds of one control step: the world's and every sensor's, by their kinds.
+double StepSeconds(const lang::RunSpec& run) {
+  double seconds = 0.0;
   for (const lang::ComponentSpec& c : run.components) {
-    if (c.keyword != "sensor" || c.type != "camera") continue;
-    const double supersample = static_cast<double>(IntegerOr(c, "supersample", 1));
-    double size = supersample * supersample;
-    for (int64_t d : c.Dims("resolution")) size *= static_cast<double>(d);
-    pixels += size;
+    if (c.keyword != "world" && c.keyword != "sensor") continue;
+    seconds += KindOf(c).step_seconds(c);
   }
-  return pixels;
+  return seconds;
 }
 
 // The length of one observation, the input of an encoder.
 double ObservationSize(const lang::RunSpec& run) {
   double size = 0.0;
-  for (const lang::ComponentSpec& c : run.components) {
-    if (c.keyword != "sensor") continue;
-    if (c.type == "camera") {
-      double pixels = c.Bool("difference") ? 2.0 : 1.0;
-      for (int64_t d : c.Dims("resolution")) pixels *= static_cast<double>(d);
-      size += pixels;
-    } else {
-      size += static_cast<double>(IntegerOr(c, "electrodes", 2) * IntegerOr(c, "samples", 1));
-    }
-  }
+  for (const lang::ComponentSpec& c : run.components)
+    if (c.keyword == "sensor") size += KindOf(c).observation_size(c);
   return size;
 }
 
 // Multiply-adds of training the encoders on one sample: epochs x input x hidden widths.
 double EncoderMacsPerSample(const lang::RunSpec& run) {
   double macs = 0.0;
-  for (const lang::ComponentSpec& c : run.components) {
-    if (c.keyword != "encoder" || c.fields.find("epochs") == c.fields.end()) continue;
-    double width = 0.0;
-    if (c.fields.count("hidden"))
-      for (int64_t h : c.IntegerList("hidden")) width += static_cast<double>(h);
-    macs += static_cast<double>(c.Integer("epochs")) * ObservationSize(run) * std::max(width, 1.0);
-  }
+  for (const lang::ComponentSpec& c : run.components)
+    if (c.keyword == "encoder") macs += KindOf(c).training_macs(c, ObservationSize(run));
   return macs;
 }
 
@@ -112,9 +95,7 @@ double SimulatedSteps(const lang::RunSpec& run) {
 
 double EstimatedSeconds(const lang::RunSpec& run) {
   const lang::ComponentSpec& learner = run.Only("learner");
-  const bool tactile = run.Only("world").type == "tactile";
-  const double step_s =
-      (tactile ? kTactileStepS : kPendulumStepS) + RenderedPixels(run) * kRenderedPixelS;
+  const double step_s = StepSeconds(run);
   // Samples in the data window of an update: the kept iterations' roll-outs.
   const double window =
       ExpectedRolloutSteps(run) *

@@ -20,4 +20,15 @@ void ConfigProblems::NonNegative(const char* field, double value) {
   Check(std::isfinite(value) && value >= 0.0, field, value, "must be >= 0");
 }
 
+void ConfigProblems::InRange(const lang::KeyDecl& key, double value) {
+  const lang::FieldSchema& f = key.partial_schema();
+  bool ok = std::isfinite(value);
+  if (f.min) ok = ok && (f.min_inclusive ? value >= *f.min : value > *f.min);
+  if (f.max) ok = ok && (f.max_inclusive ? value <= *f.max : value < *f.max);
+  if (ok) return;
+  const std::string range = f.RangeText();
+  const std::string constraint = range.empty() ? "must be finite" : "must be " + range;
+  Check(false, key.name().c_str(), value, constraint.c_str());
+}
+
 }  // namespace srl::runtime

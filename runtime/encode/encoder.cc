@@ -5,43 +5,11 @@
 #include <string>
 #include <utility>
 
+#include "runtime/encode/encoder_keys.h"
 #include "runtime/encode/encoder_kinds.h"
 
 namespace srl::runtime::encode {
 namespace {
-
-constexpr std::array<std::pair<EncoderKind, std::string_view>, 4> kKindNames = {{
-    {EncoderKind::kRaw, "raw"},
-    {EncoderKind::kPca, "pca"},
-    {EncoderKind::kDae, "dae"},
-    {EncoderKind::kVae, "vae"},
-}};
-constexpr std::array<std::pair<LatentDynamics, std::string_view>, 2> kDynamicsNames = {{
-    {LatentDynamics::kNone, "none"},
-    {LatentDynamics::kLinear, "linear"},
-}};
-constexpr std::array<std::pair<DecoderSigma, std::string_view>, 3> kSigmaNames = {{
-    {DecoderSigma::kLearned, "learned"},
-    {DecoderSigma::kConstant, "constant"},
-    {DecoderSigma::kFixed, "fixed"},
-}};
-
-template <typename E, size_t N>
-std::string_view NameOf(const std::array<std::pair<E, std::string_view>, N>& names, E value) {
-  for (const auto& [key, name] : names) {
-    if (key == value) return name;
-  }
-  return "?";
-}
-
-template <typename E, size_t N>
-std::optional<E> ValueOf(const std::array<std::pair<E, std::string_view>, N>& names,
-                         std::string_view text) {
-  for (const auto& [key, name] : names) {
-    if (name == text) return key;
-  }
-  return std::nullopt;
-}
 
 void Require(bool condition, const std::string& message) {
   if (!condition) throw std::invalid_argument("encode: " + message);
@@ -49,23 +17,23 @@ void Require(bool condition, const std::string& message) {
 
 }  // namespace
 
-std::string_view ToString(EncoderKind kind) { return NameOf(kKindNames, kind); }
-std::string_view ToString(LatentDynamics dynamics) { return NameOf(kDynamicsNames, dynamics); }
-std::string_view ToString(DecoderSigma sigma) { return NameOf(kSigmaNames, sigma); }
+std::string_view ToString(EncoderKind kind) { return EnumName(kind); }
+std::string_view ToString(LatentDynamics dynamics) { return EnumName(dynamics); }
+std::string_view ToString(DecoderSigma sigma) { return EnumName(sigma); }
 std::optional<EncoderKind> ParseEncoderKind(std::string_view text) {
-  return ValueOf(kKindNames, text);
+  return EnumFromName<EncoderKind>(text);
 }
 std::optional<LatentDynamics> ParseLatentDynamics(std::string_view text) {
-  return ValueOf(kDynamicsNames, text);
+  return EnumFromName<LatentDynamics>(text);
 }
 std::optional<DecoderSigma> ParseDecoderSigma(std::string_view text) {
-  return ValueOf(kSigmaNames, text);
+  return EnumFromName<DecoderSigma>(text);
 }
 
 std::vector<int> EncoderConfig::HiddenSizes() const {
   if (!hidden.empty()) return hidden;
-  if (kind == EncoderKind::kDae) return {120, 50};
-  if (kind == EncoderKind::kVae) return {512};
+  if (kind == EncoderKind::kDae) return DaeKeys{}.hidden;
+  if (kind == EncoderKind::kVae) return VaeKeys{}.hidden;
   return {};
 }
 
@@ -76,7 +44,6 @@ void EncoderConfig::Validate() const {
   Require(components > 0 && components <= input_size,
           "components must be in [1, input_size = " + std::to_string(input_size) + "]");
   Require(corruption >= 0.0 && corruption < 1.0, "corruption must be in [0, 1)");
-  Require(fixed_sigma > 0.0, "fixed_sigma must be positive");
   const bool network = kind == EncoderKind::kDae || kind == EncoderKind::kVae;
   Require(dynamics == LatentDynamics::kNone || network,
           "latent dynamics need a dae or vae encoder");

@@ -4,23 +4,37 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <filesystem>
 #include <memory>
 #include <optional>
 #include <string_view>
 #include <vector>
 
+#include "runtime/core/enum_names.h"
 #include "runtime/core/random.h"
 #include "runtime/encode/nn_serialize.h"  // WeightFileError
 
 namespace srl::runtime::encode {
 
 enum class EncoderKind { kRaw, kPca, kDae, kVae };
+constexpr std::array<Spelling<EncoderKind>, 4> Spellings(EncoderKind) {
+  return {{{EncoderKind::kRaw, "raw"},
+           {EncoderKind::kPca, "pca"},
+           {EncoderKind::kDae, "dae"},
+           {EncoderKind::kVae, "vae"}}};
+}
 /// kLinear: z_{t+1} = [z_t, a_t] W + b between encoder and decoder; trained on x_{t+1}.
 enum class LatentDynamics { kNone, kLinear };
-/// The VAE decoder's sigma: a head of the network (paper eq. 3), one learned constant shared by
-/// every output (independent of z; the tactile network), or fixed at `fixed_sigma`.
-enum class DecoderSigma { kLearned, kConstant, kFixed };
+constexpr std::array<Spelling<LatentDynamics>, 2> Spellings(LatentDynamics) {
+  return {{{LatentDynamics::kNone, "none"}, {LatentDynamics::kLinear, "linear"}}};
+}
+/// The VAE decoder's sigma: a head of the network (paper eq. 3), or one learned constant
+/// shared by every output (independent of z; the tactile network).
+enum class DecoderSigma { kLearned, kConstant };
+constexpr std::array<Spelling<DecoderSigma>, 2> Spellings(DecoderSigma) {
+  return {{{DecoderSigma::kLearned, "learned"}, {DecoderSigma::kConstant, "constant"}}};
+}
 
 std::string_view ToString(EncoderKind kind);
 std::string_view ToString(LatentDynamics dynamics);
@@ -58,40 +72,22 @@ struct TrainSummary {
   int best_epoch = 0;  // the epoch whose weights were kept
 };
 
-/// The encoder block of an experiment (keys in Visit). input_size and action_size come from the
-/// connected sensor and world.
+/// An encoder's settings. The language's blocks and their defaults per kind are PcaKeys,
+/// DaeKeys and VaeKeys (encoder_keys.h), which fill this; input_size and action_size come from
+/// the connected sensor and world.
 struct EncoderConfig {
   EncoderKind kind = EncoderKind::kVae;
   int input_size = 800;
   int action_size = 1;  // read only with dynamics
-  /// Hidden widths of the encoder (the decoder mirrors them). Empty = the paper's:
-  /// DAE {120, 50}, VAE {512}.
+  /// Hidden widths of the encoder (the decoder mirrors them). Empty = the kind's language
+  /// default (DaeKeys, VaeKeys).
   std::vector<int> hidden;
   int latent = 5;           // d' of the autoencoders
   int components = 5;       // PCA
   double corruption = 0.2;  // DAE: probability that an input entry is set to 0
   LatentDynamics dynamics = LatentDynamics::kNone;
   DecoderSigma decoder_sigma = DecoderSigma::kLearned;
-  double fixed_sigma = 0.1;  // with DecoderSigma::kFixed
   TrainOptions training;
-
-  /// Calls v(key, field) for every field the experiment language sets, in order. Fields are
-  /// int, double, std::vector<int>, LatentDynamics or DecoderSigma; the kind is the block's.
-  template <typename Visitor>
-  void Visit(Visitor&& v) {
-    v("hidden", hidden);
-    v("latent", latent);
-    v("components", components);
-    v("corruption", corruption);
-    v("dynamics", dynamics);
-    v("decoder_sigma", decoder_sigma);
-    v("fixed_sigma", fixed_sigma);
-    v("learning_rate", training.learning_rate);
-    v("epochs", training.epochs);
-    v("batch_size", training.batch_size);
-    v("validation", training.validation_fraction);
-    v("patience", training.patience);
-  }
 
   /// The hidden widths actually used (the defaults filled in).
   std::vector<int> HiddenSizes() const;

@@ -20,9 +20,8 @@ std::unique_ptr<NetworkModel<Scalar>> MakeModel(const EncoderConfig& config) {
   }
   DecoderVariance variance = DecoderVariance::kHead;
   if (config.decoder_sigma == DecoderSigma::kConstant) variance = DecoderVariance::kConstant;
-  if (config.decoder_sigma == DecoderSigma::kFixed) variance = DecoderVariance::kFixed;
   return std::make_unique<VaeNetwork<Scalar>>(config.input_size, config.HiddenSizes(),
-                                              config.latent, actions, variance, config.fixed_sigma);
+                                              config.latent, actions, variance);
 }
 
 class NetworkEncoder final : public Encoder {

@@ -5,24 +5,10 @@
 
 namespace srl::runtime::encode {
 
-std::string_view ToString(RetrainSchedule schedule) {
-  switch (schedule) {
-    case RetrainSchedule::kOnce:
-      return "once";
-    case RetrainSchedule::kEachIteration:
-      return "each_iteration";
-    case RetrainSchedule::kAllData:
-      return "all_data";
-  }
-  return "?";
-}
+std::string_view ToString(RetrainSchedule schedule) { return EnumName(schedule); }
 
 std::optional<RetrainSchedule> ParseRetrainSchedule(std::string_view text) {
-  for (RetrainSchedule schedule :
-       {RetrainSchedule::kOnce, RetrainSchedule::kEachIteration, RetrainSchedule::kAllData}) {
-    if (ToString(schedule) == text) return schedule;
-  }
-  return std::nullopt;
+  return EnumFromName<RetrainSchedule>(text);
 }
 
 bool ShouldTrain(const ScheduleConfig& config, int iteration) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <optional>
 #include <span>
 #include <string_view>
@@ -18,25 +19,22 @@ enum class RetrainSchedule {
   kEachIteration,  // retrained every iteration on the last `window_iterations`, warm-started
   kAllData,        // retrained every iteration on all data, recent iterations weighted higher
 };
+constexpr std::array<Spelling<RetrainSchedule>, 3> Spellings(RetrainSchedule) {
+  return {{{RetrainSchedule::kOnce, "once"},
+           {RetrainSchedule::kEachIteration, "each_iteration"},
+           {RetrainSchedule::kAllData, "all_data"}}};
+}
 
 std::string_view ToString(RetrainSchedule schedule);
 std::optional<RetrainSchedule> ParseRetrainSchedule(std::string_view text);
 
-/// Language keys: retrain, window (iterations), recency_weights.
+/// When and on what a network encoder is retrained (its language keys: TrainingKeys).
 struct ScheduleConfig {
   RetrainSchedule schedule = RetrainSchedule::kOnce;
   int window_iterations = 3;
   /// kAllData: weight of the latest iteration's samples, then the one before, ...; the last
   /// entry applies to all older iterations.
   std::vector<double> recency_weights = {3.0, 2.0, 1.0};
-
-  /// Calls v(key, field): RetrainSchedule, int (iterations), std::vector<double>.
-  template <typename Visitor>
-  void Visit(Visitor&& v) {
-    v("retrain", schedule);
-    v("window", window_iterations);
-    v("recency_weights", recency_weights);
-  }
 };
 
 /// Whether to train when the latest collected batch of roll-outs is number `iteration`

@@ -1,2 +1,2 @@
 # Checked experiment -> graph of components with typed ports; DOT export.
-srl_add_module(NAME srl_graph DEPS srl_lang srl_core)
+srl_add_module(NAME srl_graph DEPS srl_kinds)

@@ -2,26 +2,17 @@
 
 #include <string>
 
+#include "runtime/kinds/catalog.h"
+
 namespace srl::runtime {
 namespace {
-
-// Sizes of a world's ports by type: the one place the graph knows about environments.
-struct WorldPorts {
-  int state = 0;
-  int action = 0;
-};
-
-std::optional<WorldPorts> WorldPortsOf(const std::string& type) {
-  if (type == "pendulum") return WorldPorts{2, 1};       // (theta, thetadot); torque
-  // Angles, rates, fingertip, targets, time and 12 contact samples; 2 position increments.
-  if (type == "tactile") return WorldPorts{85, 2};
-  return std::nullopt;
-}
 
 class GraphBuilder {
  public:
   GraphBuilder(const lang::RunSpec& run, lang::DiagnosticSink& sink) : run_(run), sink_(sink) {
     graph_.run_name = run.name;
+    graph_.seed = run.seed;
+    graph_.iterations = run.iterations;
   }
 
   std::optional<ComponentGraph> Build() {
@@ -47,8 +38,8 @@ class GraphBuilder {
  private:
   int AddNode(const lang::ComponentSpec& spec, std::vector<Port> inputs,
               std::vector<Port> outputs) {
-    graph_.nodes.push_back(
-        {spec.name, spec.keyword, spec.type, std::move(inputs), std::move(outputs), spec.range});
+    graph_.nodes.push_back({spec.name, spec.keyword, spec.type, std::move(inputs),
+                            std::move(outputs), spec.range, spec});
     return static_cast<int>(graph_.nodes.size()) - 1;
   }
 
@@ -63,15 +54,24 @@ class GraphBuilder {
     return nullptr;
   }
 
+  // The sensor the learner's features come from, directly or through an encoder.
+  const lang::ComponentSpec* FeatureSensor() const {
+    const lang::ComponentSpec* features = run_.Find(run_.Only("learner").Reference("features"));
+    if (features != nullptr && features->keyword == "encoder") {
+      features = run_.Find(features->Reference("input"));
+    }
+    return features != nullptr && features->keyword == "sensor" ? features : nullptr;
+  }
+
   int AddWorld(const lang::ComponentSpec& world) {
-    const auto ports = WorldPortsOf(world.type);
-    if (!ports) {
+    const KindEntry* kind = FindKind(world.keyword, world.type);
+    if (kind == nullptr || !kind->world_ports) {
       sink_.Error(world.range, "world type '" + world.type + "' has no simulator");
       return -1;
     }
-    world_type_ = world.type;
-    return AddNode(world, {{"action", ports->action}},
-                   {{"state", ports->state}, {"reward", 1}});
+    world_ports_ = kind->world_ports(world, FeatureSensor());
+    return AddNode(world, {{"action", world_ports_.action}},
+                   {{"state", world_ports_.state}, {"reward", 1}});
   }
 
   // Adds the sensor (and encoder) that produce the learner's features; returns their size.
@@ -101,9 +101,9 @@ class GraphBuilder {
   int AddSensor(const lang::ComponentSpec& sensor) {
     const int size = SensorOutputSize(sensor);
     if (size < 0) return -1;
-    chain_end_ = AddNode(sensor, {{"state", WorldPortsOf(world_type_)->state}},
+    chain_end_ = AddNode(sensor, {{"state", world_ports_.state}},
                          {{"observation", size}, {"features", size}});
-    Connect(0, "state", chain_end_, "state", WorldPortsOf(world_type_)->state);
+    Connect(0, "state", chain_end_, "state", world_ports_.state);
     return size;
   }
 
@@ -116,39 +116,28 @@ class GraphBuilder {
                                                   world.name + "'");
       return -1;
     }
-    const bool needs_pendulum = sensor.type == "camera" || sensor.type == "state";
-    const char* wanted = needs_pendulum ? "pendulum" : "tactile";
-    if (world.type != wanted) {
+    const KindEntry& kind = KindOf(sensor);
+    if (world.type != kind.world_type) {
       lang::Diagnostic& d = sink_.Error(
           sensor.Field("sees").range, "sensor '" + sensor.name + "' (" + sensor.type +
-                                          ") needs a " + wanted + " world, but world '" +
+                                          ") needs a " + kind.world_type + " world, but world '" +
                                           world.name + "' is a " + world.type + " world");
       d.notes.push_back({world.range, "world '" + world.name + "' is defined here"});
       return -1;
     }
-    if (sensor.type == "camera") {
-      const std::vector<int64_t>& dims = sensor.Dims("resolution");
-      int64_t pixels = 1;
-      for (int64_t extent : dims) pixels *= extent;
-      return static_cast<int>(pixels * (sensor.Bool("difference") ? 2 : 1));
-    }
-    if (sensor.type == "state") return 3;  // (cos theta, sin theta, thetadot)
-    return static_cast<int>(sensor.Integer("electrodes") * sensor.Integer("samples"));
+    return kind.observation_size(sensor);
   }
 
   int EncoderOutputSize(const lang::ComponentSpec& encoder, const lang::ComponentSpec& input,
                         int observation) {
-    int size = observation;
-    std::string key;
-    if (encoder.type == "pca") key = "components";
-    if (encoder.type == "dae" || encoder.type == "vae") key = "latent";
-    if (!key.empty()) size = static_cast<int>(encoder.Integer(key));
+    const KindEntry& kind = KindOf(encoder);
+    const int size = kind.feature_size(encoder, observation);
     if (size > observation) {
       lang::Diagnostic& d = sink_.Error(
-          encoder.Field(key).range, "encoder '" + encoder.name + "' output 'features' (size " +
-                                        std::to_string(size) + ") is larger than its input: " +
-                                        "sensor '" + input.name + "' output 'observation' (size " +
-                                        std::to_string(observation) + ")");
+          encoder.Field(kind.size_key).range,
+          "encoder '" + encoder.name + "' output 'features' (size " + std::to_string(size) +
+              ") is larger than its input: " + "sensor '" + input.name +
+              "' output 'observation' (size " + std::to_string(observation) + ")");
       d.notes.push_back({input.range, "sensor '" + input.name + "' is defined here"});
       return -1;
     }
@@ -161,7 +150,7 @@ class GraphBuilder {
   lang::DiagnosticSink& sink_;
   const int errors_before_ = sink_.error_count();
   ComponentGraph graph_;
-  std::string world_type_;
+  WorldPorts world_ports_;
   int chain_end_ = -1;
 };
 
@@ -171,6 +160,12 @@ int ComponentGraph::Find(const std::string& name) const {
   for (size_t i = 0; i < nodes.size(); ++i)
     if (nodes[i].name == name) return static_cast<int>(i);
   return -1;
+}
+
+const GraphNode* ComponentGraph::FindKeyword(const std::string& keyword) const {
+  for (const GraphNode& node : nodes)
+    if (node.keyword == keyword) return &node;
+  return nullptr;
 }
 
 int ComponentGraph::OutputSize(const std::string& name, const std::string& port) const {

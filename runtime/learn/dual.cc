@@ -39,6 +39,11 @@ double SampleStd(const Eigen::VectorXd& v) {
 }
 
 void CheckFinite(const DualProblem& problem) {
+  if (!(problem.epsilon > 0.0) || !std::isfinite(problem.epsilon) || !(problem.ridge >= 0.0)) {
+    throw std::invalid_argument("learn.dual: epsilon = " + std::to_string(problem.epsilon) +
+                                " and ridge = " + std::to_string(problem.ridge) +
+                                ": need epsilon > 0 and ridge >= 0");
+  }
   for (Eigen::Index i = 0; i < problem.rewards.size(); ++i) {
     if (!std::isfinite(problem.rewards[i])) {
       throw NumericalError("learn.dual", "non-finite reward at transition " + std::to_string(i));

@@ -3,18 +3,23 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
+#include <limits>
 #include <string>
+
+#include "runtime/core/enum_names.h"
 
 namespace srl::runtime::learn {
 
 /// The dual's data: Bellman-error matrix D (n x m), rewards r (n), KL bound and alpha ridge.
 /// g(eta, alpha) = eta eps + eta log((1/n) sum_i exp(delta_i/eta)) + (rho/2)||alpha||^2,
-/// delta = r + D alpha.
+/// delta = r + D alpha. epsilon has no default here: it is the learner's (NpRepsConfig), and a
+/// problem without one is rejected.
 struct DualProblem {
   Eigen::MatrixXd bellman;
   Eigen::VectorXd rewards;
-  double epsilon = 0.5;
-  double ridge = 1e-6;
+  double epsilon = std::numeric_limits<double>::quiet_NaN();
+  double ridge = 0.0;
 };
 
 /// Value and derivatives at one point. Derivatives are ordered (eta, alpha_1..alpha_m).
@@ -48,6 +53,9 @@ enum class HessianMode {
   kExact,          ///< value, gradient and the exact dense Hessian
   kLimitedMemory,  ///< Ipopt's L-BFGS: value and gradient only
 };
+constexpr std::array<Spelling<HessianMode>, 2> Spellings(HessianMode) {
+  return {{{HessianMode::kExact, "exact"}, {HessianMode::kLimitedMemory, "limited_memory"}}};
+}
 
 struct DualSolverOptions {
   HessianMode hessian = HessianMode::kExact;

@@ -5,7 +5,10 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <array>
 #include <vector>
+
+#include "runtime/core/enum_names.h"
 
 namespace srl::runtime::learn {
 
@@ -28,6 +31,9 @@ enum class RepresenterSet {
   kAll,     ///< every x_i and the last x' of each roll-out: m = n + R (exact)
   kStates,  ///< every x_i only: m = n (cheaper)
 };
+constexpr std::array<Spelling<RepresenterSet>, 2> Spellings(RepresenterSet) {
+  return {{{RepresenterSet::kAll, "all"}, {RepresenterSet::kStates, "states"}}};
+}
 
 /// The representer states, m x d: x, then (kAll) the last x' of each roll-out in order.
 Eigen::MatrixXd RepresenterStates(const Eigen::MatrixXd& x, const Eigen::MatrixXd& x_next,

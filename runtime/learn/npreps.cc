@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "runtime/core/config_problems.h"
 #include "runtime/core/errors.h"
 #include "runtime/core/random.h"
 #include "runtime/learn/embedding_cv.h"
@@ -154,93 +155,29 @@ void RecordDual(const DualSolution& solution, UpdateReport& report) {
 
 }  // namespace
 
-std::string_view ToString(RepresenterSet set) {
-  return set == RepresenterSet::kAll ? "all" : "states";
-}
-std::string_view ToString(HessianMode mode) {
-  return mode == HessianMode::kExact ? "exact" : "limited_memory";
-}
-std::string_view ToString(PolicyFitMethod method) {
-  return method == PolicyFitMethod::kHeldOut ? "heldout" : "evidence";
-}
-std::optional<RepresenterSet> ParseRepresenterSet(std::string_view text) {
-  if (text == "all") return RepresenterSet::kAll;
-  if (text == "states") return RepresenterSet::kStates;
-  return std::nullopt;
-}
-std::optional<HessianMode> ParseHessianMode(std::string_view text) {
-  if (text == "exact") return HessianMode::kExact;
-  if (text == "limited_memory") return HessianMode::kLimitedMemory;
-  return std::nullopt;
-}
-std::optional<PolicyFitMethod> ParsePolicyFitMethod(std::string_view text) {
-  if (text == "heldout") return PolicyFitMethod::kHeldOut;
-  if (text == "evidence") return PolicyFitMethod::kEvidence;
-  return std::nullopt;
-}
-
-std::string_view ToString(PolicyTarget target) {
-  return target == PolicyTarget::kSampled ? "sampled" : "clipped";
-}
-std::string_view ToString(PolicyWeightScale scale) {
-  return scale == PolicyWeightScale::kMax ? "max" : "mean";
-}
-std::optional<PolicyTarget> ParsePolicyTarget(std::string_view text) {
-  if (text == "sampled") return PolicyTarget::kSampled;
-  if (text == "clipped") return PolicyTarget::kClipped;
-  return std::nullopt;
-}
-std::optional<PolicyWeightScale> ParsePolicyWeightScale(std::string_view text) {
-  if (text == "max") return PolicyWeightScale::kMax;
-  if (text == "mean") return PolicyWeightScale::kMean;
-  return std::nullopt;
-}
-
-std::string_view ToString(PolicyMeanRange range) {
-  return range == PolicyMeanRange::kBounded ? "bounded" : "free";
-}
-std::optional<PolicyMeanRange> ParsePolicyMeanRange(std::string_view text) {
-  if (text == "free") return PolicyMeanRange::kFree;
-  if (text == "bounded") return PolicyMeanRange::kBounded;
-  return std::nullopt;
-}
-
-std::string_view ToString(PolicyKind kind) { return kind == PolicyKind::kGp ? "gp" : "rff"; }
-std::optional<PolicyKind> ParsePolicyKind(std::string_view text) {
-  if (text == "rff") return PolicyKind::kRff;
-  if (text == "gp") return PolicyKind::kGp;
-  return std::nullopt;
-}
-
-std::string_view ToString(WarmStart start) { return start == WarmStart::kOn ? "on" : "off"; }
-std::optional<WarmStart> ParseWarmStart(std::string_view text) {
-  if (text == "off") return WarmStart::kOff;
-  if (text == "on") return WarmStart::kOn;
-  return std::nullopt;
-}
+std::string_view ToString(RepresenterSet set) { return EnumName(set); }
+std::optional<RepresenterSet> ParseRepresenterSet(std::string_view text) { return EnumFromName<RepresenterSet>(text); }
+std::string_view ToString(HessianMode mode) { return EnumName(mode); }
+std::optional<HessianMode> ParseHessianMode(std::string_view text) { return EnumFromName<HessianMode>(text); }
+std::string_view ToString(PolicyFitMethod method) { return EnumName(method); }
+std::optional<PolicyFitMethod> ParsePolicyFitMethod(std::string_view text) { return EnumFromName<PolicyFitMethod>(text); }
+std::string_view ToString(PolicyTarget target) { return EnumName(target); }
+std::optional<PolicyTarget> ParsePolicyTarget(std::string_view text) { return EnumFromName<PolicyTarget>(text); }
+std::string_view ToString(PolicyWeightScale scale) { return EnumName(scale); }
+std::optional<PolicyWeightScale> ParsePolicyWeightScale(std::string_view text) { return EnumFromName<PolicyWeightScale>(text); }
+std::string_view ToString(PolicyMeanRange range) { return EnumName(range); }
+std::optional<PolicyMeanRange> ParsePolicyMeanRange(std::string_view text) { return EnumFromName<PolicyMeanRange>(text); }
+std::string_view ToString(PolicyKind kind) { return EnumName(kind); }
+std::optional<PolicyKind> ParsePolicyKind(std::string_view text) { return EnumFromName<PolicyKind>(text); }
+std::string_view ToString(WarmStart start) { return EnumName(start); }
+std::optional<WarmStart> ParseWarmStart(std::string_view text) { return EnumFromName<WarmStart>(text); }
 
 std::vector<std::string> NpRepsConfig::Validate() const {
-  std::vector<std::string> out;
-  auto positive = [&](const char* key, double value) {
-    if (!(value > 0.0))
-      out.push_back(std::string(key) + " = " + std::to_string(value) + ": must be > 0");
-  };
-  positive("epsilon", epsilon);
-  positive("state_bandwidth", state_bandwidth_scale);
-  positive("lambda_min", lambda_min);
-  positive("initial_std", initial_std_fraction);
-  positive("noise_floor", noise_floor_fraction);
+  std::vector<std::string> problems = CheckFields(*this);
   if (!(lambda_max >= lambda_min)) {
-    out.push_back("lambda_max = " + std::to_string(lambda_max) + ": must be >= lambda_min");
+    problems.push_back("lambda_max = " + std::to_string(lambda_max) + ": must be >= lambda_min");
   }
-  if (!(ridge >= 0.0)) out.push_back("ridge = " + std::to_string(ridge) + ": must be >= 0");
-  if (cv_representers < 1)
-    out.push_back("cv_representers = " + std::to_string(cv_representers) + ": must be >= 1");
-  if (cv_evaluations < 1)
-    out.push_back("cv_evaluations = " + std::to_string(cv_evaluations) + ": must be >= 1");
-  if (rff_features < 1)
-    out.push_back("rff_features = " + std::to_string(rff_features) + ": must be >= 1");
-  return out;
+  return problems;
 }
 
 UpdateResult NpRepsUpdate(const NpRepsConfig& config, const SampleBatch& batch,

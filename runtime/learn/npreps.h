@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -11,6 +12,8 @@
 #include <string_view>
 #include <vector>
 
+#include "lang/key_decl.h"
+#include "runtime/core/enum_names.h"
 #include "runtime/learn/dual.h"
 #include "runtime/learn/embedding.h"
 #include "runtime/learn/kernels.h"
@@ -44,55 +47,107 @@ enum class WarmStart {
   kOff,
   kOn,
 };
+constexpr std::array<Spelling<WarmStart>, 2> Spellings(WarmStart) {
+  return {{{WarmStart::kOn, "on"}, {WarmStart::kOff, "off"}}};
+}
 /// warm_start = off | on.
 std::string_view ToString(WarmStart start);
 std::optional<WarmStart> ParseWarmStart(std::string_view text);
 
-/// Learner settings; comments name the language key. Defaults: docs/algorithms.md 10.
+/// Learner settings, the keys of `learner npreps` (declared in Visit). Defaults:
+/// docs/algorithms.md 10. The roll-out counts and the window are the run loop's; NpRepsUpdate
+/// reads the rest.
 struct NpRepsConfig {
-  double epsilon = 0.5;                                // epsilon: KL bound
-  RepresenterSet representers = RepresenterSet::kAll;  // representers
-  double state_bandwidth_scale = 1.0;                  // state_bandwidth: c_s of the median rule
-  int cv_representers = 300;                           // cv_representers
-  int cv_evaluations = 150;                            // cv_evaluations
-  double lambda_min = 1e-6;                            // lambda_min
-  double lambda_max = 10.0;                            // lambda_max
-  double ridge = 1e-6;                                 // ridge: rho on ||alpha||^2
-  HessianMode hessian = HessianMode::kExact;           // hessian
-  int rff_features = 300;                              // rff_features
-  PolicyFitMethod policy_fit = PolicyFitMethod::kHeldOut;  // policy_fit
-  double initial_std_fraction = 1.0;                       // initial_std: sigma0 / u_max
-  double noise_floor_fraction = 1e-3;                      // noise_floor: sigma_n floor / u_max
-  PolicyTarget policy_target = PolicyTarget::kSampled;     // policy_target
-  PolicyWeightScale policy_weights = PolicyWeightScale::kMean;  // policy_weights
-  PolicyMeanRange policy_mean = PolicyMeanRange::kFree;         // policy_mean
-  PolicyKind policy = PolicyKind::kRff;                         // policy
-  WarmStart warm_start = WarmStart::kOn;                        // warm_start
+  double epsilon = 0.5;  // KL bound
+  int initial_rollouts = 30;
+  int rollouts = 10;  // per iteration
+  int keep = 3;       // iterations in the data window
+  RepresenterSet representers = RepresenterSet::kAll;
+  double state_bandwidth_scale = 1.0;  // c_s of the median rule
+  int cv_representers = 300;
+  int cv_evaluations = 150;
+  double lambda_min = 1e-6;
+  double lambda_max = 10.0;
+  double ridge = 1e-6;  // rho on ||alpha||^2
+  HessianMode hessian = HessianMode::kExact;
+  int rff_features = 300;
+  PolicyFitMethod policy_fit = PolicyFitMethod::kHeldOut;
+  double initial_std_fraction = 1.0;   // sigma0 / u_max
+  double noise_floor_fraction = 1e-3;  // sigma_n floor / u_max
+  PolicyTarget policy_target = PolicyTarget::kSampled;
+  PolicyWeightScale policy_weights = PolicyWeightScale::kMean;
+  PolicyMeanRange policy_mean = PolicyMeanRange::kFree;
+  PolicyKind policy = PolicyKind::kRff;
+  WarmStart warm_start = WarmStart::kOn;
 
   /// One message per problem ("epsilon = -1: must be > 0"); empty when valid.
   std::vector<std::string> Validate() const;
 
-  /// Calls v(key, field) for every field that the experiment language sets, in order.
+  /// The language keys of `learner npreps` (after `features`): v(declaration, member) for
+  /// each, in order.
   template <typename Visitor>
   void Visit(Visitor&& v) {
-    v("epsilon", epsilon);
-    v("representers", representers);
-    v("state_bandwidth", state_bandwidth_scale);
-    v("cv_representers", cv_representers);
-    v("cv_evaluations", cv_evaluations);
-    v("lambda_min", lambda_min);
-    v("lambda_max", lambda_max);
-    v("ridge", ridge);
-    v("hessian", hessian);
-    v("rff_features", rff_features);
-    v("policy_fit", policy_fit);
-    v("initial_std", initial_std_fraction);
-    v("noise_floor", noise_floor_fraction);
-    v("policy_target", policy_target);
-    v("policy_weights", policy_weights);
-    v("policy_mean", policy_mean);
-    v("policy", policy);
-    v("warm_start", warm_start);
+    using lang::Dimension;
+    using lang::KeyDecl;
+    v(KeyDecl("epsilon", "KL bound of each policy update").Positive(), epsilon);
+    v(KeyDecl("initial_rollouts", "roll-outs of the wide initial policy")
+          .In(Dimension::Rollouts())
+          .Min(1),
+      initial_rollouts);
+    v(KeyDecl("rollouts", "roll-outs collected per iteration").In(Dimension::Rollouts()).Min(1),
+      rollouts);
+    v(KeyDecl("keep", "data window: the most recent iterations kept")
+          .In(Dimension::Iterations())
+          .Min(1),
+      keep);
+    v(KeyDecl("representers", "value-function representers: all (x and x') or states (x only)"),
+      representers);
+    v(KeyDecl("state_bandwidth", "scale c_s of the median-rule state kernel bandwidth").Positive(),
+      state_bandwidth_scale);
+    v(KeyDecl("cv_representers", "representers evaluated by the embedding cross-validation")
+          .Min(1),
+      cv_representers);
+    v(KeyDecl("cv_evaluations", "Nelder-Mead evaluations of the embedding cross-validation")
+          .Min(1),
+      cv_evaluations);
+    v(KeyDecl("lambda_min", "lower bound of the embedding regulariser").Positive(), lambda_min);
+    v(KeyDecl("lambda_max", "upper bound of the embedding regulariser").Positive(), lambda_max);
+    v(KeyDecl("ridge", "ridge rho on the value-function weights alpha").NonNegative(), ridge);
+    v(KeyDecl("hessian", "Ipopt Hessian: exact or limited_memory"), hessian);
+    v(KeyDecl("rff_features", "random Fourier features of the policy").Min(1), rff_features);
+    v(KeyDecl("policy_fit", "policy hyper-parameters: heldout (2-fold CV) or evidence"),
+      policy_fit);
+    v(KeyDecl("initial_std", "std of the initial policy, as a fraction of the action limit")
+          .Fraction()
+          .Shown("100 %")
+          .Positive(),
+      initial_std_fraction);
+    v(KeyDecl("noise_floor", "smallest policy noise std, as a fraction of the action limit")
+          .Fraction()
+          .Shown("0.1 %")
+          .Min(0.0, false)
+          .Max(1.0),
+      noise_floor_fraction);
+    v(KeyDecl("policy_target",
+              "action the policy is regressed on: sampled (the policy's draw before clipping) or "
+              "clipped (what the world executed)"),
+      policy_target);
+    v(KeyDecl("policy_weights",
+              "scale of the policy regression's sample weights: mean (w = n p) or max "
+              "(largest weight 1, the papers' exp(delta / eta))"),
+      policy_weights);
+    v(KeyDecl("policy_mean",
+              "range of the policy's mean: free (the regression's mean) or bounded (clipped to "
+              "the action limit, so draws stay on both sides of it)"),
+      policy_mean);
+    v(KeyDecl("policy",
+              "acting policy: rff (random Fourier features, the papers' form) or gp (the exact "
+              "weighted GP it approximates, at the same hyper-parameters)"),
+      policy);
+    v(KeyDecl("warm_start",
+              "start of each update's two hyper-parameter searches: on (the previous update's "
+              "optima, smaller simplex, fewer evaluations) or off (median rule and fixed values)"),
+      warm_start);
   }
 };
 

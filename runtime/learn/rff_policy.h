@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -11,6 +12,8 @@
 
 #include "runtime/core/component.h"
 #include "runtime/core/random.h"
+
+#include "runtime/core/enum_names.h"
 
 namespace srl::runtime::learn {
 
@@ -143,6 +146,9 @@ enum class PolicyFitMethod {
   kHeldOut,   ///< weighted two-fold held-out log predictive density (default)
   kEvidence,  ///< type-II ML with the exact tempered evidence on all data
 };
+constexpr std::array<Spelling<PolicyFitMethod>, 2> Spellings(PolicyFitMethod) {
+  return {{{PolicyFitMethod::kHeldOut, "heldout"}, {PolicyFitMethod::kEvidence, "evidence"}}};
+}
 
 /// What the policy is regressed on: the action it drew (before the world clips it, as public
 /// REPS code does) or the clipped action the world executed.
@@ -150,6 +156,9 @@ enum class PolicyTarget {
   kSampled,
   kClipped,
 };
+constexpr std::array<Spelling<PolicyTarget>, 2> Spellings(PolicyTarget) {
+  return {{{PolicyTarget::kSampled, "sampled"}, {PolicyTarget::kClipped, "clipped"}}};
+}
 
 /// Scale of the sample weights in the policy regression: largest weight 1 (w_i =
 /// exp(delta_i / eta) with max delta = 0, the papers' form) or mean 1 (w = n p).
@@ -157,6 +166,9 @@ enum class PolicyWeightScale {
   kMax,
   kMean,
 };
+constexpr std::array<Spelling<PolicyWeightScale>, 2> Spellings(PolicyWeightScale) {
+  return {{{PolicyWeightScale::kMean, "mean"}, {PolicyWeightScale::kMax, "max"}}};
+}
 
 /// Range of the policy's mean: free (the regression's mean, which may lie beyond the action
 /// limit) or bounded (clipped to the limit before the draw).
@@ -164,6 +176,9 @@ enum class PolicyMeanRange {
   kFree,
   kBounded,
 };
+constexpr std::array<Spelling<PolicyMeanRange>, 2> Spellings(PolicyMeanRange) {
+  return {{{PolicyMeanRange::kFree, "free"}, {PolicyMeanRange::kBounded, "bounded"}}};
+}
 
 /// The acting policy of an update: the RFF approximation (the papers' form) or the exact
 /// weighted GP it stands for, with the hyper-parameters the RFF search chose.
@@ -171,6 +186,9 @@ enum class PolicyKind {
   kRff,
   kGp,
 };
+constexpr std::array<Spelling<PolicyKind>, 2> Spellings(PolicyKind) {
+  return {{{PolicyKind::kRff, "rff"}, {PolicyKind::kGp, "gp"}}};
+}
 
 struct RffPolicyOptions {
   int feature_count = 300;

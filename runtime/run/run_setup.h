@@ -9,8 +9,8 @@
 
 #include "lang/graph_spec.h"
 #include "runtime/core/component.h"
-#include "runtime/encode/encoder.h"
-#include "runtime/encode/schedule.h"
+#include "runtime/graph/component_graph.h"
+#include "runtime/kinds/catalog.h"
 #include "runtime/learn/npreps.h"
 
 namespace srl::runtime {
@@ -28,17 +28,9 @@ struct LoopSettings {
   int window_rollouts() const { return keep_iterations * rollouts_per_iteration; }
 };
 
-struct EncoderSetup {
-  encode::EncoderConfig config;
-  encode::ScheduleConfig schedule;
-  /// Trained once on exploration data that depends only on the encoder's configuration, so
-  /// every seed of an experiment gets the same encoder (as the paper shared one per type).
-  bool shared = true;
-  /// Seed of the shared training data and initial weights (a hash of world, sensor, encoder).
-  uint64_t shared_seed = 0;
-};
-
 struct RunSetup {
+  /// The compiled graph the components were built from (what `srl graph` draws).
+  ComponentGraph graph;
   std::string name;
   uint64_t seed = 0;
   LoopSettings loop;
@@ -54,9 +46,13 @@ struct RunSetup {
   int observation_image_rows = 0, observation_image_cols = 0;
 };
 
-/// Builds the components of `run`.
-/// @throws std::invalid_argument when a configuration is invalid for its component or the
-///         component has no implementation in this build (message names block and reason).
+/// Builds the components of a compiled graph, each by its kind's factory (the catalog).
+/// @throws std::invalid_argument when a configuration is invalid for its component (the
+///         message names block and reason).
+RunSetup BuildRunSetup(const ComponentGraph& graph);
+/// Compiles `run` (CompileGraph, as `srl check` does) and builds it.
+/// @throws std::invalid_argument with the compiler's diagnostics when the graph does not
+///         compile, or as above.
 RunSetup BuildRunSetup(const lang::RunSpec& run);
 
 /// Canonical text of one component's resolved fields (`key = value` lines, sorted by key).

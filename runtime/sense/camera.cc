@@ -173,22 +173,7 @@ class ImageCache {
 
 }  // namespace
 
-std::vector<std::string> CameraConfig::Validate() const {
-  ConfigProblems found;
-  found.Check(resolution_rows >= 1 && resolution_rows <= 4096, "resolution_rows", resolution_rows,
-              "must be in [1, 4096]");
-  found.Check(resolution_cols >= 1 && resolution_cols <= 4096, "resolution_cols", resolution_cols,
-              "must be in [1, 4096]");
-  found.Check(std::isfinite(blur_fraction) && blur_fraction > 0.0, "blur_fraction", blur_fraction,
-              "must be > 0");
-  found.Check(std::isfinite(pixel_noise_fraction) && pixel_noise_fraction >= 0.0,
-              "pixel_noise_fraction", pixel_noise_fraction, "must be >= 0");
-  found.Check(std::isfinite(rod_length_fraction) && rod_length_fraction > 0.0,
-              "rod_length_fraction", rod_length_fraction, "must be > 0");
-  found.Check(supersample >= 1 && supersample <= 64, "supersample", supersample,
-              "must be in [1, 64]");
-  return found.messages();
-}
+std::vector<std::string> CameraConfig::Validate() const { return CheckFields(*this); }
 
 double PendulumImageScale(const CameraConfig& config) {
   const double ratio = config.rod_length_fraction / config.blur_fraction;  // L / sigma
@@ -247,10 +232,7 @@ Image RenderPendulum(const CameraConfig& config, double theta) {
 
 Camera::Camera(const CameraConfig& config) : config_(config) { ThrowIfInvalid(config_); }
 
-int Camera::observation_size() const {
-  const int pixels = config_.resolution_rows * config_.resolution_cols;
-  return config_.difference ? 2 * pixels : pixels;
-}
+int Camera::observation_size() const { return config_.observation_size(); }
 
 Image Camera::Render(double theta) const {
   return config_.renderer == CameraRenderer::kOpenCv ? RenderPendulum(config_, theta)
@@ -322,9 +304,7 @@ Image Camera::DifferencePart(const Eigen::Ref<const Eigen::VectorXd>& observatio
 }
 
 std::optional<CameraRenderer> ParseCameraRenderer(std::string_view text) {
-  if (text == "analytic") return CameraRenderer::kAnalytic;
-  if (text == "opencv") return CameraRenderer::kOpenCv;
-  return std::nullopt;
+  return EnumFromName<CameraRenderer>(text);
 }
 
 }  // namespace srl::runtime

@@ -39,10 +39,7 @@ Eigen::VectorXd DriftPattern() {
 
 std::vector<std::string> TactileArrayConfig::Validate() const {
   ConfigProblems found;
-  found.Check(electrodes == kElectrodes, "electrodes", electrodes, "must be 19 (the fixed layout)");
-  found.Check(samples >= 1, "samples", samples, "must be >= 1");
-  found.NonNegative("noise_fraction", noise_fraction);
-  found.NonNegative("drift_fraction_per_s", drift_fraction_per_s);
+  for (std::string& message : CheckFields(*this)) found.Add(std::move(message));
   found.Check(std::isfinite(kernel_width_rad) && kernel_width_rad > 0.0, "kernel_width_rad",
               kernel_width_rad, "must be > 0");
   found.NonNegative("normal_gain_per_n", normal_gain_per_n);

@@ -7,19 +7,20 @@
 #include <string_view>
 #include <vector>
 
+#include "lang/key_decl.h"
 #include "runtime/core/component.h"
 
 namespace srl::runtime {
 
-/// Readings are in units of the electrode range [0, 1]. Comments name the language key;
-/// fields marked "not a language key" keep their defaults when built from an experiment file.
+/// Readings are in units of the electrode range [0, 1]. Visit declares the language keys; the
+/// other fields keep their defaults when built from an experiment file.
 struct TactileArrayConfig {
-  int electrodes = 19;  // electrodes: fixed by the layout
-  /// samples: per observation; must divide the world's samples per window (12). A reading
-  /// then uses the mean force of consecutive recorded samples and their mean contact point.
+  int electrodes = 19;  // fixed by the layout
+  /// Per observation; must divide the world's samples per window (12). A reading then uses
+  /// the mean force of consecutive recorded samples and their mean contact point.
   int samples = 12;
-  double noise_fraction = 0.01;         // noise: std of i.i.d. noise per reading
-  double drift_fraction_per_s = 0.001;  // drift: drift rate scale per second
+  double noise_fraction = 0.01;         // std of i.i.d. noise per reading
+  double drift_fraction_per_s = 0.001;  // drift rate scale per second
   // Not language keys: the skin model (docs/tactile.md).
   double kernel_width_rad = 0.45;      // angular std of the spatial kernel on the skin
   double normal_gain_per_n = 0.3;      // response to normal force under the kernel
@@ -30,13 +31,26 @@ struct TactileArrayConfig {
   /// One message per problem; empty when valid.
   std::vector<std::string> Validate() const;
 
-  /// Calls v(key, field) for every field that the experiment language sets, in order.
+  /// Values per observation: samples x electrodes.
+  int observation_size() const { return samples * electrodes; }
+
+  /// The language keys of `sensor tactile_array`: v(declaration, member) for each, in order.
   template <typename Visitor>
   void Visit(Visitor&& v) {
-    v("electrodes", electrodes);
-    v("samples", samples);
-    v("noise", noise_fraction);
-    v("drift", drift_fraction_per_s);
+    using lang::KeyDecl;
+    v(KeyDecl("electrodes", "electrodes of the fingertip (fixed by the sensor)").Min(19).Max(19),
+      electrodes);
+    v(KeyDecl("samples", "samples per control window in one observation").Min(1), samples);
+    v(KeyDecl("noise", "std of electrode noise, as a fraction of the range")
+          .Fraction()
+          .Shown("1 %")
+          .Unit(),
+      noise_fraction);
+    v(KeyDecl("drift", "electrode drift per second, as a fraction of the range")
+          .Fraction()
+          .Shown("0.1 %")
+          .Unit(),
+      drift_fraction_per_s);
   }
 };
 
@@ -64,7 +78,7 @@ class TactileArray : public Sensor {
   explicit TactileArray(const TactileArrayConfig& config);
 
   std::string_view kind() const override { return "tactile_array"; }
-  int observation_size() const override { return config_.samples * config_.electrodes; }
+  int observation_size() const override { return config_.observation_size(); }
   /// Reads only `now` (its contact samples are the window that led to it).
   /// @throws std::invalid_argument when `now` is not a tactile state or its number of contact
   ///         samples is not a multiple of config.samples.

@@ -22,9 +22,12 @@ class Pendulum : public Environment {
   /// @throws std::invalid_argument if config.Validate() reports problems.
   explicit Pendulum(const PendulumConfig& config);
 
+  static constexpr int kStateSize = 2;   // (theta, thetadot)
+  static constexpr int kActionSize = 1;  // torque
+
   std::string_view kind() const override { return "pendulum"; }
-  int state_size() const override { return 2; }
-  int action_size() const override { return 1; }
+  int state_size() const override { return kStateSize; }
+  int action_size() const override { return kActionSize; }
   std::vector<std::string> state_names() const override { return {"theta", "thetadot"}; }
   Eigen::VectorXd action_limit() const override;
   double dt_s() const override { return config_.dt_s; }

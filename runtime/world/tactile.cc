@@ -70,7 +70,7 @@ TactilePlatform::TactilePlatform(const TactileConfig& config) : config_(config) 
   }
 }
 
-int TactilePlatform::state_size() const { return tactile::StateSize(config_.samples_per_window); }
+int TactilePlatform::state_size() const { return config_.state_size(); }
 
 std::vector<std::string> TactilePlatform::state_names() const {
   std::vector<std::string> names = {"alpha",    "beta",     "alpha_rate", "beta_rate", "finger_x",

@@ -25,9 +25,11 @@ class TactilePlatform : public Environment {
   /// @throws std::invalid_argument if config.Validate() reports problems.
   explicit TactilePlatform(const TactileConfig& config);
 
+  static constexpr int kActionSize = 2;  // increments of the desired (x, y)
+
   std::string_view kind() const override { return "tactile"; }
   int state_size() const override;
-  int action_size() const override { return 2; }
+  int action_size() const override { return kActionSize; }
   std::vector<std::string> state_names() const override;
   Eigen::VectorXd action_limit() const override;
   double dt_s() const override { return config_.control_window_s; }

@@ -2,9 +2,9 @@
 
 #include <cmath>
 #include <numeric>
-#include <sstream>
 
 #include "runtime/core/config_problems.h"
+#include "runtime/world/tactile_state.h"
 
 namespace srl::runtime {
 
@@ -22,26 +22,16 @@ TactileConfig TactileConfig::ForSensorSamples(int sensor_samples) const {
   return config;
 }
 
+int TactileConfig::state_size() const { return tactile::StateSize(samples_per_window); }
+
 std::vector<std::string> TactileConfig::Validate() const {
   ConfigProblems found;
-  found.Check(reset_probability >= 0.0 && reset_probability <= 1.0, "reset_probability",
-              reset_probability, "must be in [0, 1]");
-  found.Positive("control_window_s", control_window_s);
-  found.Positive("substep_rate_hz", substep_rate_hz);
+  for (std::string& message : CheckFields(*this)) found.Add(std::move(message));
   found.Check(std::isfinite(control_window_s * substep_rate_hz) &&
                   control_window_s * substep_rate_hz <= 1e6,
-              "substep_rate_hz", substep_rate_hz, "must give at most 1e6 substeps per window");
-  found.Positive("max_increment_m", max_increment_m);
-  found.NonNegative("initial_tilt_rad", initial_tilt_rad);
-  found.Check(initial_tilt_rad < max_tilt_rad, "initial_tilt_rad", initial_tilt_rad,
+              "substep_rate", substep_rate_hz, "must give at most 1e6 substeps per window");
+  found.Check(initial_tilt_rad < max_tilt_rad, "initial_tilt", initial_tilt_rad,
               "must be below max_tilt_rad");
-  found.Positive("fingertip_diameter_m", fingertip_diameter_m);
-  found.NonNegative("preload_n", preload_n);
-  found.Positive("pole_height_m", pole_height_m);
-  found.NonNegative("spring_nm_per_rad", spring_nm_per_rad);
-  found.NonNegative("damping_nms", damping_nms);
-  found.NonNegative("joint_friction_nm", joint_friction_nm);
-  found.Check(max_steps >= 1, "max_steps", max_steps, "must be >= 1");
   found.Check(samples_per_window >= 1, "samples_per_window", samples_per_window, "must be >= 1");
   found.Positive("pole_mass_kg", pole_mass_kg);
   found.Positive("pole_radius_m", pole_radius_m);

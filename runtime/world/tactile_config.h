@@ -2,27 +2,30 @@
 // end-effector resting on a pole that tilts in roll and pitch on a sprung platform.
 #pragma once
 
+#include <numbers>
 #include <string>
 #include <vector>
+
+#include "lang/key_decl.h"
 
 namespace srl::runtime {
 
 /// SI units throughout; defaults follow the paper, III-A where it gives a value, otherwise they
-/// are the simulation's own choices (docs/tactile.md). Comments name the language key; fields
-/// marked "not a language key" keep their defaults when built from an experiment file.
+/// are the simulation's own choices (docs/tactile.md). Visit declares the language keys; the
+/// other fields keep their defaults when built from an experiment file.
 struct TactileConfig {
-  double reset_probability = 0.05;  // reset_probability
-  double control_window_s = 0.033;  // control_window: the desired position is held this long
-  double substep_rate_hz = 2800.0;  // substep_rate: Bullet steps per second inside the window
-  double max_increment_m = 0.001;   // max_increment: |action| per axis is clipped to this
-  double initial_tilt_rad = 0.0872664625997164788;  // initial_tilt: 5 deg
-  double fingertip_diameter_m = 0.015;              // fingertip_diameter
-  double preload_n = 1.0;                           // preload: normal force on the upright pole
-  double pole_height_m = 0.1;                       // pole_height: pivot to top surface
-  double spring_nm_per_rad = 0.5;                   // spring: torsional, per joint axis
-  double damping_nms = 0.01;                        // damping: viscous, per joint axis
-  double joint_friction_nm = 0.002;                 // joint_friction: Coulomb, per joint axis
-  int max_steps = 1000;                             // max_steps
+  double reset_probability = 0.05;
+  double control_window_s = 0.033;  // the desired position is held this long
+  double substep_rate_hz = 2800.0;  // Bullet steps per second inside the window
+  double max_increment_m = 0.001;   // |action| per axis is clipped to this
+  double initial_tilt_rad = 5.0 * std::numbers::pi / 180.0;
+  double fingertip_diameter_m = 0.015;
+  double preload_n = 1.0;            // normal force on the upright pole
+  double pole_height_m = 0.1;        // pivot to top surface
+  double spring_nm_per_rad = 0.5;    // torsional, per joint axis
+  double damping_nms = 0.01;         // viscous, per joint axis
+  double joint_friction_nm = 0.002;  // Coulomb, per joint axis
+  int max_steps = 1000;
 
   // Not language keys: the rest of the scene.
   int samples_per_window = 12;        // contact samples recorded per control window
@@ -54,21 +57,67 @@ struct TactileConfig {
   /// Non-positive or over 1000 `sensor_samples` leave it unchanged (the sensor rejects them).
   TactileConfig ForSensorSamples(int sensor_samples) const;
 
-  /// Calls v(key, field) for every field that the experiment language sets, in order.
+  /// Values in a state: 13 for the pose, fingertip and time, 6 per contact sample.
+  int state_size() const;
+
+  /// The language keys of `world tactile`: v(declaration, member) for each, in order.
   template <typename Visitor>
   void Visit(Visitor&& v) {
-    v("reset_probability", reset_probability);
-    v("control_window", control_window_s);
-    v("substep_rate", substep_rate_hz);
-    v("max_increment", max_increment_m);
-    v("initial_tilt", initial_tilt_rad);
-    v("fingertip_diameter", fingertip_diameter_m);
-    v("preload", preload_n);
-    v("pole_height", pole_height_m);
-    v("spring", spring_nm_per_rad);
-    v("damping", damping_nms);
-    v("joint_friction", joint_friction_nm);
-    v("max_steps", max_steps);
+    using lang::Dimension;
+    using lang::KeyDecl;
+    v(KeyDecl("reset_probability", "probability of ending the roll-out after each step")
+          .Fraction()
+          .Unit(),
+      reset_probability);
+    v(KeyDecl("control_window", "time the commanded position is held")
+          .In(Dimension::Time())
+          .Shown("33 ms")
+          .Positive(),
+      control_window_s);
+    v(KeyDecl("substep_rate", "physics rate inside the control window")
+          .In(Dimension::Frequency())
+          .Shown("2.8 kHz")
+          .Positive(),
+      substep_rate_hz);
+    v(KeyDecl("max_increment", "largest position increment per step and axis")
+          .In(Dimension::Length())
+          .Shown("1 mm")
+          .Positive(),
+      max_increment_m);
+    v(KeyDecl("initial_tilt", "initial pole tilt, in a uniformly random direction")
+          .In(Dimension::Angle())
+          .Shown("5 deg")
+          .NonNegative(),
+      initial_tilt_rad);
+    v(KeyDecl("fingertip_diameter", "diameter of the fingertip")
+          .In(Dimension::Length())
+          .Shown("15 mm")
+          .Positive(),
+      fingertip_diameter_m);
+    v(KeyDecl("preload", "contact force pressing the fingertip on the pole")
+          .In(Dimension::Force())
+          .Shown("1 N")
+          .NonNegative(),
+      preload_n);
+    v(KeyDecl("pole_height", "height of the pole above its joint")
+          .In(Dimension::Length())
+          .Shown("10 cm")
+          .Positive(),
+      pole_height_m);
+    v(KeyDecl("spring", "restoring stiffness of the platform joint (per radian)")
+          .In(Dimension::Torque())
+          .NonNegative(),
+      spring_nm_per_rad);
+    v(KeyDecl("damping", "viscous damping of the platform joint")
+          .In(Dimension::TorqueTime())
+          .NonNegative(),
+      damping_nms);
+    v(KeyDecl("joint_friction", "Coulomb friction torque of the platform joint")
+          .In(Dimension::Torque())
+          .NonNegative(),
+      joint_friction_nm);
+    v(KeyDecl("max_steps", "step limit of a roll-out (truncates)").In(Dimension::Steps()).Min(1),
+      max_steps);
   }
 };
 

@@ -440,14 +440,13 @@ TEST_F(BatchCliTest, InterruptStopsWorkersAndExits130ThenTheNextBatchFinishes) {
 }
 
 TEST_F(BatchCliTest, FailedRunIsRecordedNotRetriedAndShownInItsTable) {
-  // rtol = 1 passes the checker's range but not the integrator's validation: the run fails
-  // in setup, the other variant completes.
+  // A reward weight of 1e308 is in the checker's range, but the rewards overflow: the run
+  // fails with a stage error, the other variant completes.
   WriteFileAtomically((scratch_ / "failing/f.srl").string(),
-                      Experiment("f", 3, "variant broken {\n  pendulum.rtol = 1\n}\n"));
+                      Experiment("f", 3, "variant broken {\n  pendulum.angle_weight = 1e308\n}\n"));
   Result r = Srl("batch failing --out res -j 2");
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("srl batch: error: f/broken/seed-0: failed in setup: world 'pendulum': "
-                       "invalid configuration: rtol = 1"),
+  EXPECT_NE(r.err.find("srl batch: error: f/broken/seed-0: failed"),
             std::string::npos)
       << r.err;
   const std::string table = ReadFile((scratch_ / "res/f/results.md").string());

@@ -15,4 +15,5 @@ add_executable(fuzz_frontend fuzz_frontend.cc)
 target_compile_options(fuzz_frontend PRIVATE -fsanitize=fuzzer,${SRL_FUZZ_SANITIZERS}
                                              -fno-omit-frame-pointer -Wno-unknown-warning-option)
 target_link_options(fuzz_frontend PRIVATE -fsanitize=fuzzer,${SRL_FUZZ_SANITIZERS})
-target_link_libraries(fuzz_frontend PRIVATE srl_lang)
+# The component kinds' schemas come from the catalog (runtime/kinds).
+target_link_libraries(fuzz_frontend PRIVATE srl_lang srl_kinds)

@@ -15,6 +15,7 @@
 #include "lang/lexer.h"
 #include "lang/parser.h"
 #include "lang/source.h"
+#include "runtime/kinds/catalog.h"
 
 namespace srl::lang {
 namespace {
@@ -73,6 +74,11 @@ void CheckPhase(const ast::File& tree) {
 
 }  // namespace
 }  // namespace srl::lang
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  srl::runtime::InstallComponentKinds();
+  return 0;
+}
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace srl::lang;

@@ -206,7 +206,7 @@ learner npreps { features = camera   epsilon = 0 }
   EXPECT_EQ(Messages(), (std::vector<std::string>{
                             "'seeds' must be in [1, 1000], got 0",
                             "'dt' expects a time (s), not a mass (kg)",
-                            "'blur' must be in [0, 1], got 2",
+                            "'blur' must be in (0, 1], got 2",
                             "'epsilon' must be > 0, got 0",
                         }));
 }

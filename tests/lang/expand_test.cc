@@ -113,7 +113,7 @@ TEST(ExpandTest, HugeExpansionsAreRejectedWithoutExpanding) {
   // 1000 seeds x 10^8 sweep points: an error, computed without building any run.
   std::vector<std::string> overrides = {"experiment.seeds=1000"};
   const char* keys[] = {"pendulum.angle_weight", "pendulum.velocity_weight",
-                        "pendulum.action_weight", "pendulum.rtol"};
+                        "pendulum.action_weight", "pendulum.atol"};
   for (const char* key : keys) {
     overrides.push_back(std::string(key) +
                         "=[1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, "

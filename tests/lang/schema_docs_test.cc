@@ -35,7 +35,7 @@ TEST(SchemaDocsTest, ReferenceShowsUnitsDefaultsAndRanges) {
   const std::string md = SchemaReferenceMarkdown();
   EXPECT_NE(md.find("| `dt` | number | s | `50 ms` | > 0 s |"), std::string::npos);
   EXPECT_NE(md.find("| `input` | reference to a sensor |  | required |"), std::string::npos);
-  EXPECT_NE(md.find("| `blur` | number | fraction or % | `20 %` | in [0, 1] |"), std::string::npos);
+  EXPECT_NE(md.find("| `blur` | number | fraction or % | `20 %` | in (0, 1] |"), std::string::npos);
 }
 
 TEST(SchemaDocsTest, KeysAreTheAgreedList) {

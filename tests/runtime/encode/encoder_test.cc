@@ -3,6 +3,8 @@
 // NaN detection. Networks are kept small or trained for few epochs to stay fast (sizes below).
 #include "runtime/encode/encoder.h"
 
+#include "runtime/encode/encoder_keys.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/SVD>
@@ -395,14 +397,17 @@ TEST_F(EncoderTest, WeightsAreNormalisedToMeanOne) {
   EXPECT_THROW(b->Train(doubled, config.training, rng_b), std::invalid_argument);
 }
 
-TEST(EncoderConfigTest, VisitListsTheLanguageKeysInOrder) {
-  EncoderConfig config;
+TEST(EncoderConfigTest, KeysOfEachKindInOrderAndItsDefaults) {
   std::vector<std::string> keys;
-  config.Visit([&](std::string_view key, auto&) { keys.emplace_back(key); });
-  EXPECT_EQ(keys,
-            (std::vector<std::string>{"hidden", "latent", "components", "corruption", "dynamics",
-                                      "decoder_sigma", "fixed_sigma", "learning_rate", "epochs",
-                                      "batch_size", "validation", "patience"}));
+  VaeKeys vae;
+  vae.Visit([&](const lang::KeyDecl& key, auto&...) { keys.push_back(key.name()); });
+  EXPECT_EQ(keys, (std::vector<std::string>{"hidden", "latent", "dynamics", "decoder_sigma",
+                                            "learning_rate", "epochs", "batch_size", "validation",
+                                            "patience", "retrain", "window", "retrain_from",
+                                            "recency_weights", "shared"}));
+  EXPECT_EQ(DaeKeys{}.latent, 10);
+  EXPECT_EQ(VaeKeys{}.latent, 5);
+  EncoderConfig config;
   EXPECT_EQ(config.HiddenSizes(), std::vector<int>{512});
   config.kind = EncoderKind::kDae;
   EXPECT_EQ(config.HiddenSizes(), (std::vector<int>{120, 50}));

@@ -122,6 +122,7 @@ TEST(DualSubspaceTest, SlackKlBoundIsAcceptedAtEtasLowerBound) {
     DualProblem problem;
     problem.bellman = 0.3 * RandomMatrix(7, 30, 60);
     problem.rewards = RandomMatrix(8, 30, 1);
+    problem.epsilon = 0.5;
     problem.ridge = ridge;
     const DualSolverOptions options;
     const DualSolution s = SolveDual(problem, options);

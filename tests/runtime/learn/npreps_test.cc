@@ -287,14 +287,16 @@ TEST(NpRepsTest, ConfigValidatesAndNamesParse) {
   config.rff_features = 0;
   const std::vector<std::string> problems = config.Validate();
   ASSERT_EQ(problems.size(), 2u);
-  EXPECT_NE(problems[0].find("lambda_max"), std::string::npos);
+  EXPECT_EQ(problems[0], "rff_features = 0: must be >= 1");
+  EXPECT_NE(problems[1].find("lambda_max"), std::string::npos);
   EXPECT_EQ(ParseHessianMode(ToString(HessianMode::kLimitedMemory)), HessianMode::kLimitedMemory);
   EXPECT_EQ(ParseRepresenterSet("states"), RepresenterSet::kStates);
   EXPECT_EQ(ParsePolicyFitMethod("evidence"), PolicyFitMethod::kEvidence);
   EXPECT_EQ(ParsePolicyFitMethod("ml"), std::nullopt);
   std::vector<std::string> keys;
-  config.Visit([&](const char* key, auto&) { keys.push_back(key); });
-  EXPECT_EQ(keys, (std::vector<std::string>{"epsilon", "representers", "state_bandwidth",
+  config.Visit([&](const lang::KeyDecl& key, auto&) { keys.push_back(key.name()); });
+  EXPECT_EQ(keys, (std::vector<std::string>{"epsilon", "initial_rollouts", "rollouts", "keep",
+                                            "representers", "state_bandwidth",
                                             "cv_representers", "cv_evaluations", "lambda_min",
                                             "lambda_max", "ridge", "hessian", "rff_features",
                                             "policy_fit", "initial_std", "noise_floor",

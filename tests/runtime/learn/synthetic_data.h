@@ -124,6 +124,8 @@ inline DualProblem KernelDualOf(const SampleBatch& batch, const UpdateReport& re
   DualProblem problem;
   problem.bellman = BellmanErrorMatrix(embedding, blocks, batch.gamma);
   problem.rewards = batch.rewards;
+  problem.epsilon = NpRepsConfig{}.epsilon;
+  problem.ridge = NpRepsConfig{}.ridge;
   return problem;
 }
 

@@ -40,7 +40,7 @@ TEST(TactileConfigTest, ValidateNamesFieldAndConstraint) {
   const std::vector<std::string> problems = config.Validate();
   ASSERT_EQ(problems.size(), 2u);
   EXPECT_EQ(problems[0], "reset_probability = 1.5: must be in [0, 1]");
-  EXPECT_EQ(problems[1], "preload_n = -1: must be >= 0");
+  EXPECT_EQ(problems[1], "preload = -1: must be >= 0 N");  // the language key and unit
   EXPECT_THROW(TactilePlatform{config}, std::invalid_argument);
 }
 

@@ -1,4 +1,4 @@
-#include "runtime/run/spec_reader.h"
+#include "runtime/kinds/field_visitors.h"
 
 #include <gtest/gtest.h>
 
@@ -6,10 +6,13 @@
 
 #include "lang/frontend.h"
 #include "lang/schema.h"
+#include "runtime/learn/npreps.h"
+#include "runtime/sense/camera_config.h"
 #include "runtime/sense/tactile_array.h"
+#include "runtime/world/pendulum_config.h"
 #include "runtime/world/tactile_config.h"
 
-namespace srl::runtime {
+namespace srl::runtime::kinds {
 namespace {
 
 // Every schema key of a block, except those the run wires itself (references, roll-out
@@ -52,8 +55,7 @@ TEST_F(SpecReaderTest, PendulumCameraAndLearnerReadExactlyTheirSchemaKeys) {
   const lang::ComponentSpec* camera = run.Find("camera");
   ASSERT_NE(camera, nullptr);
   ExpectVisitCoversSchema<CameraConfig>(*camera, {"sees"});
-  ExpectVisitCoversSchema<learn::NpRepsConfig>(
-      run.Only("learner"), {"features", "initial_rollouts", "rollouts", "keep"});
+  ExpectVisitCoversSchema<learn::NpRepsConfig>(run.Only("learner"), {"features"});
 }
 
 TEST_F(SpecReaderTest, TactileWorldAndSensorReadExactlyTheirSchemaKeys) {
@@ -80,4 +82,4 @@ TEST_F(SpecReaderTest, ValuesArriveInSiUnits) {
 }
 
 }  // namespace
-}  // namespace srl::runtime
+}  // namespace srl::runtime::kinds

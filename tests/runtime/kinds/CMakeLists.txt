@@ -1,0 +1,1 @@
+srl_add_module_tests(NAME srl_kinds_tests LIBS srl_kinds srl_run)
