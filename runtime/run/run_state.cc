@@ -3,6 +3,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "runtime/core/binary_io.h"
 #include "runtime/core/random.h"
 
 namespace srl::runtime {
@@ -15,71 +16,8 @@ constexpr char kMagic[8] = {'S', 'R', 'L', 'C', 'K', 'P', 'T', '1'};
 constexpr uint32_t kFormatVersion = 3;
 constexpr uint32_t kOldestReadableVersion = 2;
 
-class Writer {
- public:
-  template <typename T>
-  void Put(const T& value) {
-    static_assert(std::is_trivially_copyable_v<T>);
-    bytes_.append(reinterpret_cast<const char*>(&value), sizeof(T));
-  }
-  void PutString(const std::string& text) {
-    Put<uint64_t>(text.size());
-    bytes_ += text;
-  }
-  void PutMatrix(const Eigen::MatrixXd& m) {
-    Put<int64_t>(m.rows());
-    Put<int64_t>(m.cols());
-    if (m.size() > 0) bytes_.append(reinterpret_cast<const char*>(m.data()), sizeof(double) * m.size());
-  }
-  std::string& bytes() { return bytes_; }
-
- private:
-  std::string bytes_;
-};
-
-class Reader {
- public:
-  explicit Reader(std::string_view bytes) : bytes_(bytes) {}
-  template <typename T>
-  T Get() {
-    T value;
-    Need(sizeof(T));
-    std::memcpy(&value, bytes_.data() + pos_, sizeof(T));
-    pos_ += sizeof(T);
-    return value;
-  }
-  std::string GetString() {
-    const uint64_t size = Get<uint64_t>();
-    Need(size);
-    std::string text(bytes_.substr(pos_, size));
-    pos_ += size;
-    return text;
-  }
-  Eigen::MatrixXd GetMatrix() {
-    const int64_t rows = Get<int64_t>(), cols = Get<int64_t>();
-    if (rows < 0 || cols < 0 || (cols > 0 && rows > (int64_t{1} << 40) / cols)) Fail();
-    Need(sizeof(double) * rows * cols);
-    Eigen::MatrixXd m(rows, cols);
-    // An empty matrix has no data pointer, and memcpy's may not be null even for 0 bytes (the
-    // compiler may then drop the null check in Eigen's aligned free).
-    if (m.size() > 0) std::memcpy(m.data(), bytes_.data() + pos_, sizeof(double) * m.size());
-    pos_ += sizeof(double) * m.size();
-    return m;
-  }
-  bool at_end() const { return pos_ == bytes_.size(); }
-
- private:
-  void Need(uint64_t size) const {
-    if (size > bytes_.size() - pos_) Fail();
-  }
-  [[noreturn]] static void Fail() { throw std::out_of_range("truncated checkpoint"); }
-
-  std::string_view bytes_;
-  size_t pos_ = 0;
-};
-
 // A column vector (an empty one is stored as 0 x 1).
-Eigen::VectorXd GetVector(Reader& r) {
+Eigen::VectorXd GetVector(BinaryReader& r) {
   const Eigen::MatrixXd m = r.GetMatrix();
   if (m.cols() != 1) throw std::runtime_error("search optimum is not a vector");
   return m.col(0);
@@ -100,8 +38,8 @@ Eigen::MatrixXd ReplayObservations(const Sensor& sensor, const Eigen::MatrixXd& 
 }
 
 std::string SerializeRunState(const RunState& state, uint64_t config_hash) {
-  Writer w;
-  w.bytes().append(kMagic, sizeof(kMagic));
+  BinaryWriter w;
+  w.PutBytes(std::string_view(kMagic, sizeof(kMagic)));
   w.Put<uint32_t>(kFormatVersion);
   w.Put<uint64_t>(config_hash);
   w.Put<int32_t>(state.completed_iterations);
@@ -151,7 +89,7 @@ bool DeserializeRunState(const std::string& bytes, uint64_t config_hash, const S
     return false;
   }
   try {
-    Reader r(payload.substr(sizeof(kMagic)));
+    BinaryReader r(payload.substr(sizeof(kMagic)));
     const uint32_t version = r.Get<uint32_t>();
     if (version < kOldestReadableVersion || version > kFormatVersion) {
       throw std::runtime_error("other format version");
@@ -199,7 +137,7 @@ bool DeserializeRunState(const std::string& bytes, uint64_t config_hash, const S
       loaded.cv_theta = GetVector(r);
       loaded.policy_theta = GetVector(r);
     }
-    if (!r.at_end()) throw std::runtime_error("trailing bytes");
+    if (!r.AtEnd()) throw std::runtime_error("trailing bytes");
     *state = std::move(loaded);
     return true;
   } catch (const std::exception& e) {
