@@ -1,6 +1,5 @@
 # End-to-end tests of the srl executable: exit codes, golden output, runs and resumption.
-srl_add_test(NAME srl_cli_tests SOURCES cli_test.cc include_root_test.cc LIBS srl_report srl_core
-             LABELS cli)
+srl_add_test(NAME srl_cli_tests SOURCES cli_test.cc include_root_test.cc LIBS srl_run LABELS cli)
 target_compile_definitions(srl_cli_tests PRIVATE SRL_BINARY="$<TARGET_FILE:srl>")
 add_dependencies(srl_cli_tests srl)
 

@@ -13,7 +13,10 @@
 #include <sstream>
 #include <thread>
 
+#include "lang/frontend.h"
 #include "runtime/core/atomic_file.h"
+#include "runtime/graph/component_graph.h"
+#include "runtime/run/run_setup.h"
 
 namespace {
 
@@ -171,6 +174,31 @@ TEST_F(CliTest, GraphPrintsDotWithPortSizes) {
   const Result r = Srl("graph experiments/tiny/vae.srl");
   EXPECT_EQ(r.exit_code, 0) << r.err;
   ExpectGolden(r.out, "tiny_vae.golden.dot");
+}
+
+// `srl check` and `srl graph` compile each run with CompileGraph; `srl run` builds its
+// components from the graph it compiles the same way (BuildRunSetup): for every experiment
+// of experiments/, the graph that `srl graph` draws is the one the run is built from.
+TEST_F(CliTest, GraphDrawsTheGraphTheRunIsBuiltFrom) {
+  int compared = 0;
+  for (const auto& entry : fs::recursive_directory_iterator("experiments")) {
+    const std::string path = entry.path().string();
+    if (entry.path().extension() != ".srl" || !srl::lang::DeclaresExperiment(path)) continue;
+    const Result r = Srl("graph " + path);
+    ASSERT_EQ(r.exit_code, 0) << path << ": " << r.err;
+    srl::lang::SourceSet sources;
+    srl::lang::DiagnosticSink sink;
+    const auto experiment = srl::lang::LoadExperiment(path, {}, sources, sink);
+    ASSERT_TRUE(experiment) << path;
+    const srl::runtime::RunSetup setup = srl::runtime::BuildRunSetup(experiment->runs.front());
+    EXPECT_EQ(srl::runtime::GraphToDot(setup.graph), r.out) << path;
+    EXPECT_EQ(setup.world->state_size(), setup.graph.nodes[0].outputs[0].size) << path;
+    EXPECT_EQ(setup.sensor->observation_size(),
+              setup.graph.OutputSize(setup.graph.FindKeyword("sensor")->name, "observation"))
+        << path;
+    ++compared;
+  }
+  EXPECT_GT(compared, 8);
 }
 
 TEST_F(CliTest, GraphReportsASizeMismatchNamingBothEnds) {
