@@ -4,123 +4,70 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "lang/key_decl.h"
 #include "lang/schema.h"
 
 namespace srl::lang {
 namespace {
 
-// Small builder so that each key reads as one line: name, type/default, range, doc.
-class Key {
- public:
-  Key(std::string name, std::string doc) {
-    field_.name = std::move(name);
-    field_.doc = std::move(doc);
-  }
-  Key& Number(double default_si, Dimension dimension = Dimension::None(), std::string shown = "") {
-    field_.type = ValueType::kNumber;
-    field_.dimension = dimension;
-    return Default(default_si, std::move(shown));
-  }
-  Key& Fraction(double default_value, std::string shown = "") {
-    field_.type = ValueType::kNumber;
-    field_.fraction = true;
-    return Default(default_value, std::move(shown));
-  }
-  Key& Integer(int64_t default_value, Dimension dimension = Dimension::None()) {
-    field_.type = ValueType::kInteger;
-    field_.dimension = dimension;
-    return Default(default_value, "");
-  }
-  Key& Bool(bool default_value) {
-    field_.type = ValueType::kBool;
-    return Default(default_value, "");
-  }
-  Key& Enum(std::vector<std::string> values) {  // the first value is the default
-    field_.type = ValueType::kEnum;
-    field_.enum_values = std::move(values);
-    return Default(field_.enum_values.front(), "");
-  }
-  Key& String(std::string default_value) {
-    field_.type = ValueType::kString;
-    return Default(std::move(default_value), "");
-  }
-  Key& Ref(std::vector<std::string> targets) {  // required: no default
-    field_.type = ValueType::kReference;
-    field_.reference_targets = std::move(targets);
-    return *this;
-  }
-  Key& OptionalRef(std::vector<std::string> targets) {
-    Ref(std::move(targets));
-    return Default(lang::Reference{}, "none");
-  }
-  Key& NumberList(std::vector<double> default_value) {
-    field_.type = ValueType::kNumberList;
-    return Default(std::move(default_value), "");
-  }
-  Key& IntegerList(std::vector<int64_t> default_value) {
-    field_.type = ValueType::kIntegerList;
-    return Default(std::move(default_value), "");
-  }
-  Key& Dims(std::vector<int64_t> default_value) {
-    field_.type = ValueType::kDims;
-    return Default(std::move(default_value), "");
-  }
-  Key& Min(double value, bool inclusive = true) {
-    field_.min = value;
-    field_.min_inclusive = inclusive;
-    return *this;
-  }
-  Key& Max(double value, bool inclusive = true) {
-    field_.max = value;
-    field_.max_inclusive = inclusive;
-    return *this;
-  }
-  Key& Positive() { return Min(0.0, false); }
-  Key& NonNegative() { return Min(0.0); }
-  Key& Unit() { return Min(0.0).Max(1.0); }  // a probability or fraction in [0, 1]
-  Key& NoSweep() {
-    field_.sweepable = false;
-    return *this;
-  }
-  operator FieldSchema() const { return field_; }
-
- private:
-  Key& Default(FieldValue::Storage value, std::string shown) {
-    FieldValue v;
-    v.type = field_.type;
-    v.value = std::move(value);
-    v.defaulted = true;
-    field_.default_value = std::move(v);
-    field_.default_text = std::move(shown);
-    return *this;
-  }
-  FieldSchema field_;
-};
+// A key of the language's own blocks: its declaration (name, doc, unit, range) with its type
+// and default, which component keys take from their config struct's members instead.
+FieldSchema Typed(const KeyDecl& key, ValueType type, FieldValue::Storage default_value) {
+  FieldSchema field = key.partial_schema();
+  field.type = type;
+  FieldValue v;
+  v.type = type;
+  v.value = std::move(default_value);
+  v.defaulted = true;
+  field.default_value = std::move(v);
+  return field;
+}
+FieldSchema Integer(const KeyDecl& key, int64_t value) {
+  return Typed(key, ValueType::kInteger, value);
+}
+FieldSchema Number(const KeyDecl& key, double value) {
+  return Typed(key, ValueType::kNumber, value);
+}
+FieldSchema String(const KeyDecl& key, std::string value = "") {
+  return Typed(key, ValueType::kString, std::move(value));
+}
+FieldSchema Enum(const KeyDecl& key, std::vector<std::string> values) {  // the first: default
+  FieldSchema field = Typed(key, ValueType::kEnum, values.front());
+  field.enum_values = std::move(values);
+  return field;
+}
+FieldSchema OptionalRef(const KeyDecl& key, std::vector<std::string> targets) {
+  FieldSchema field = Typed(key, ValueType::kReference, Reference{});
+  field.reference_targets = std::move(targets);
+  field.default_text = "none";
+  return field;
+}
 
 std::vector<FieldSchema> ExperimentKeys() {
   return {
-      Key("seeds", "number of independent runs (seeds) of every variant")
-          .Integer(5)
-          .Min(1)
-          .Max(1000)
-          .NoSweep(),
-      Key("seed", "base seed; run k gets a seed derived from it and k")
-          .Integer(1)
-          .NonNegative()
-          .NoSweep(),
-      Key("iterations", "policy updates per run").Integer(20).Min(1).Max(1000),
-      Key("description", "one line shown in tables and listings").String("").NoSweep(),
+      Integer(KeyDecl("seeds", "number of independent runs (seeds) of every variant")
+                  .Min(1)
+                  .Max(1000)
+                  .NoSweep(),
+              5),
+      Integer(KeyDecl("seed", "base seed; run k gets a seed derived from it and k")
+                  .NonNegative()
+                  .NoSweep(),
+              1),
+      Integer(KeyDecl("iterations", "policy updates per run").Min(1).Max(1000), 20),
+      String(KeyDecl("description", "one line shown in tables and listings").NoSweep()),
   };
 }
 
 std::vector<FieldSchema> EvaluateKeys() {
   return {
-      Key("rollouts", "evaluation roll-outs after each update (never used for learning)")
-          .Integer(100, Dimension::Rollouts())
-          .Min(1),
-      Key("seed", "fixed seed of the evaluation roll-outs").Integer(2016).NonNegative(),
-      Key("policy", "headline policy: stochastic (with exploration) or mean (both are logged)")
-          .Enum({"stochastic", "mean"}),
+      Integer(KeyDecl("rollouts", "evaluation roll-outs after each update (never used for learning)")
+                  .In(Dimension::Rollouts())
+                  .Min(1),
+              100),
+      Integer(KeyDecl("seed", "fixed seed of the evaluation roll-outs").NonNegative(), 2016),
+      Enum(KeyDecl("policy", "headline policy: stochastic (with exploration) or mean (both are logged)"),
+           {"stochastic", "mean"}),
   };
 }
 
@@ -134,24 +81,26 @@ std::vector<BlockSchema> LanguageBlocksAfter() {
       {"evaluate", "", EvaluateKeys(), "Evaluation of the policy after every update."},
       {"table",
        "",
-       {Key("kind", "learning summary, or how often the final mean policy reaches the goal")
-            .Enum({"summary", "goal"}),
-        Key("metric", "summary tables: final value, area under the curve, or both")
-            .Enum({"both", "final", "auc"}),
-        Key("within", "goal tables: goal distance counted as reached")
-            .Number(std::numbers::pi / 180.0, Dimension::Angle(), "1 deg")
-            .Positive(),
-        Key("min_steps", "goal tables: shorter roll-outs are not counted").Integer(10).Min(1),
-        Key("title", "table caption").String(""),
-        Key("paper", "what the paper reported for it").String("")},
+       {Enum(KeyDecl("kind", "learning summary, or how often the final mean policy reaches the goal"),
+             {"summary", "goal"}),
+        Enum(KeyDecl("metric", "summary tables: final value, area under the curve, or both"),
+             {"both", "final", "auc"}),
+        Number(KeyDecl("within", "goal tables: goal distance counted as reached")
+                   .In(Dimension::Angle())
+                   .Shown("1 deg")
+                   .Positive(),
+               std::numbers::pi / 180.0),
+        Integer(KeyDecl("min_steps", "goal tables: shorter roll-outs are not counted").Min(1), 10),
+        String(KeyDecl("title", "table caption")),
+        String(KeyDecl("paper", "what the paper reported for it"))},
        "A results table: one row per variant, mean and std over seeds."},
       {"figure",
        "",
-       {Key("kind", "learning curves or a latent-space view").Enum({"curves", "latent"}),
-        Key("title", "figure title").String(""),
-        Key("latent_of", "the variant whose latent space is shown (kind latent)")
-            .OptionalRef({"variant"}),
-        Key("paper", "what the paper reported for it").String("")},
+       {Enum(KeyDecl("kind", "learning curves or a latent-space view"), {"curves", "latent"}),
+        String(KeyDecl("title", "figure title")),
+        OptionalRef(KeyDecl("latent_of", "the variant whose latent space is shown (kind latent)"),
+                    {"variant"}),
+        String(KeyDecl("paper", "what the paper reported for it"))},
        "A figure of the experiment."},
       {"variant",
        "",

@@ -62,6 +62,20 @@ struct TrainingKeys {
   }
 };
 
+/// The keys both networks share: their shape and the latent transition.
+template <typename Visitor>
+void VisitShape(Visitor& v, std::vector<int>& hidden, int& latent) {
+  using lang::KeyDecl;
+  v(KeyDecl("hidden", "hidden layer sizes from the input towards the latent layer").Min(1),
+    hidden);
+  v(KeyDecl("latent", "latent dimensions d'").Min(1), latent);
+}
+template <typename Visitor>
+void VisitDynamics(Visitor& v, LatentDynamics& dynamics) {
+  v(lang::KeyDecl("dynamics", "none, or a linear latent transition reconstructing x_{t+1}"),
+    dynamics);
+}
+
 struct PcaKeys {
   int components = 5;
 
@@ -81,18 +95,14 @@ struct DaeKeys {
 
   template <typename Visitor>
   void Visit(Visitor&& v) {
-    using lang::KeyDecl;
-    v(KeyDecl("hidden", "hidden layer sizes from the input towards the latent layer").Min(1),
-      hidden);
-    v(KeyDecl("latent", "latent dimensions d'").Min(1), latent);
-    v(KeyDecl("corruption", "fraction of input pixels corrupted per training image")
+    VisitShape(v, hidden, latent);
+    v(lang::KeyDecl("corruption", "fraction of input pixels corrupted per training image")
           .Fraction()
           .Shown("20 %")
           .Min(0.0)
           .Max(1.0, false),
       corruption);
-    v(KeyDecl("dynamics", "none, or a linear latent transition reconstructing x_{t+1}"),
-      dynamics);
+    VisitDynamics(v, dynamics);
     training.Visit(v);
   }
 };
@@ -107,13 +117,9 @@ struct VaeKeys {
 
   template <typename Visitor>
   void Visit(Visitor&& v) {
-    using lang::KeyDecl;
-    v(KeyDecl("hidden", "hidden layer sizes from the input towards the latent layer").Min(1),
-      hidden);
-    v(KeyDecl("latent", "latent dimensions d'").Min(1), latent);
-    v(KeyDecl("dynamics", "none, or a linear latent transition reconstructing x_{t+1}"),
-      dynamics);
-    v(KeyDecl("decoder_sigma", "decoder variance: learned (a function of z) or constant"),
+    VisitShape(v, hidden, latent);
+    VisitDynamics(v, dynamics);
+    v(lang::KeyDecl("decoder_sigma", "decoder variance: learned (a function of z) or constant"),
       decoder_sigma);
     training.Visit(v);
   }
