@@ -407,6 +407,9 @@ TEST(EncoderConfigTest, KeysOfEachKindInOrderAndItsDefaults) {
                                             "recency_weights", "shared"}));
   EXPECT_EQ(DaeKeys{}.latent, 10);
   EXPECT_EQ(VaeKeys{}.latent, 5);
+  // EncoderConfig, the settings a program may also fill by hand, starts as the paper's VAE.
+  EXPECT_EQ(EncoderConfig{}.latent, VaeKeys{}.latent);
+  EXPECT_EQ(EncoderConfig{}.training.epochs, TrainingKeys{}.options.epochs);
   EncoderConfig config;
   EXPECT_EQ(config.HiddenSizes(), std::vector<int>{512});
   config.kind = EncoderKind::kDae;
