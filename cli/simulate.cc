@@ -1,17 +1,17 @@
-// `srl simulate FILE`: watch a world and its camera under a simple policy.
+// `srl simulate FILE`: watch a world and its sensor under a simple policy.
 #include <ostream>
 
 #include "cli/command.h"
 #include "cli/flags.h"
 #include "cli/load.h"
 #include "runtime/core/errors.h"
+#include "runtime/run/run_setup.h"
 #include "runtime/run/simulate.h"
 #include "runtime/run/simulate_tactile.h"
-#include "runtime/kinds/field_visitors.h"
-#include "runtime/sense/camera_config.h"
+#include "runtime/sense/camera.h"
 #include "runtime/sense/tactile_array.h"
-#include "runtime/world/pendulum_config.h"
-#include "runtime/world/tactile_config.h"
+#include "runtime/world/pendulum.h"
+#include "runtime/world/tactile.h"
 
 namespace srl::cli {
 namespace {
@@ -31,7 +31,7 @@ bool ParseNumberFlag(const ParsedFlags& flags, const std::string& name, double& 
 
 int SimulateTactileWorld(const Invocation& in, const ParsedFlags& flags,
                          const runtime::SimulateOptions& common, const LoadResult& loaded,
-                         const lang::RunSpec& run) {
+                         const runtime::TactilePlatform& world, const runtime::Sensor& sensor) {
   runtime::TactileSimulateOptions options;
   options.policy = common.policy;
   options.steps = flags.Value("steps") ? common.steps : options.steps;
@@ -42,16 +42,11 @@ int SimulateTactileWorld(const Invocation& in, const ParsedFlags& flags,
     in.err << "srl simulate: error: " << error << "\n";
     return kExitBadInput;
   }
-  const lang::ComponentSpec* sensor = nullptr;
-  for (const lang::ComponentSpec& c : run.components)
-    if (c.keyword == "sensor" && c.type == "tactile_array") sensor = &c;
+  const auto* array = dynamic_cast<const runtime::TactileArray*>(&sensor);
   options.output_dir = flags.Value("out").value_or("simulate/" + loaded.experiment->name);
   try {
     const runtime::SimulateSummary summary = runtime::SimulateTactile(
-        runtime::kinds::ReadConfig<runtime::TactileConfig>(run.Only("world")),
-        sensor ? runtime::kinds::ReadConfig<runtime::TactileArrayConfig>(*sensor)
-               : runtime::TactileArrayConfig{},
-        options);
+        world.config(), array ? array->config() : runtime::TactileArrayConfig{}, options);
     in.err << "simulated " << summary.steps << " steps in " << summary.rollouts
            << " roll-out(s) (" << summary.resets << " reset(s)), reward per step "
            << summary.reward_per_step << "\n";
@@ -113,21 +108,29 @@ int RunSimulate(const Invocation& in, const ParsedFlags& flags) {
   LoadResult loaded =
       LoadAndCompile(flags.positional[0], flags.Values("set"), includes, sources, in.err);
   if (!loaded.experiment) return kExitBadInput;
-  const lang::RunSpec& run = loaded.experiment->runs.front();
-  const lang::ComponentSpec& world = run.Only("world");
-  const lang::ComponentSpec* camera = nullptr;
-  for (const lang::ComponentSpec& c : run.components)
-    if (c.keyword == "sensor" && c.type == "camera") camera = &c;
-  if (world.type == "tactile") return SimulateTactileWorld(in, flags, options, loaded, run);
-  if (world.type != "pendulum") {
-    in.err << "srl simulate: error: world type '" << world.type
-           << "' cannot be simulated by this build yet\n";
+  // The world and sensor of the first run, built as `srl run` builds them: from the compiled
+  // graph, by their kinds' factories. The pictures are those of the world's simulator.
+  runtime::RunSetup setup;
+  try {
+    setup = runtime::BuildRunSetup(loaded.experiment->runs.front());
+  } catch (const std::invalid_argument& e) {
+    in.err << "srl simulate: error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  if (const auto* tactile = dynamic_cast<const runtime::TactilePlatform*>(setup.world.get())) {
+    return SimulateTactileWorld(in, flags, options, loaded, *tactile, *setup.sensor);
+  }
+  const auto* pendulum = dynamic_cast<const runtime::Pendulum*>(setup.world.get());
+  if (pendulum == nullptr) {
+    in.err << "srl simulate: error: world '" << setup.world->kind()
+           << "' has no simulation pictures in this build\n";
     return kExitRunFailed;
   }
   options.output_dir = flags.Value("out").value_or("simulate/" + loaded.experiment->name);
-  const runtime::PendulumConfig world_config = runtime::kinds::ReadConfig<runtime::PendulumConfig>(world);
-  const runtime::CameraConfig camera_config =
-      camera ? runtime::kinds::ReadConfig<runtime::CameraConfig>(*camera) : runtime::CameraConfig{};
+  // A run that reads the true state is watched through the default camera.
+  const auto* camera = dynamic_cast<const runtime::Camera*>(setup.sensor.get());
+  const runtime::PendulumConfig& world_config = pendulum->config();
+  const runtime::CameraConfig camera_config = camera ? camera->config() : runtime::CameraConfig{};
   try {
     const runtime::SimulateSummary summary =
         runtime::Simulate(world_config, camera_config, options);
