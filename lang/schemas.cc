@@ -61,12 +61,14 @@ std::vector<FieldSchema> ExperimentKeys() {
 
 std::vector<FieldSchema> EvaluateKeys() {
   return {
-      Integer(KeyDecl("rollouts", "evaluation roll-outs after each update (never used for learning)")
-                  .In(Dimension::Rollouts())
-                  .Min(1),
-              100),
+      Integer(
+          KeyDecl("rollouts", "evaluation roll-outs after each update (never used for learning)")
+              .In(Dimension::Rollouts())
+              .Min(1),
+          100),
       Integer(KeyDecl("seed", "fixed seed of the evaluation roll-outs").NonNegative(), 2016),
-      Enum(KeyDecl("policy", "headline policy: stochastic (with exploration) or mean (both are logged)"),
+      Enum(KeyDecl("policy",
+                   "headline policy: stochastic (with exploration) or mean (both are logged)"),
            {"stochastic", "mean"}),
   };
 }
@@ -81,7 +83,8 @@ std::vector<BlockSchema> LanguageBlocksAfter() {
       {"evaluate", "", EvaluateKeys(), "Evaluation of the policy after every update."},
       {"table",
        "",
-       {Enum(KeyDecl("kind", "learning summary, or how often the final mean policy reaches the goal"),
+       {Enum(KeyDecl("kind",
+                     "learning summary, or how often the final mean policy reaches the goal"),
              {"summary", "goal"}),
         Enum(KeyDecl("metric", "summary tables: final value, area under the curve, or both"),
              {"both", "final", "auc"}),

@@ -30,7 +30,10 @@ class ConfigProblems {
   void operator()(const lang::KeyDecl& key, const T& member) {
     if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
       InRange(key, static_cast<double>(member));
-    } else if constexpr (requires { member.begin(); member.end(); }) {
+    } else if constexpr (requires {
+                           member.begin();
+                           member.end();
+                         }) {
       for (const auto& element : member) InRange(key, static_cast<double>(element));
     }
   }

@@ -31,8 +31,7 @@ struct TrainingKeys {
     using lang::Dimension;
     using lang::KeyDecl;
     v(KeyDecl("learning_rate", "Adam step size").Positive(), options.learning_rate);
-    v(KeyDecl("epochs", "largest number of passes over the training data").Min(1),
-      options.epochs);
+    v(KeyDecl("epochs", "largest number of passes over the training data").Min(1), options.epochs);
     v(KeyDecl("batch_size", "samples per gradient step").Min(1), options.batch_size);
     v(KeyDecl("validation", "fraction held out for early stopping")
           .Fraction()
@@ -66,8 +65,7 @@ struct TrainingKeys {
 template <typename Visitor>
 void VisitShape(Visitor& v, std::vector<int>& hidden, int& latent) {
   using lang::KeyDecl;
-  v(KeyDecl("hidden", "hidden layer sizes from the input towards the latent layer").Min(1),
-    hidden);
+  v(KeyDecl("hidden", "hidden layer sizes from the input towards the latent layer").Min(1), hidden);
   v(KeyDecl("latent", "latent dimensions d'").Min(1), latent);
 }
 template <typename Visitor>

@@ -53,7 +53,8 @@ WeightFile ParseWeightFile(const std::string& bytes, const std::string& origin) 
   if (bytes.size() < kHeaderBytes || std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0) {
     throw WeightFileError(origin + ": not an srl weight file");
   }
-  BinaryReader header(std::string_view(bytes).substr(sizeof(kMagic), kHeaderBytes - sizeof(kMagic)));
+  BinaryReader header(
+      std::string_view(bytes).substr(sizeof(kMagic), kHeaderBytes - sizeof(kMagic)));
   const uint32_t version = header.Get<uint32_t>();
   if (version != kWeightFileVersion) {
     throw WeightFileError(origin + ": weight file version " + std::to_string(version) +

@@ -111,17 +111,16 @@ class GraphBuilder {
     const std::string& world_name = sensor.Reference("sees");
     const lang::ComponentSpec& world = run_.Only("world");
     if (world_name != world.name) {
-      sink_.Error(sensor.Field("sees").range, "sensor '" + sensor.name + "' sees '" +
-                                                  world_name + "', but the run's world is '" +
-                                                  world.name + "'");
+      sink_.Error(sensor.Field("sees").range, "sensor '" + sensor.name + "' sees '" + world_name +
+                                                  "', but the run's world is '" + world.name + "'");
       return -1;
     }
     const KindEntry& kind = KindOf(sensor);
     if (world.type != kind.world_type) {
-      lang::Diagnostic& d = sink_.Error(
-          sensor.Field("sees").range, "sensor '" + sensor.name + "' (" + sensor.type +
-                                          ") needs a " + kind.world_type + " world, but world '" +
-                                          world.name + "' is a " + world.type + " world");
+      lang::Diagnostic& d = sink_.Error(sensor.Field("sees").range,
+                                        "sensor '" + sensor.name + "' (" + sensor.type +
+                                            ") needs a " + kind.world_type + " world, but world '" +
+                                            world.name + "' is a " + world.type + " world");
       d.notes.push_back({world.range, "world '" + world.name + "' is defined here"});
       return -1;
     }

@@ -64,7 +64,8 @@ void AddKind(KindEntry entry) {
 
 void RemoveKind(const std::string& keyword, const std::string& type) {
   std::vector<KindEntry>& catalog = MutableCatalog();
-  std::erase_if(catalog, [&](const KindEntry& e) { return e.keyword == keyword && e.type == type; });
+  std::erase_if(catalog,
+                [&](const KindEntry& e) { return e.keyword == keyword && e.type == type; });
   InstallComponentKinds();
 }
 

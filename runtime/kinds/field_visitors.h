@@ -71,7 +71,9 @@ class SpecReader {
  public:
   explicit SpecReader(const lang::ComponentSpec& spec) : spec_(spec) {}
 
-  void operator()(const lang::KeyDecl& key, double& member) { member = Read(key).Number(key.name()); }
+  void operator()(const lang::KeyDecl& key, double& member) {
+    member = Read(key).Number(key.name());
+  }
   void operator()(const lang::KeyDecl& key, int& member) {
     member = static_cast<int>(Read(key).Integer(key.name()));
   }

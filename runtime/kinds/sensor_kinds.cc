@@ -46,8 +46,7 @@ KindEntry StateKind() {
   e.keyword = "sensor";
   e.type = "state";
   e.doc = "The true state: (cos theta, sin theta, thetadot) for the pendulum.";
-  e.fields = KeysOf<StateSensorConfig>(
-      {ReferenceKey("sees", "the world it reads", {"world"})});
+  e.fields = KeysOf<StateSensorConfig>({ReferenceKey("sees", "the world it reads", {"world"})});
   e.world_type = "pendulum";
   e.observation_size = [](const lang::ComponentSpec&) { return StateSensor().observation_size(); };
   e.make_sensor = [](const lang::ComponentSpec& sensor) {
@@ -80,7 +79,7 @@ KindEntry TactileArrayKind() {
     ThrowIfInvalid(sensor, config.Validate());
     SensorParts parts;
     parts.layout.block_sizes = {config.observation_size()};  // one bandwidth for all
-    parts.image_rows = config.samples;  // a window: samples x electrodes
+    parts.image_rows = config.samples;                       // a window: samples x electrodes
     parts.image_cols = config.electrodes;
     parts.sensor = std::make_unique<TactileArray>(config);
     return parts;

@@ -156,21 +156,37 @@ void RecordDual(const DualSolution& solution, UpdateReport& report) {
 }  // namespace
 
 std::string_view ToString(RepresenterSet set) { return EnumName(set); }
-std::optional<RepresenterSet> ParseRepresenterSet(std::string_view text) { return EnumFromName<RepresenterSet>(text); }
+std::optional<RepresenterSet> ParseRepresenterSet(std::string_view text) {
+  return EnumFromName<RepresenterSet>(text);
+}
 std::string_view ToString(HessianMode mode) { return EnumName(mode); }
-std::optional<HessianMode> ParseHessianMode(std::string_view text) { return EnumFromName<HessianMode>(text); }
+std::optional<HessianMode> ParseHessianMode(std::string_view text) {
+  return EnumFromName<HessianMode>(text);
+}
 std::string_view ToString(PolicyFitMethod method) { return EnumName(method); }
-std::optional<PolicyFitMethod> ParsePolicyFitMethod(std::string_view text) { return EnumFromName<PolicyFitMethod>(text); }
+std::optional<PolicyFitMethod> ParsePolicyFitMethod(std::string_view text) {
+  return EnumFromName<PolicyFitMethod>(text);
+}
 std::string_view ToString(PolicyTarget target) { return EnumName(target); }
-std::optional<PolicyTarget> ParsePolicyTarget(std::string_view text) { return EnumFromName<PolicyTarget>(text); }
+std::optional<PolicyTarget> ParsePolicyTarget(std::string_view text) {
+  return EnumFromName<PolicyTarget>(text);
+}
 std::string_view ToString(PolicyWeightScale scale) { return EnumName(scale); }
-std::optional<PolicyWeightScale> ParsePolicyWeightScale(std::string_view text) { return EnumFromName<PolicyWeightScale>(text); }
+std::optional<PolicyWeightScale> ParsePolicyWeightScale(std::string_view text) {
+  return EnumFromName<PolicyWeightScale>(text);
+}
 std::string_view ToString(PolicyMeanRange range) { return EnumName(range); }
-std::optional<PolicyMeanRange> ParsePolicyMeanRange(std::string_view text) { return EnumFromName<PolicyMeanRange>(text); }
+std::optional<PolicyMeanRange> ParsePolicyMeanRange(std::string_view text) {
+  return EnumFromName<PolicyMeanRange>(text);
+}
 std::string_view ToString(PolicyKind kind) { return EnumName(kind); }
-std::optional<PolicyKind> ParsePolicyKind(std::string_view text) { return EnumFromName<PolicyKind>(text); }
+std::optional<PolicyKind> ParsePolicyKind(std::string_view text) {
+  return EnumFromName<PolicyKind>(text);
+}
 std::string_view ToString(WarmStart start) { return EnumName(start); }
-std::optional<WarmStart> ParseWarmStart(std::string_view text) { return EnumFromName<WarmStart>(text); }
+std::optional<WarmStart> ParseWarmStart(std::string_view text) {
+  return EnumFromName<WarmStart>(text);
+}
 
 std::vector<std::string> NpRepsConfig::Validate() const {
   std::vector<std::string> problems = CheckFields(*this);
@@ -213,8 +229,7 @@ UpdateResult NpRepsUpdate(const NpRepsConfig& config, const SampleBatch& batch,
       (cv_groups.empty() ? 0 : *std::max_element(cv_groups.begin(), cv_groups.end()) + 1) + 2;
   const EmbeddingCvResult chosen = CrossValidateEmbedding(
       batch.x, batch.actions, batch.x_next, rollouts, cv_groups, median_state, median_action,
-      representers, ks_lengths, CvOptions(config, previous, cv_parameters),
-      DeriveSeed(seed, "cv"));
+      representers, ks_lengths, CvOptions(config, previous, cv_parameters), DeriveSeed(seed, "cv"));
   report.embedding_state_lengths = chosen.parameters.state_lengths;
   report.embedding_action_lengths = chosen.parameters.action_lengths;
   report.lambda = chosen.parameters.lambda;
@@ -245,21 +260,20 @@ UpdateResult NpRepsUpdate(const NpRepsConfig& config, const SampleBatch& batch,
   const bool sampled =
       config.policy_target == PolicyTarget::kSampled && batch.sampled_actions.size() > 0;
   const Eigen::MatrixXd& target = sampled ? batch.sampled_actions : batch.actions;
-  const Eigen::VectorXd policy_weights = config.policy_weights == PolicyWeightScale::kMax
-                                             ? Eigen::VectorXd(solution.weights /
-                                                               solution.weights.maxCoeff())
-                                             : solution.weights;
-  RffPolicyFit fit = FitRffPolicy(batch.x, target, policy_weights, rollouts, median_state,
-                                  action_limit, PolicyOptions(config, previous),
-                                  DeriveSeed(seed, "rff"));
+  const Eigen::VectorXd policy_weights =
+      config.policy_weights == PolicyWeightScale::kMax
+          ? Eigen::VectorXd(solution.weights / solution.weights.maxCoeff())
+          : solution.weights;
+  RffPolicyFit fit =
+      FitRffPolicy(batch.x, target, policy_weights, rollouts, median_state, action_limit,
+                   PolicyOptions(config, previous), DeriveSeed(seed, "rff"));
   // The GP the RFF model approximates, at the hyper-parameters its search chose: the acting
   // policy with policy = gp, otherwise the reference the RFF policy is measured against.
   auto exact_gp = [&] {
-    return std::make_unique<GpPolicy>(
-        WeightedGp(batch.x, target, policy_weights, fit.hyper.lengths, fit.hyper.prior_std,
-                   fit.hyper.noise_std),
-        d, static_cast<int>(target.cols()), action_limit,
-        config.policy_mean == PolicyMeanRange::kBounded);
+    return std::make_unique<GpPolicy>(WeightedGp(batch.x, target, policy_weights, fit.hyper.lengths,
+                                                 fit.hyper.prior_std, fit.hyper.noise_std),
+                                      d, static_cast<int>(target.cols()), action_limit,
+                                      config.policy_mean == PolicyMeanRange::kBounded);
   };
   if (config.policy == PolicyKind::kGp) {
     result.policy = exact_gp();

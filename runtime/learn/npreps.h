@@ -104,11 +104,9 @@ struct NpRepsConfig {
       representers);
     v(KeyDecl("state_bandwidth", "scale c_s of the median-rule state kernel bandwidth").Positive(),
       state_bandwidth_scale);
-    v(KeyDecl("cv_representers", "representers evaluated by the embedding cross-validation")
-          .Min(1),
+    v(KeyDecl("cv_representers", "representers evaluated by the embedding cross-validation").Min(1),
       cv_representers);
-    v(KeyDecl("cv_evaluations", "Nelder-Mead evaluations of the embedding cross-validation")
-          .Min(1),
+    v(KeyDecl("cv_evaluations", "Nelder-Mead evaluations of the embedding cross-validation").Min(1),
       cv_evaluations);
     v(KeyDecl("lambda_min", "lower bound of the embedding regulariser").Positive(), lambda_min);
     v(KeyDecl("lambda_max", "upper bound of the embedding regulariser").Positive(), lambda_max);

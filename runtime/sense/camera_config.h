@@ -77,12 +77,12 @@ struct CameraConfig {
           .Min(0.0, false)
           .Max(1.0),
       rod_length_fraction);
-    v(KeyDecl("supersample", "the rod is drawn at this multiple of the resolution (opencv renderer)")
+    v(KeyDecl("supersample",
+              "the rod is drawn at this multiple of the resolution (opencv renderer)")
           .Min(1)
           .Max(32),
       supersample);
-    v(KeyDecl("renderer",
-              "analytic (closed-form blurred rod) or opencv (drawn, blurred, resized)"),
+    v(KeyDecl("renderer", "analytic (closed-form blurred rod) or opencv (drawn, blurred, resized)"),
       renderer);
   }
 };

@@ -117,8 +117,7 @@ struct PendulumConfig {
           .In(Dimension::Angle())
           .NonNegative(),
       start_angle_std_rad);
-    v(KeyDecl("wrap", "reward angle wrap: asymmetric [-pi/2, 3pi/2) or symmetric [-pi, pi)"),
-      wrap);
+    v(KeyDecl("wrap", "reward angle wrap: asymmetric [-pi/2, 3pi/2) or symmetric [-pi, pi)"), wrap);
     v(KeyDecl("angle_weight", "reward weight of theta^2").NonNegative(), angle_weight);
     v(KeyDecl("velocity_weight", "reward weight of thetadot^2").NonNegative(), velocity_weight);
     v(KeyDecl("action_weight", "reward weight of a^2").NonNegative(), action_weight);

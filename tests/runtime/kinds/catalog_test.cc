@@ -6,8 +6,8 @@
 #include <fstream>
 #include <set>
 
-#include "lang/frontend.h"
 #include "lang/formatter.h"
+#include "lang/frontend.h"
 #include "lang/schema.h"
 #include "lang/units.h"
 #include "runtime/core/config_problems.h"
@@ -33,8 +33,7 @@ struct ProbeConfig {
     using lang::KeyDecl;
     v(KeyDecl("taps", "values per observation").Min(1).Max(64), taps);
     v(KeyDecl("gain", "scale of every value").Positive(), gain);
-    v(KeyDecl("bias", "offset added to every value").In(lang::Dimension::Length()).Min(-1.0),
-      bias);
+    v(KeyDecl("bias", "offset added to every value").In(lang::Dimension::Length()).Min(-1.0), bias);
   }
 };
 
@@ -53,8 +52,8 @@ class ProbeKindTest : public ::testing::Test {
     };
     AddKind(std::move(e));
     dir_ = fs::temp_directory_path() /
-           ("srl-catalog-" + std::string(
-                                 ::testing::UnitTest::GetInstance()->current_test_info()->name()));
+           ("srl-catalog-" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::create_directories(dir_);
   }
   void TearDown() override {
