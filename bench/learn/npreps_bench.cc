@@ -429,6 +429,41 @@ void BM_RffAgainstExactGp(benchmark::State& state) {
   state.counters["sigma_p"] = h.prior_std;
 }
 
+// The policy fit alone (cold search, the update's weights), regressed on the draws (0) or on
+// the executed actions with those at the limit censored (1), on the latent window (0: its
+// first update, 62 % of actions at the limit) and the converged one (1). A censored fit adds
+// EM iterations of 2 n F (prediction) + 2 n F (Phi^T W t) + 2 F^2 (solve) = 1.9e6 flops each
+// to every evaluation's 2 nA F^2 + F^3 / 3 = 1.4e8, so it costs 1 + iterations / 70 times as
+// much.
+void BM_PolicyFit(benchmark::State& state) {
+  const bool converged = state.range(0) == 1;
+  const bool censored = state.range(1) == 1;
+  const SampleBatch& batch = converged ? ConvergedBatch() : LatentBatch();
+  const uint64_t seed = converged ? ConvergedLearnerSeed() : 11;
+  const Eigen::VectorXd limit = Eigen::VectorXd::Constant(1, kMaxTorque);
+  static UpdateReport reports[2];
+  UpdateReport& report = reports[converged];
+  if (report.weights.size() == 0) report = NpRepsUpdate(NpRepsConfig{}, batch, limit, seed).report;
+  const Eigen::MatrixXd& draws =
+      batch.sampled_actions.size() > 0 ? batch.sampled_actions : batch.actions;
+  const CensoredSides sides = CensoredSidesOf(batch.actions, limit);
+  const Eigen::VectorXd base = MedianRuleGroupLengths(batch.x, batch.layout, 1.0, 3);
+  RffPolicyFit fit;
+  for (auto _ : state) {
+    fit = FitRffPolicy(batch.x, censored ? batch.actions : draws, report.weights,
+                       SplitRollouts(batch.rollout_id), base, limit, RffPolicyOptions{}, 5,
+                       censored ? &sides : nullptr);
+    benchmark::DoNotOptimize(fit.policy);
+  }
+  state.counters["evaluations"] = fit.hyper.evaluations;
+  state.counters["newton_iterations"] = fit.censored_iterations;
+  state.counters["at_limit"] =
+      static_cast<double>((sides != 0).count()) / static_cast<double>(sides.size());
+  state.counters["sigma_n"] = fit.hyper.noise_std;
+  state.SetLabel(std::string(converged ? "converged" : "latent") +
+                 (censored ? ", censored" : ", draws"));
+}
+
 BENCHMARK(BM_Dgemm)->Arg(1500)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CvFoldRoutes)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RffAgainstExactGp)
@@ -437,6 +472,11 @@ BENCHMARK(BM_RffAgainstExactGp)
     ->Arg(3000)
     ->Unit(benchmark::kSecond)
     ->Iterations(1);
+BENCHMARK(BM_PolicyFit)
+    ->ArgsProduct({{0, 1}, {0, 1}})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->Repetitions(3);
 // Sketch width x power iterations x window (0: latent, 1: converged).
 BENCHMARK(BM_RowSpaceBasis)
     ->ArgsProduct({{192, 256, 384, 512}, {0, 1}, {0, 1}})

@@ -201,6 +201,11 @@ std::optional<WarmStart> ParseWarmStart(std::string_view text) {
 
 std::vector<std::string> NpRepsConfig::Validate() const {
   std::vector<std::string> problems = CheckFields(*this);
+  if (policy_target == PolicyTarget::kCensored && policy_fit == PolicyFitMethod::kEvidence) {
+    problems.push_back(
+        "policy_target = censored: needs policy_fit = heldout (the evidence of a censored "
+        "regression has no closed form)");
+  }
   if (!(lambda_max >= lambda_min)) {
     problems.push_back("lambda_max = " + std::to_string(lambda_max) + ": must be >= lambda_min");
   }
@@ -286,24 +291,31 @@ UpdateResult NpRepsUpdate(const NpRepsConfig& config, const SampleBatch& batch,
   RecordDual(solution, report);
   timer.Lap(report.seconds.dual, report.cpu_seconds.dual);
 
-  // Policy.
+  // Policy: regressed on the draws, the executed actions, or the executed actions with those at
+  // the limit censored (docs/algorithms.md 4.5).
   const bool sampled =
       config.policy_target == PolicyTarget::kSampled && batch.sampled_actions.size() > 0;
   const Eigen::MatrixXd& target = sampled ? batch.sampled_actions : batch.actions;
+  std::optional<CensoredSides> censored;
+  if (config.policy_target == PolicyTarget::kCensored) {
+    censored = CensoredSidesOf(batch.actions, action_limit);
+  }
   const Eigen::VectorXd policy_weights =
       config.policy_weights == PolicyWeightScale::kMax
           ? Eigen::VectorXd(solution.weights / solution.weights.maxCoeff())
           : solution.weights;
-  RffPolicyFit fit =
-      FitRffPolicy(batch.x, target, policy_weights, rollouts, median_state, action_limit,
-                   PolicyOptions(config, previous), DeriveSeed(seed, "rff"));
+  RffPolicyFit fit = FitRffPolicy(batch.x, target, policy_weights, rollouts, median_state,
+                                  action_limit, PolicyOptions(config, previous),
+                                  DeriveSeed(seed, "rff"), censored ? &*censored : nullptr);
   // The GP the RFF model approximates, at the hyper-parameters its search chose: the acting
-  // policy with policy = gp, otherwise the reference the RFF policy is measured against.
+  // policy with policy = gp, otherwise the reference the RFF policy is measured against. With
+  // censoring it conditions on the RFF fit's completed targets.
   auto exact_gp = [&] {
-    return std::make_unique<GpPolicy>(WeightedGp(batch.x, target, policy_weights, fit.hyper.lengths,
-                                                 fit.hyper.prior_std, fit.hyper.noise_std),
-                                      d, static_cast<int>(target.cols()), action_limit,
-                                      config.policy_mean == PolicyMeanRange::kBounded);
+    return std::make_unique<GpPolicy>(
+        WeightedGp(batch.x, fit.targets, policy_weights, fit.hyper.lengths, fit.hyper.prior_std,
+                   fit.hyper.noise_std),
+        d, static_cast<int>(target.cols()), action_limit,
+        config.policy_mean == PolicyMeanRange::kBounded);
   };
   if (config.policy == PolicyKind::kGp) {
     result.policy = exact_gp();

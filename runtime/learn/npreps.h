@@ -30,7 +30,7 @@ std::string_view ToString(PolicyFitMethod method);
 std::optional<RepresenterSet> ParseRepresenterSet(std::string_view text);
 std::optional<HessianMode> ParseHessianMode(std::string_view text);
 std::optional<PolicyFitMethod> ParsePolicyFitMethod(std::string_view text);
-/// policy_target = sampled | clipped, policy_weights = max | mean.
+/// policy_target = sampled | clipped | censored, policy_weights = max | mean.
 std::string_view ToString(PolicyTarget target);
 std::string_view ToString(PolicyWeightScale scale);
 std::optional<PolicyTarget> ParsePolicyTarget(std::string_view text);
@@ -138,8 +138,9 @@ struct NpRepsConfig {
           .Max(1.0),
       noise_floor_fraction);
     v(KeyDecl("policy_target",
-              "action the policy is regressed on: sampled (the policy's draw before clipping) or "
-              "clipped (what the world executed)"),
+              "action the policy is regressed on: sampled (the policy's draw before clipping), "
+              "clipped (what the world executed) or censored (what the world executed, an "
+              "action at the limit entering as the mass at or beyond it)"),
       policy_target);
     v(KeyDecl("policy_weights",
               "scale of the policy regression's sample weights: mean (w = n p) or max "

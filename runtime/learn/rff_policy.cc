@@ -10,6 +10,7 @@
 #include <string>
 
 #include "runtime/core/errors.h"
+#include "runtime/learn/censored_regression.h"
 #include "runtime/learn/embedding.h"
 #include "runtime/learn/kernels.h"
 #include "runtime/learn/nelder_mead.h"
@@ -19,15 +20,39 @@ namespace {
 
 constexpr double kLogTwoPi = 1.8378770664093453;  // log(2 pi)
 
-// Cholesky of A = Phi^T W Phi / sn^2 + I / sp^2 and the posterior mean A^{-1} Phi^T W a / sn^2.
+// The censored samples of a fit (policy_target = censored): which targets lie at the action
+// limit, and how the Newton search for the censored MAP stops.
+struct Censoring {
+  const CensoredSides* sides = nullptr;  // null: every target observed exactly
+  Eigen::VectorXd limit;
+  CensoredMapOptions map;
+};
+
+Censoring MakeCensoring(const CensoredSides* sides, const Eigen::VectorXd& limit,
+                        const RffPolicyOptions& options) {
+  Censoring out;
+  if (sides == nullptr) return out;
+  out.sides = sides;
+  out.limit = limit;
+  out.map.max_newton = options.censored_iterations;
+  out.map.tolerance = options.censored_tolerance * limit.minCoeff();
+  return out;
+}
+
+// Cholesky of A = Phi^T W Phi / sn^2 + I / sp^2 and the posterior mean A^{-1} Phi^T W a / sn^2;
+// with censoring, the mean is the censored MAP (docs/algorithms.md 4.5), found by Newton from
+// that mean with A as the preconditioner.
 struct Posterior {
   Eigen::LLT<Eigen::MatrixXd> factor;
   Eigen::MatrixXd mean;
+  Eigen::MatrixXd targets;  // the actions, censored ones completed (E-step at the mean)
+  int iterations = 0;       // Newton iterations (0 without censoring)
   bool ok = false;
 };
 
 Posterior FactorPosterior(const Eigen::MatrixXd& phi, const Eigen::MatrixXd& actions,
-                          const Eigen::VectorXd& weights, double prior_std, double noise_std) {
+                          const Eigen::VectorXd& weights, double prior_std, double noise_std,
+                          const Censoring& censoring = {}) {
   const double noise_var = noise_std * noise_std;
   const Eigen::Index f = phi.cols();
   const Eigen::MatrixXd root_weighted = phi.array().colwise() * weights.array().sqrt();
@@ -38,7 +63,16 @@ Posterior FactorPosterior(const Eigen::MatrixXd& phi, const Eigen::MatrixXd& act
   out.ok = out.factor.info() == Eigen::Success && a.allFinite();
   if (!out.ok) return out;
   const Eigen::MatrixXd weighted = phi.array().colwise() * weights.array();
-  out.mean = out.factor.solve(weighted.transpose() * actions) / noise_var;
+  out.targets = actions;
+  out.mean = out.factor.solve(weighted.transpose() * out.targets) / noise_var;
+  if (censoring.sides != nullptr && out.mean.allFinite()) {
+    CensoredMap map =
+        CensoredRegressionMap(phi, actions, weights, *censoring.sides, censoring.limit, prior_std,
+                              noise_std, out.factor, out.mean, censoring.map);
+    out.mean = std::move(map.mean);
+    out.targets = std::move(map.targets);
+    out.iterations = map.newton_iterations;
+  }
   out.ok = out.mean.allFinite();
   return out;
 }
@@ -60,7 +94,7 @@ struct PolicyParameterBox {
 double HeldOutLogDensity(const RandomFourierFeatures& rff, const Eigen::MatrixXd& projection,
                          const Eigen::MatrixXd& actions, const Eigen::VectorXd& weights,
                          const std::array<std::vector<int>, 2>& folds,
-                         const std::array<double, 3>& hyper) {
+                         const std::array<double, 3>& hyper, const Censoring& censoring) {
   const Eigen::MatrixXd phi = rff.FromProjection(projection, 1.0 / hyper[0]);
   double total = 0.0;
   for (int f = 0; f < 2; ++f) {
@@ -71,8 +105,16 @@ double HeldOutLogDensity(const RandomFourierFeatures& rff, const Eigen::MatrixXd
     Eigen::VectorXd w_train(static_cast<Eigen::Index>(train.size()));
     for (size_t i = 0; i < train.size(); ++i)
       w_train[static_cast<Eigen::Index>(i)] = weights[train[i]];
-    const Posterior posterior =
-        FactorPosterior(phi_train, SelectRows(actions, train), w_train, hyper[1], hyper[2]);
+    CensoredSides train_sides;
+    Censoring train_censoring = censoring;
+    if (censoring.sides != nullptr) {
+      train_sides.resize(static_cast<Eigen::Index>(train.size()), actions.cols());
+      for (size_t i = 0; i < train.size(); ++i)
+        train_sides.row(static_cast<Eigen::Index>(i)) = censoring.sides->row(train[i]);
+      train_censoring.sides = &train_sides;
+    }
+    const Posterior posterior = FactorPosterior(phi_train, SelectRows(actions, train), w_train,
+                                                hyper[1], hyper[2], train_censoring);
     if (!posterior.ok) return -std::numeric_limits<double>::infinity();
     // v = sn^2 + phi^T A^{-1} phi = sn^2 + ||L^{-1} phi||^2.
     const Eigen::MatrixXd mean = phi_test * posterior.mean;
@@ -84,9 +126,16 @@ double HeldOutLogDensity(const RandomFourierFeatures& rff, const Eigen::MatrixXd
       const auto row = static_cast<Eigen::Index>(i);
       const double w = weights[test[i]];
       if (w == 0.0) continue;
-      const double sq = (actions.row(test[i]) - mean.row(row)).squaredNorm();
-      total += w * (-0.5 * static_cast<double>(actions.cols()) * (kLogTwoPi + std::log(var[row])) -
-                    0.5 * sq / var[row]);
+      if (censoring.sides == nullptr) {
+        const double sq = (actions.row(test[i]) - mean.row(row)).squaredNorm();
+        total += w * (-0.5 * static_cast<double>(actions.cols()) * (kLogTwoPi + std::log(var[row])) -
+                      0.5 * sq / var[row]);
+        continue;
+      }
+      for (Eigen::Index k = 0; k < actions.cols(); ++k) {
+        total += w * CensoredLogLikelihood(actions(test[i], k), (*censoring.sides)(test[i], k),
+                                           censoring.limit[k], mean(row, k), var[row]);
+      }
     }
   }
   return total;
@@ -152,8 +201,12 @@ Eigen::MatrixXd RandomFourierFeatures::Map(const Eigen::MatrixXd& x,
 
 BayesianLinearFit FitTemperedRegression(const Eigen::MatrixXd& phi, const Eigen::MatrixXd& actions,
                                         const Eigen::VectorXd& weights, double prior_std,
-                                        double noise_std) {
-  const Posterior posterior = FactorPosterior(phi, actions, weights, prior_std, noise_std);
+                                        double noise_std, const CensoredSides* censored,
+                                        const Eigen::VectorXd& action_limit,
+                                        const RffPolicyOptions& options) {
+  const Censoring censoring = MakeCensoring(censored, action_limit, options);
+  const Posterior posterior =
+      FactorPosterior(phi, actions, weights, prior_std, noise_std, censoring);
   if (!posterior.ok) {
     throw NumericalError("learn.policy",
                          "posterior precision of the policy regression is not "
@@ -167,7 +220,15 @@ BayesianLinearFit FitTemperedRegression(const Eigen::MatrixXd& phi, const Eigen:
   fit.noise_std = noise_std;
   fit.mean = posterior.mean;
   fit.covariance = posterior.factor.solve(Eigen::MatrixXd::Identity(f, f));
+  fit.targets = posterior.targets;
+  fit.censored_iterations = posterior.iterations;
   return fit;
+}
+
+BayesianLinearFit FitTemperedRegression(const Eigen::MatrixXd& phi, const Eigen::MatrixXd& actions,
+                                        const Eigen::VectorXd& weights, double prior_std,
+                                        double noise_std) {
+  return FitTemperedRegression(phi, actions, weights, prior_std, noise_std, nullptr, {}, {});
 }
 
 Eigen::MatrixXd PredictiveMean(const BayesianLinearFit& fit, const Eigen::MatrixXd& phi) {
@@ -300,7 +361,18 @@ Eigen::MatrixXd GaussianInitialPolicy::ActClipped(const Eigen::MatrixXd& feature
 RffPolicyFit FitRffPolicy(const Eigen::MatrixXd& x, const Eigen::MatrixXd& actions,
                           const Eigen::VectorXd& weights, const Rollouts& rollouts,
                           const Eigen::VectorXd& base_lengths, const Eigen::VectorXd& action_limit,
-                          const RffPolicyOptions& options, uint64_t seed) {
+                          const RffPolicyOptions& options, uint64_t seed,
+                          const CensoredSides* censored) {
+  if (censored != nullptr &&
+      (censored->rows() != actions.rows() || censored->cols() != actions.cols())) {
+    throw std::invalid_argument("learn.policy: censoring sides do not match the actions");
+  }
+  if (censored != nullptr && options.method == PolicyFitMethod::kEvidence) {
+    throw std::invalid_argument(
+        "learn.policy: the evidence of a censored regression has no closed form; use the "
+        "held-out fit");
+  }
+  const Censoring censoring = MakeCensoring(censored, action_limit, options);
   RandomFourierFeatures rff(static_cast<int>(x.cols()), options.feature_count, seed);
   const Eigen::MatrixXd projection = rff.Project(x, base_lengths);
   const double floor = options.noise_floor_fraction * action_limit.minCoeff();
@@ -325,7 +397,7 @@ RffPolicyFit FitRffPolicy(const Eigen::MatrixXd& x, const Eigen::MatrixXd& actio
       return -TemperedLogEvidence(rff.FromProjection(projection, 1.0 / h[0]), actions, weights,
                                   h[1], h[2]);
     }
-    return -HeldOutLogDensity(rff, projection, actions, weights, folds, h);
+    return -HeldOutLogDensity(rff, projection, actions, weights, folds, h, censoring);
   };
   if (options.start.size() != 0 && options.start.size() != 3) {
     throw std::invalid_argument("learn.policy: a start of " +
@@ -353,7 +425,10 @@ RffPolicyFit FitRffPolicy(const Eigen::MatrixXd& x, const Eigen::MatrixXd& actio
   // start the next search where the objective is flat along that coordinate.
   out.hyper.theta = Eigen::Vector3d(std::log(h[0]), std::log(h[1]), std::log(h[2]));
   BayesianLinearFit fit = FitTemperedRegression(rff.FromProjection(projection, 1.0 / h[0]), actions,
-                                                weights, h[1], h[2]);
+                                                weights, h[1], h[2], censored, action_limit,
+                                                options);
+  out.targets = fit.targets;
+  out.censored_iterations = fit.censored_iterations;
   out.policy = std::make_unique<RffPolicy>(std::move(rff), out.hyper.lengths, std::move(fit),
                                            action_limit,
                                            options.mean_range == PolicyMeanRange::kBounded);

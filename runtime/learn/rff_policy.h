@@ -12,6 +12,7 @@
 
 #include "runtime/core/component.h"
 #include "runtime/core/random.h"
+#include "runtime/learn/censored_regression.h"
 
 #include "runtime/core/enum_names.h"
 
@@ -45,9 +46,25 @@ struct BayesianLinearFit {
   Eigen::MatrixXd covariance;  // F x F
   double prior_std = 1.0;
   double noise_std = 1.0;
+  /// The regression targets t: the actions, with the censored ones completed (E-step at the fitted mean).
+  Eigen::MatrixXd targets;
+  /// Newton iterations of the censored fit (0 without censoring).
+  int censored_iterations = 0;
 };
 
+struct RffPolicyOptions;
+
+/// With `censored` (policy_target = censored, docs/algorithms.md 4.5), `actions` are the
+/// executed actions and those at the limit enter through their tail mass: the mean is the MAP
+/// of the censored (Tobit) regression at these sigma_p, sigma_n (CensoredRegressionMap, with
+/// options.censored_iterations and censored_tolerance), and the covariance stays A^{-1}.
 /// @throws NumericalError("learn.policy") if A is not positive definite.
+BayesianLinearFit FitTemperedRegression(const Eigen::MatrixXd& phi, const Eigen::MatrixXd& actions,
+                                        const Eigen::VectorXd& weights, double prior_std,
+                                        double noise_std, const CensoredSides* censored,
+                                        const Eigen::VectorXd& action_limit,
+                                        const RffPolicyOptions& options);
+/// The uncensored fit.
 BayesianLinearFit FitTemperedRegression(const Eigen::MatrixXd& phi, const Eigen::MatrixXd& actions,
                                         const Eigen::VectorXd& weights, double prior_std,
                                         double noise_std);
@@ -151,13 +168,18 @@ constexpr std::array<Spelling<PolicyFitMethod>, 2> Spellings(PolicyFitMethod) {
 }
 
 /// What the policy is regressed on: the action it drew (before the world clips it, as public
-/// REPS code does) or the clipped action the world executed.
+/// REPS code does), the clipped action the world executed, or the executed action with the
+/// ones at the limit censored (their likelihood is the tail mass beyond the limit,
+/// docs/algorithms.md 4.5).
 enum class PolicyTarget {
   kSampled,
   kClipped,
+  kCensored,
 };
-constexpr std::array<Spelling<PolicyTarget>, 2> Spellings(PolicyTarget) {
-  return {{{PolicyTarget::kSampled, "sampled"}, {PolicyTarget::kClipped, "clipped"}}};
+constexpr std::array<Spelling<PolicyTarget>, 3> Spellings(PolicyTarget) {
+  return {{{PolicyTarget::kSampled, "sampled"},
+           {PolicyTarget::kClipped, "clipped"},
+           {PolicyTarget::kCensored, "censored"}}};
 }
 
 /// Scale of the sample weights in the policy regression: largest weight 1 (w_i =
@@ -205,6 +227,10 @@ struct RffPolicyOptions {
   Eigen::VectorXd start;
   /// Edge of the initial simplex along each coordinate (log units).
   double initial_step = 0.5;
+  /// Newton search of a censored fit: at most this many steps, until a step moves no fitted
+  /// mean by more than censored_tolerance * min_k action_limit_k.
+  int censored_iterations = 30;
+  double censored_tolerance = 1e-6;
 };
 
 /// Chosen hyper-parameters: bandwidths l_pi = multiplier * base lengths, sigma_p, sigma_n.
@@ -224,15 +250,24 @@ struct PolicyHyperParameters {
 struct RffPolicyFit {
   std::unique_ptr<RffPolicy> policy;
   PolicyHyperParameters hyper;
+  /// The final fit's regression targets (the actions, censored ones completed) and its Newton
+  /// iterations.
+  Eigen::MatrixXd targets;
+  int censored_iterations = 0;
 };
 
 /// Fits the policy to (x, actions) with importance weights (mean 1): Nelder-Mead in log space
 /// over (log multiplier, log sigma_p, log sigma_n) from (0, std(a), 0.5 std(a)), folds by
 /// alternate roll-outs, then a refit on all data. Features are drawn from `seed`.
-/// @throws std::invalid_argument when options.start is neither empty nor of size 3.
+/// With `censored`, `actions` are the executed actions, those at the limit censored: both the
+/// held-out density (tail mass for a censored test action) and every fit (Newton) use the censored
+/// likelihood; the evidence method has no closed form then and is refused.
+/// @throws std::invalid_argument when options.start is neither empty nor of size 3, or the
+/// sides do not match the actions, or with censoring and the evidence method.
 RffPolicyFit FitRffPolicy(const Eigen::MatrixXd& x, const Eigen::MatrixXd& actions,
                           const Eigen::VectorXd& weights, const Rollouts& rollouts,
                           const Eigen::VectorXd& base_lengths, const Eigen::VectorXd& action_limit,
-                          const RffPolicyOptions& options, uint64_t seed);
+                          const RffPolicyOptions& options, uint64_t seed,
+                          const CensoredSides* censored = nullptr);
 
 }  // namespace srl::runtime::learn

@@ -248,6 +248,35 @@ TEST(NpRepsTest, PolicyTargetAndWeightScaleActOnThePolicyFitOnly) {
   EXPECT_GT(wide_extra.mean(), narrow_extra.mean());
 }
 
+// Executed actions clipped at the limit: the censored fit reads those at the limit as "at or
+// beyond", so its mean there lies further out than the fit that takes them as exact.
+TEST(NpRepsTest, CensoredTargetReadsLimitActionsAsTailMass) {
+  SampleBatch batch = LinearBatch(12, 6, 15);
+  // Draws whose mean follows the state and leaves the limits of +-2 on both sides.
+  const Eigen::VectorXd centred = batch.x.col(0).array() - batch.x.col(0).mean();
+  const double spread = std::sqrt(centred.squaredNorm() / static_cast<double>(centred.size()));
+  batch.sampled_actions = 3.0 / spread * centred + 0.5 * batch.actions;
+  batch.actions = ClipActions(batch.sampled_actions, kLimit);
+  const CensoredSides sides = CensoredSidesOf(batch.actions, kLimit);
+  ASSERT_GT((sides != 0).count(), 10);
+  NpRepsConfig config = SmallConfig();
+  config.policy_target = PolicyTarget::kClipped;
+  const UpdateResult clipped = NpRepsUpdate(config, batch, kLimit, 5);
+  config.policy_target = PolicyTarget::kCensored;
+  const UpdateResult censored = NpRepsUpdate(config, batch, kLimit, 5);
+  EXPECT_EQ(censored.report.dual_value, clipped.report.dual_value);
+  const Eigen::MatrixXd outward =
+      sides.cast<double>().matrix().cwiseProduct(censored.policy->Mean(batch.x) -
+                                                 clipped.policy->Mean(batch.x));
+  double at_limit = 0.0;
+  for (Eigen::Index i = 0; i < outward.rows(); ++i) at_limit += sides(i, 0) != 0 ? outward(i, 0) : 0;
+  EXPECT_GT(at_limit / static_cast<double>((sides != 0).count()), 0.5);
+  EXPECT_TRUE(std::isfinite(censored.report.gp_mean_gap));
+  config.policy_fit = PolicyFitMethod::kEvidence;
+  EXPECT_FALSE(config.Validate().empty());
+  EXPECT_THROW(NpRepsUpdate(config, batch, kLimit, 5), std::invalid_argument);
+}
+
 TEST(NpRepsTest, StatesOnlyRepresenters) {
   NpRepsConfig config = SmallConfig();
   config.representers = RepresenterSet::kStates;
@@ -331,6 +360,7 @@ TEST(NpRepsTest, ConfigValidatesAndNamesParse) {
   EXPECT_EQ(ParsePolicyTarget(ToString(PolicyTarget::kSampled)), PolicyTarget::kSampled);
   EXPECT_EQ(ParsePolicyWeightScale(ToString(PolicyWeightScale::kMax)), PolicyWeightScale::kMax);
   EXPECT_EQ(ParsePolicyTarget("unclipped"), std::nullopt);
+  EXPECT_EQ(ParsePolicyTarget("censored"), PolicyTarget::kCensored);
   EXPECT_EQ(ParsePolicyMeanRange(ToString(PolicyMeanRange::kBounded)), PolicyMeanRange::kBounded);
   EXPECT_EQ(ParsePolicyMeanRange(ToString(PolicyMeanRange::kFree)), PolicyMeanRange::kFree);
   EXPECT_EQ(ParsePolicyMeanRange("clipped"), std::nullopt);
