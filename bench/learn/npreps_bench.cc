@@ -430,8 +430,8 @@ void BM_RffAgainstExactGp(benchmark::State& state) {
 }
 
 // The policy fit alone (cold search, the update's weights), regressed on the draws (0) or on
-// the executed actions with those at the limit censored (1), on the latent window (0: its
-// first update, 62 % of actions at the limit) and the converged one (1). A censored fit adds
+// the executed actions with those at the limit censored (1), on the latent window (0: draws
+// of N(0, u_max^2), 32 % of actions at the limit) and the converged one (1, 25 %). A censored fit adds
 // EM iterations of 2 n F (prediction) + 2 n F (Phi^T W t) + 2 F^2 (solve) = 1.9e6 flops each
 // to every evaluation's 2 nA F^2 + F^3 / 3 = 1.4e8, so it costs 1 + iterations / 70 times as
 // much.
