@@ -22,6 +22,17 @@ double MillsRatioTail(double z) {
   return 1.0 / tail;
 }
 
+// Where the limit on `side` lies in units of the Gaussian N(mean, sd^2), counted outwards:
+// the censored entry's likelihood is 1 - Phi of it.
+double TailPoint(double limit, int side, double mean, double sd) {
+  return (limit - side * mean) / sd;
+}
+
+// E[a | a beyond side * limit] for a ~ N(mean, sd^2), with z = TailPoint(...).
+double TruncatedMean(double mean, int side, double sd, double z) {
+  return mean + side * sd * InverseMillsRatio(z);
+}
+
 }  // namespace
 
 CensoredSides CensoredSidesOf(const Eigen::MatrixXd& actions, const Eigen::VectorXd& limit) {
@@ -56,7 +67,7 @@ double CensoredLogLikelihood(double action, int side, double limit, double mean,
     const double r = action - mean;
     return -kHalfLogTwoPi - 0.5 * std::log(variance) - 0.5 * r * r / variance;
   }
-  return LogNormalSurvival((limit - side * mean) / std::sqrt(variance));
+  return LogNormalSurvival(TailPoint(limit, side, mean, std::sqrt(variance)));
 }
 
 double CompleteCensoredTargets(const Eigen::MatrixXd& mean, const Eigen::MatrixXd& actions,
@@ -70,8 +81,8 @@ double CompleteCensoredTargets(const Eigen::MatrixXd& mean, const Eigen::MatrixX
         (*targets)(i, k) = actions(i, k);
         continue;
       }
-      const double z = (limit[k] - side * mean(i, k)) / noise_std;
-      const double completed = mean(i, k) + side * noise_std * InverseMillsRatio(z);
+      const double z = TailPoint(limit[k], side, mean(i, k), noise_std);
+      const double completed = TruncatedMean(mean(i, k), side, noise_std, z);
       largest = std::max(largest, std::abs(completed - (*targets)(i, k)));
       (*targets)(i, k) = completed;
     }
@@ -121,8 +132,8 @@ ColumnState EvaluateColumn(const Eigen::VectorXd& m, const Eigen::VectorXd& beta
     const int side = sides(i, column);
     double target = actions(i, column), c = 1.0;
     if (side != 0) {
-      const double z = (limit - side * m[i]) / noise_std;
-      target = m[i] + side * noise_std * InverseMillsRatio(z);
+      const double z = TailPoint(limit, side, m[i], noise_std);
+      target = TruncatedMean(m[i], side, noise_std, z);
       c = CensoredCurvature(z);
     }
     out.residual[i] = weights[i] * (target - m[i]) / noise_var;
@@ -141,7 +152,6 @@ CensoredMap CensoredRegressionMap(const Eigen::MatrixXd& phi, const Eigen::Matri
   const double prior_var = prior_std * prior_std;
   CensoredMap out;
   out.mean = start;
-  out.converged = true;
   for (Eigen::Index k = 0; k < actions.cols(); ++k) {
     Eigen::VectorXd beta = start.col(k);
     Eigen::VectorXd m = phi * beta;
@@ -188,7 +198,6 @@ CensoredMap CensoredRegressionMap(const Eigen::MatrixXd& phi, const Eigen::Matri
     }
     out.mean.col(k) = beta;
     out.newton_iterations = std::max(out.newton_iterations, iterations);
-    out.converged = out.converged && converged;
   }
   out.targets = actions;
   CompleteCensoredTargets(phi * out.mean, actions, sides, limit, noise_std, &out.targets);

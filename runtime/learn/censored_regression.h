@@ -49,8 +49,7 @@ struct CensoredMapOptions {
 struct CensoredMap {
   Eigen::MatrixXd mean;     ///< F x k weights beta at the optimum
   Eigen::MatrixXd targets;  ///< n x k: the actions, censored ones as E-step means at beta
-  int newton_iterations = 0;
-  bool converged = false;
+  int newton_iterations = 0;  ///< the most any column took (options.max_newton: stopped short)
 };
 
 /// The MAP of the censored (Tobit) regression a_ik ~ N(phi_i^T beta_k, sn^2), beta_k ~
