@@ -79,7 +79,7 @@ struct NpRepsConfig {
   PolicyFitMethod policy_fit = PolicyFitMethod::kHeldOut;
   double initial_std_fraction = 2.0;   // sigma0 / u_max (docs/algorithms.md 4.4)
   double noise_floor_fraction = 1e-3;  // sigma_n floor / u_max
-  PolicyTarget policy_target = PolicyTarget::kSampled;
+  PolicyTarget policy_target = PolicyTarget::kCensored;
   PolicyWeightScale policy_weights = PolicyWeightScale::kMean;
   PolicyMeanRange policy_mean = PolicyMeanRange::kFree;
   PolicyKind policy = PolicyKind::kRff;
