@@ -70,24 +70,20 @@ double CensoredLogLikelihood(double action, int side, double limit, double mean,
   return LogNormalSurvival(TailPoint(limit, side, mean, std::sqrt(variance)));
 }
 
-double CompleteCensoredTargets(const Eigen::MatrixXd& mean, const Eigen::MatrixXd& actions,
-                               const CensoredSides& sides, const Eigen::VectorXd& limit,
-                               double noise_std, Eigen::MatrixXd* targets) {
-  double largest = 0.0;
+Eigen::MatrixXd CompleteCensoredTargets(const Eigen::MatrixXd& mean,
+                                        const Eigen::MatrixXd& actions,
+                                        const CensoredSides& sides, const Eigen::VectorXd& limit,
+                                        double noise_std) {
+  Eigen::MatrixXd targets = actions;
   for (Eigen::Index k = 0; k < actions.cols(); ++k) {
     for (Eigen::Index i = 0; i < actions.rows(); ++i) {
       const int side = sides(i, k);
-      if (side == 0) {
-        (*targets)(i, k) = actions(i, k);
-        continue;
-      }
+      if (side == 0) continue;
       const double z = TailPoint(limit[k], side, mean(i, k), noise_std);
-      const double completed = TruncatedMean(mean(i, k), side, noise_std, z);
-      largest = std::max(largest, std::abs(completed - (*targets)(i, k)));
-      (*targets)(i, k) = completed;
+      targets(i, k) = TruncatedMean(mean(i, k), side, noise_std, z);
     }
   }
-  return largest;
+  return targets;
 }
 
 double CensoredCurvature(double z) {
@@ -199,8 +195,7 @@ CensoredMap CensoredRegressionMap(const Eigen::MatrixXd& phi, const Eigen::Matri
     out.mean.col(k) = beta;
     out.newton_iterations = std::max(out.newton_iterations, iterations);
   }
-  out.targets = actions;
-  CompleteCensoredTargets(phi * out.mean, actions, sides, limit, noise_std, &out.targets);
+  out.targets = CompleteCensoredTargets(phi * out.mean, actions, sides, limit, noise_std);
   return out;
 }
 

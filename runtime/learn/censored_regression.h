@@ -30,10 +30,10 @@ double CensoredLogLikelihood(double action, int side, double limit, double mean,
 /// E-step of the censored regression: targets(i, k) = actions(i, k) where sides(i, k) = 0,
 /// otherwise E[a | a beyond side * limit_k] for a ~ N(mean(i, k), noise_std^2),
 /// = mean + side * noise_std * InverseMillsRatio((limit_k - side * mean) / noise_std).
-/// Returns the largest change of a censored target against the incoming `targets`.
-double CompleteCensoredTargets(const Eigen::MatrixXd& mean, const Eigen::MatrixXd& actions,
-                               const CensoredSides& sides, const Eigen::VectorXd& limit,
-                               double noise_std, Eigen::MatrixXd* targets);
+Eigen::MatrixXd CompleteCensoredTargets(const Eigen::MatrixXd& mean,
+                                        const Eigen::MatrixXd& actions,
+                                        const CensoredSides& sides, const Eigen::VectorXd& limit,
+                                        double noise_std);
 
 /// Curvature factor of a censored entry: -d^2/dm^2 log(1 - Phi((limit - side m) / s)) * s^2 =
 /// lambda (lambda - z) in (0, 1), z = (limit - side m) / s, lambda = InverseMillsRatio(z).

@@ -203,8 +203,9 @@ std::vector<std::string> NpRepsConfig::Validate() const {
   std::vector<std::string> problems = CheckFields(*this);
   if (policy_target == PolicyTarget::kCensored && policy_fit == PolicyFitMethod::kEvidence) {
     problems.push_back(
-        "policy_target = censored: needs policy_fit = heldout (the evidence of a censored "
-        "regression has no closed form)");
+        "policy_fit = evidence: needs policy_target = sampled or clipped (the evidence of the "
+        "censored regression, the default target, has no closed form); or use policy_fit = "
+        "heldout");
   }
   if (!(lambda_max >= lambda_min)) {
     problems.push_back("lambda_max = " + std::to_string(lambda_max) + ": must be >= lambda_min");

@@ -6,8 +6,10 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <vector>
 
 #include "runtime/core/random.h"
+#include "runtime/learn/embedding.h"
 #include "runtime/learn/rff_policy.h"
 
 namespace srl::runtime::learn {
@@ -71,15 +73,13 @@ TEST(CensoredRegressionTest, CompletedTargetsAreTruncatedMeans) {
   EXPECT_EQ(sides(0, 0), 1);
   EXPECT_EQ(sides(1, 0), -1);
   EXPECT_EQ(sides(2, 0), 0);
-  Eigen::MatrixXd targets = actions;
   const double s = 10.0;
-  const double change = CompleteCensoredTargets(mean, actions, sides, limit, s, &targets);
+  const Eigen::MatrixXd targets = CompleteCensoredTargets(mean, actions, sides, limit, s);
   EXPECT_NEAR(targets(0, 0), TruncatedMeanByQuadrature(35.0, s, 30.0), 1e-8);
   // The lower side mirrors the upper one: E[a | a < -c] = -E[-a | -a > c].
   EXPECT_NEAR(targets(1, 0), -TruncatedMeanByQuadrature(12.0, s, 30.0), 1e-8);
   EXPECT_EQ(targets(2, 0), 3.5);  // observed exactly
   EXPECT_NEAR(targets(3, 0), TruncatedMeanByQuadrature(80.0, s, 30.0), 1e-8);
-  EXPECT_NEAR(change, std::abs(targets(3, 0) - 30.0), 1e-12);
   EXPECT_THROW(CensoredSidesOf(actions, Eigen::VectorXd::Constant(2, 30.0)),
                std::invalid_argument);
 }
@@ -195,6 +195,36 @@ TEST(CensoredRegressionTest, CensoredFitRecoversTheLatentMeanBeyondTheLimit) {
   EXPECT_LT(censored_error, 2.0 * latent_error + 0.5);
   EXPECT_GT(clipped_error, 5.0);
   EXPECT_LT(censored_error, 0.3 * clipped_error);
+}
+
+// The held-out objective scores a censored test action by its tail mass: with it the search
+// recovers the noise of the draws the world clipped, where scoring the clipped actions as exact
+// observations finds them far less noisy than they were (half of them sit at the limit):
+// 4.86 against 3.45 for draws of noise 5.
+TEST(CensoredRegressionTest, HeldOutSearchRecoversTheNoiseOfClippedDraws) {
+  const int n = 300, per_rollout = 10;
+  Rng rng(23);
+  Eigen::MatrixXd x(n, 1), latent(n, 1);
+  std::vector<int> rollout_id(n);
+  for (int i = 0; i < n; ++i) {
+    x(i, 0) = UniformReal(rng, -3.0, 3.0);
+    latent(i, 0) = 40.0 * std::sin(x(i, 0)) + Normal(rng, 0.0, 5.0);
+    rollout_id[i] = i / per_rollout;
+  }
+  const Eigen::VectorXd limit = Eigen::VectorXd::Constant(1, 30.0);
+  const Eigen::MatrixXd clipped = ClipActions(latent, limit);
+  const CensoredSides sides = CensoredSidesOf(clipped, limit);
+  ASSERT_GT((sides != 0).count(), n / 3);
+  const Eigen::VectorXd weights = Eigen::VectorXd::Ones(n);
+  const Rollouts rollouts = SplitRollouts(rollout_id);
+  const Eigen::VectorXd lengths = Eigen::VectorXd::Constant(1, 1.0);
+  RffPolicyOptions options;
+  options.feature_count = 100;
+  const RffPolicyFit censored =
+      FitRffPolicy(x, clipped, weights, rollouts, lengths, limit, options, 5, &sides);
+  const RffPolicyFit exact = FitRffPolicy(x, clipped, weights, rollouts, lengths, limit, options, 5);
+  EXPECT_NEAR(censored.hyper.noise_std, 5.0, 1.0);
+  EXPECT_LT(exact.hyper.noise_std, 0.8 * censored.hyper.noise_std);
 }
 
 }  // namespace

@@ -208,8 +208,9 @@ TEST(NpRepsTest, GpPolicyOptionActsWithTheExactGp) {
 
 TEST(NpRepsTest, EvidenceOptionReachesThePolicyStage) {
   const SampleBatch batch = LinearBatch(10, 5, 12);
-  const UpdateReport heldout = NpRepsUpdate(SmallConfig(), batch, kLimit, 2).report;
   NpRepsConfig config = SmallConfig();
+  config.policy_target = PolicyTarget::kSampled;  // the evidence needs an exact target
+  const UpdateReport heldout = NpRepsUpdate(config, batch, kLimit, 2).report;
   config.policy_fit = PolicyFitMethod::kEvidence;
   const UpdateReport evidence = NpRepsUpdate(config, batch, kLimit, 2).report;
   EXPECT_EQ(evidence.lambda, heldout.lambda);  // same CV and dual: the option acts later
