@@ -3,6 +3,7 @@
 #include "lang/checker.h"
 
 #include <algorithm>
+#include <map>
 #include <set>
 
 #include "lang/checker_internal.h"
@@ -14,6 +15,7 @@ namespace {
 using check::Context;
 using check::Instance;
 using check::RunPlan;
+using check::Setting;
 
 // A variant's copy of the base: blocks replaced by name (same keyword) or added, then its
 // dotted overrides, then the command line.
@@ -88,8 +90,59 @@ void CheckOverrideFiles(const CheckInput& input, Context& context) {
   }
 }
 
+// A figure's variant reference (`latent_of`, `diagnostics_of`): a variant of the experiment,
+// and given when the figure's kind needs it. Returns the variant named, "" when none is.
+std::string CheckVariantReference(const Instance& instance, const ComponentSpec& spec,
+                                  const std::string& key, const std::string& kind,
+                                  const std::vector<std::string>& variants, Context& context) {
+  const FieldValue& reference = spec.fields.at(key);
+  const std::string& name = std::get<Reference>(reference.value).name;
+  if (!name.empty() && std::find(variants.begin(), variants.end(), name) == variants.end()) {
+    Diagnostic* d = context.Error(reference.range, StrCat("no variant named '", name, "'"));
+    check::SuggestNote(d, reference.range, name, variants);
+    return "";
+  }
+  // Without variants a diagnostics figure shows the experiment's own runs.
+  const bool optional = kind == "diagnostics" && variants.empty();
+  if (spec.Symbol("kind") == kind && name.empty() && !optional) {
+    context.Error(instance.name_range, StrCat("a figure of kind '", kind, "' needs '", key, "'"));
+  }
+  return name;
+}
+
+// The `seeds` of a diagnostics figure: each a seed of its variant, and each once.
+void CheckFigureSeeds(const Instance& figure, const std::string& variant, int64_t seed_count,
+                      Context& context) {
+  const auto it = figure.settings.find("seeds");
+  if (it == figure.settings.end() || it->second.bad || it->second.sweep) return;
+  const Setting& setting = it->second;
+  const auto& seeds = std::get<std::vector<int64_t>>(setting.options.front().value);
+  if (setting.item_ranges.size() != seeds.size()) return;
+  const std::string count = seed_count == 1 ? "1 seed (0)"
+                                            : StrCat(std::to_string(seed_count), " seeds (0 to ",
+                                                     std::to_string(seed_count - 1), ")");
+  for (size_t i = 0; i < seeds.size(); ++i) {
+    const std::string seed = std::to_string(seeds[i]);
+    if (seeds[i] >= seed_count) {
+      context.Error(setting.item_ranges[i],
+                    StrCat("seed ", seed, " is out of range: ",
+                           variant.empty() ? std::string("the experiment")
+                                           : StrCat("variant '", variant, "'"),
+                           " has ", count));
+      continue;
+    }
+    const size_t first =
+        static_cast<size_t>(std::find(seeds.begin(), seeds.end(), seeds[i]) - seeds.begin());
+    if (first == i) continue;
+    Diagnostic* d =
+        context.Error(setting.item_ranges[i], StrCat("seed ", seed, " is listed twice"));
+    if (d) d->notes.push_back({setting.item_ranges[first], "first listed here"});
+  }
+}
+
+// A table or figure block; `variant_seeds` is the seed count of every variant.
 ComponentSpec MakeOutput(const Instance& instance, const std::vector<std::string>& variants,
-                         Context& context) {
+                         const std::map<std::string, int64_t>& variant_seeds, Context& context) {
   for (const auto& [key, setting] : instance.settings) {
     if (setting.sweep) {
       context.Error(setting.range, StrCat("a ", instance.keyword, " cannot sweep '", key, "'"));
@@ -97,14 +150,13 @@ ComponentSpec MakeOutput(const Instance& instance, const std::vector<std::string
   }
   ComponentSpec spec = check::MakeComponent(instance);
   if (instance.keyword != "figure") return spec;
-  const FieldValue& latent_of = spec.fields.at("latent_of");
-  const std::string& name = std::get<Reference>(latent_of.value).name;
-  if (!name.empty() && std::find(variants.begin(), variants.end(), name) == variants.end()) {
-    Diagnostic* d = context.Error(latent_of.range, StrCat("no variant named '", name, "'"));
-    check::SuggestNote(d, latent_of.range, name, variants);
-  }
-  if (spec.Symbol("kind") == "latent" && name.empty()) {
-    context.Error(instance.name_range, "a figure of kind 'latent' needs 'latent_of'");
+  CheckVariantReference(instance, spec, "latent_of", "latent", variants, context);
+  const std::string diagnosed =
+      CheckVariantReference(instance, spec, "diagnostics_of", "diagnostics", variants, context);
+  const auto seeds = variant_seeds.find(diagnosed);
+  if (spec.Symbol("kind") == "diagnostics" && (!diagnosed.empty() || variants.empty()) &&
+      seeds != variant_seeds.end()) {
+    CheckFigureSeeds(instance, diagnosed, seeds->second, context);
   }
   return spec;
 }
@@ -130,6 +182,23 @@ const Instance* FindKeyword(const std::vector<Instance>& blocks, const std::stri
     if (block.keyword == keyword) return &block;
   }
   return nullptr;
+}
+
+// The seed count of every variant as the files set it. The seeds a figure lists are checked
+// against it, not against a command line's count: one that cuts the seeds (`srl batch
+// --quick`) leaves the seeds beyond its count out of the figure (runtime/batch/plan.cc).
+std::map<std::string, int64_t> SeedCountsOfTheFiles(const check::Collected& collected,
+                                                    Context& context) {
+  std::map<std::string, int64_t> counts;
+  std::set<const ast::Entry*> applied;
+  auto count = [&](const check::Variant* variant) {
+    const RunPlan plan = MakePlan(collected.base, variant, {}, applied, context);
+    counts[plan.variant] =
+        check::MakeComponent(*FindKeyword(plan.blocks, "experiment")).Integer("seeds");
+  };
+  if (collected.variants.empty()) count(nullptr);
+  for (const check::Variant& variant : collected.variants) count(&variant);
+  return counts;
 }
 
 }  // namespace
@@ -172,11 +241,12 @@ std::optional<CheckedExperiment> Check(const CheckInput& input, DiagnosticSink& 
   result.file = main_file ? main_file->name() : "";
   result.description = check::MakeComponent(experiment).Symbol("description");
   for (const check::Variant& variant : collected.variants) result.variants.push_back(variant.name);
+  const std::map<std::string, int64_t> variant_seeds = SeedCountsOfTheFiles(collected, context);
   for (const Instance& table : collected.tables) {
-    result.tables.push_back(MakeOutput(table, result.variants, context));
+    result.tables.push_back(MakeOutput(table, result.variants, variant_seeds, context));
   }
   for (const Instance& figure : collected.figures) {
-    result.figures.push_back(MakeOutput(figure, result.variants, context));
+    result.figures.push_back(MakeOutput(figure, result.variants, variant_seeds, context));
   }
   if (context.errors() > 0) return std::nullopt;
   std::set<int> used;

@@ -23,6 +23,9 @@ struct Setting {
   bool bad = false;  // conversion failed (already reported): skip later checks
   SourceRange range;
   SourceRange key_range;
+  /// Where each item of a list value was written (a list key, not a sweep): for checks of one
+  /// item against other blocks, such as a figure's seed indices against the seed count.
+  std::vector<SourceRange> item_ranges;
   int sequence = 0;  // order of application, orders the sweeps
 };
 

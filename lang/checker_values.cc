@@ -266,6 +266,9 @@ Setting ConvertSetting(const ast::Value& value, const FieldSchema& field, Contex
       setting.options.push_back(std::move(*one));
       setting.labels.push_back(Label(value));
     }
+    if (const auto* list = std::get_if<ast::List>(&value.node)) {
+      for (const ast::Value& item : list->items) setting.item_ranges.push_back(item.range());
+    }
     return setting;
   }
   setting.sweep = true;

@@ -42,6 +42,11 @@ FieldSchema OptionalRef(const KeyDecl& key, std::vector<std::string> targets) {
   field.default_text = "none";
   return field;
 }
+FieldSchema OptionalIntegerList(const KeyDecl& key, std::string absent_text) {
+  FieldSchema field = Typed(key, ValueType::kIntegerList, std::vector<int64_t>{});
+  field.default_text = std::move(absent_text);
+  return field;
+}
 
 std::vector<FieldSchema> ExperimentKeys() {
   return {
@@ -99,10 +104,22 @@ std::vector<BlockSchema> LanguageBlocksAfter() {
        "A results table: one row per variant, mean and std over seeds."},
       {"figure",
        "",
-       {Enum(KeyDecl("kind", "learning curves or a latent-space view"), {"curves", "latent"}),
+       {Enum(KeyDecl("kind",
+                     "learning curves, a latent-space view, or the exploration diagnostics of "
+                     "one variant's seeds"),
+             {"curves", "latent", "diagnostics"}),
         String(KeyDecl("title", "figure title")),
         OptionalRef(KeyDecl("latent_of", "the variant whose latent space is shown (kind latent)"),
                     {"variant"}),
+        OptionalRef(
+            KeyDecl("diagnostics_of",
+                    "the variant whose runs are shown (kind diagnostics; without variants, the "
+                    "experiment's runs)"),
+            {"variant"}),
+        OptionalIntegerList(
+            KeyDecl("seeds", "the seed indices shown, counted from 0 (kind diagnostics)")
+                .NonNegative(),
+            "all"),
         String(KeyDecl("paper", "what the paper reported for it"))},
        "A figure of the experiment."},
       {"variant",

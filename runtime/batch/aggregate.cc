@@ -81,6 +81,28 @@ std::vector<GroupCurves> CurvesOf(const std::string& experiment,
   return groups;
 }
 
+// The runs of a diagnostics figure, labelled by seed: a failed run is drawn up to its failure,
+// a run not done yet is a legend entry without a line.
+std::vector<DiagnosticsRun> DiagnosticsOf(const BatchPlan& plan, const Job& job,
+                                          std::vector<RunResult> results) {
+  std::vector<DiagnosticsRun> runs;
+  for (size_t i = 0; i < results.size(); ++i) {
+    RunResult& result = results[i];
+    std::string label = "seed " + std::to_string(plan.jobs[job.inputs[i]].run->seed_index);
+    if (result.missing) {
+      label += " (not run yet)";
+    } else if (result.failed && result.records.empty()) {
+      label += " (failed)";
+    } else if (result.failed) {
+      const size_t updates = result.records.size() - 1;
+      label +=
+          " (failed after " + std::to_string(updates) + (updates == 1 ? " update)" : " updates)");
+    }
+    runs.push_back({label, std::move(result.records)});
+  }
+  return runs;
+}
+
 // The goal records of a goal table's inputs: a completed run without final_policy.csv has
 // none (it predates the record); a damaged one is an error.
 std::vector<GoalRunResult> GoalInputs(const BatchPlan& plan, const Job& job,
@@ -211,6 +233,11 @@ void ReportRenderer::Latent(const lang::ComponentSpec& figure, const std::string
   WriteLatentScatter(ScatterFromLatent(BlockText(figure, "title"), *record), stem);
 }
 
+void ReportRenderer::Diagnostics(const lang::ComponentSpec& figure,
+                                 const std::vector<DiagnosticsRun>& runs, const std::string& stem) {
+  WriteDiagnosticsFigure({BlockText(figure, "title"), runs}, stem);
+}
+
 void ExecuteAggregate(const BatchPlan& plan, const Job& job,
                       const std::vector<JobState>& run_states, const std::string& key,
                       Renderer& renderer) {
@@ -230,6 +257,9 @@ void ExecuteAggregate(const BatchPlan& plan, const Job& job,
       throw std::runtime_error("no latent.csv of a completed run " + run.name);
     }
     renderer.Latent(job.block, ReadFile(path), stem);
+  } else if (job.block.Symbol("kind") == "diagnostics") {
+    renderer.Diagnostics(job.block, DiagnosticsOf(plan, job, InputResults(plan, job, run_states)),
+                         stem);
   } else {
     renderer.Curves(job.block, CurvesOf(experiment.name, InputResults(plan, job, run_states)),
                     stem);

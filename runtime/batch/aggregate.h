@@ -9,6 +9,7 @@
 #include "lang/graph_spec.h"
 #include "runtime/batch/freshness.h"
 #include "runtime/batch/plan.h"
+#include "runtime/report/diagnostics_figure.h"
 #include "runtime/report/goal_table.h"
 #include "runtime/report/summary_table.h"
 
@@ -42,9 +43,13 @@ class Renderer {
   /// Writes `stem`.svg and .png from the text of a run's latent.csv.
   virtual void Latent(const lang::ComponentSpec& figure, const std::string& latent_csv,
                       const std::string& stem) = 0;
+  /// Writes `stem`.svg and .png: the exploration diagnostics of a variant's chosen seeds, one
+  /// run each (field title).
+  virtual void Diagnostics(const lang::ComponentSpec& figure,
+                           const std::vector<DiagnosticsRun>& runs, const std::string& stem) = 0;
 };
 
-/// The renderer of runtime/report (summary tables, line charts, latent scatters).
+/// The renderer of runtime/report (summary tables, line charts, latent scatters, diagnostics).
 class ReportRenderer : public Renderer {
  public:
   void Table(const lang::CheckedExperiment& experiment, const lang::ComponentSpec& table,
@@ -56,6 +61,8 @@ class ReportRenderer : public Renderer {
               const std::string& stem) override;
   void Latent(const lang::ComponentSpec& figure, const std::string& latent_csv,
               const std::string& stem) override;
+  void Diagnostics(const lang::ComponentSpec& figure, const std::vector<DiagnosticsRun>& runs,
+                   const std::string& stem) override;
 };
 
 /// Runs a table or figure job: reads its input run folders (a run that is not fresh counts

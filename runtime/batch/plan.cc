@@ -32,25 +32,61 @@ lang::ComponentSpec DefaultTable(const lang::CheckedExperiment& experiment) {
   return table;
 }
 
-std::string LatentOf(const lang::ComponentSpec& figure) {
-  const auto it = figure.fields.find("latent_of");
+// The variant a figure names in `key` (latent_of, diagnostics_of); "" when it names none.
+std::string VariantOf(const lang::ComponentSpec& figure, const std::string& key) {
+  const auto it = figure.fields.find(key);
   if (it == figure.fields.end()) return "";
   if (const auto* reference = std::get_if<lang::Reference>(&it->second.value))
     return reference->name;
   return "";
 }
 
+std::invalid_argument NoRunOf(const lang::CheckedExperiment& experiment,
+                              const lang::ComponentSpec& figure, const std::string& variant) {
+  return std::invalid_argument("figure '" + figure.name + "' of experiment '" + experiment.name +
+                               "': no run of variant '" + variant + "'");
+}
+
+// The runs of `diagnostics_of` at its first sweep point whose seed index is in `seeds` (all
+// seeds when the list is empty), in plan order. The checker has checked the list against the
+// seed count of the files; where a command line cut the seeds (`--quick`), the listed seeds
+// beyond it are left out, and when none is left, every seed there is is shown.
+std::vector<int> DiagnosticsInputs(const lang::CheckedExperiment& experiment,
+                                   const lang::ComponentSpec& figure,
+                                   const std::vector<int>& runs) {
+  const std::string variant = VariantOf(figure, "diagnostics_of");
+  std::vector<int64_t> seeds;
+  if (const auto it = figure.fields.find("seeds"); it != figure.fields.end()) {
+    if (const auto* list = std::get_if<std::vector<int64_t>>(&it->second.value)) seeds = *list;
+  }
+  const lang::RunSpec* first = nullptr;
+  std::vector<int> all, listed;
+  for (size_t i = 0; i < experiment.runs.size(); ++i) {
+    const lang::RunSpec& run = experiment.runs[i];
+    if (run.variant != variant) continue;
+    if (!first) first = &run;
+    if (run.sweep != first->sweep) continue;
+    all.push_back(runs[i]);
+    if (std::find(seeds.begin(), seeds.end(), run.seed_index) != seeds.end())
+      listed.push_back(runs[i]);
+  }
+  if (all.empty()) throw NoRunOf(experiment, figure, variant);
+  return listed.empty() ? all : listed;
+}
+
 // The run jobs a figure reads: every run for curves; the first run of `latent_of` (or of the
-// experiment, without variants) for a latent view.
+// experiment, without variants) for a latent view; the chosen seeds of `diagnostics_of` for
+// diagnostics.
 std::vector<int> FigureInputs(const lang::CheckedExperiment& experiment,
                               const lang::ComponentSpec& figure, const std::vector<int>& runs) {
-  if (figure.Symbol("kind") != "latent") return runs;
-  const std::string variant = LatentOf(figure);
+  const std::string& kind = figure.Symbol("kind");
+  if (kind == "diagnostics") return DiagnosticsInputs(experiment, figure, runs);
+  if (kind != "latent") return runs;
+  const std::string variant = VariantOf(figure, "latent_of");
   for (size_t i = 0; i < experiment.runs.size(); ++i) {
     if (variant.empty() || experiment.runs[i].variant == variant) return {runs[i]};
   }
-  throw std::invalid_argument("figure '" + figure.name + "' of experiment '" + experiment.name +
-                              "': no run of variant '" + variant + "'");
+  throw NoRunOf(experiment, figure, variant);
 }
 
 void AddExperimentJobs(BatchPlan& plan, int e, const std::vector<int>& runs) {

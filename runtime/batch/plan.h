@@ -49,7 +49,7 @@ inline constexpr const char* kDefaultTableName = "results";
 
 /// Builds the plan of `experiments` (sorted here by file name) writing under `out`.
 /// @throws std::invalid_argument when two experiments share a name or a figure's
-///         `latent_of` names no variant with runs.
+///         `latent_of` or `diagnostics_of` names no variant with runs.
 BatchPlan MakePlan(std::vector<const lang::CheckedExperiment*> experiments, const std::string& out);
 
 /// `<out>/runs/<run name>`: the layout `srl run --out <out>/runs` writes.

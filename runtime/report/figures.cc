@@ -7,10 +7,9 @@
 #include <stdexcept>
 
 #include "runtime/core/atomic_file.h"
+#include "runtime/report/figure_files.h"
 #include "runtime/report/line_chart.h"
-#include "runtime/report/png_canvas.h"
 #include "runtime/report/scatter3d.h"
-#include "runtime/report/svg_canvas.h"
 
 namespace srl::runtime {
 namespace {
@@ -113,12 +112,9 @@ void WriteLatentScatters(const std::vector<LatentScatter>& scatters, const std::
   }
   const double width = static_cast<double>(columns) * kPanelWidth;
   const double height = static_cast<double>(scatters.size()) * (kPanelHeight + kRowTitleHeight);
-  SvgCanvas svg(width, height);
-  DrawLatentScatters(scatters, svg);
-  PngCanvas png(width, height, kScatterPngScale);
-  DrawLatentScatters(scatters, png);
-  WriteFileAtomically(stem + ".svg", svg.Finish());
-  WriteFileAtomically(stem + ".png", png.EncodePng());
+  WriteSvgAndPng(
+      width, height, kScatterPngScale,
+      [&](Canvas& canvas) { DrawLatentScatters(scatters, canvas); }, stem);
 }
 
 CurveSeries SeriesFromRuns(const std::string& label,
@@ -133,12 +129,10 @@ CurveSeries MeanPolicySeriesFromRuns(const std::string& label,
 }
 
 void WriteLineChart(const LineChart& chart, const std::string& stem) {
-  SvgCanvas svg(kLineChartWidth, kLineChartHeight);
-  DrawLineChart(chart, kLineChartWidth, kLineChartHeight, svg);
-  PngCanvas png(kLineChartWidth, kLineChartHeight, kChartPngScale);
-  DrawLineChart(chart, kLineChartWidth, kLineChartHeight, png);
-  WriteFileAtomically(stem + ".svg", svg.Finish());
-  WriteFileAtomically(stem + ".png", png.EncodePng());
+  WriteSvgAndPng(
+      kLineChartWidth, kLineChartHeight, kChartPngScale,
+      [&](Canvas& canvas) { DrawLineChart(chart, kLineChartWidth, kLineChartHeight, canvas); },
+      stem);
 }
 
 void WriteReconstructionGrid(const std::vector<Image>& inputs,

@@ -83,8 +83,10 @@ void DrawAxes(const LineChart& chart, const Frame& f, const AxisTicks& x_ticks,
                 tick);
   }
   const double mid_x = (f.left + f.right) / 2, mid_y = (f.top + f.bottom) / 2;
-  canvas.Text({mid_x, f.bottom + kTickLength + 3 + kTickSize + 6 + kLabelSize * 0.75},
-              chart.x_label, {kLabelSize, kInk, TextAnchor::kMiddle});
+  if (!chart.x_label.empty()) {
+    canvas.Text({mid_x, f.bottom + kTickLength + 3 + kTickSize + 6 + kLabelSize * 0.75},
+                chart.x_label, {kLabelSize, kInk, TextAnchor::kMiddle});
+  }
   canvas.Text({10 + kLabelSize * 0.75, mid_y}, chart.y_label,
               {kLabelSize, kInk, TextAnchor::kMiddle, false, true});
   if (!chart.title.empty()) {
@@ -183,6 +185,31 @@ void DrawLegend(const LineChart& chart, double left, double top, Canvas& canvas)
   }
 }
 
+struct Axes {
+  AxisRange x, y;
+};
+
+// The chart's axis ranges: the layout's where it fixes them, else the data's padded extent.
+Axes AxesOf(const LineChart& chart, const ChartLayout& layout) {
+  Axes axes;
+  DataExtent(chart, axes.x, axes.y);
+  if (layout.x_range) axes.x = *layout.x_range;
+  if (layout.y_range) axes.y = *layout.y_range;
+  return axes;
+}
+
+// Left: the rotated y label, the widest tick label and the ticks; right: the legend.
+ChartMargins MarginsFor(const LineChart& chart, AxisRange y) {
+  const AxisTicks y_ticks = NiceTicks(y.low, y.high);
+  double widest_y_tick = 0;
+  for (double v : y_ticks.values) {
+    widest_y_tick = std::max(widest_y_tick, TextWidth(TickLabel(v, y_ticks.decimals), kTickSize));
+  }
+  const double legend_width = LegendWidth(chart);
+  return {10 + kLabelSize + 8 + widest_y_tick + kTickLength + 3,
+          16 + (legend_width > 0 ? legend_width + 14 : 0)};
+}
+
 }  // namespace
 
 AxisTicks NiceTicks(double low, double high, int target_count) {
@@ -225,26 +252,31 @@ AxisRange PaddedRange(double min_value, double max_value, double margin_fraction
   return {min_value - margin, max_value + margin};
 }
 
-void DrawLineChart(const LineChart& chart, double width, double height, Canvas& canvas) {
+ChartMargins LineChartMargins(const LineChart& chart, const ChartLayout& layout) {
+  return MarginsFor(chart, AxesOf(chart, layout).y);
+}
+
+void DrawLineChart(const LineChart& chart, double width, double height, Canvas& canvas,
+                   const ChartLayout& layout) {
   for (const CurveSeries& series : chart.series) CheckSeries(series);
   Frame f{};
-  DataExtent(chart, f.x, f.y);
+  const Axes axes = AxesOf(chart, layout);
+  f.x = axes.x;
+  f.y = axes.y;
   const AxisTicks x_ticks = NiceTicks(f.x.low, f.x.high);
   const AxisTicks y_ticks = NiceTicks(f.y.low, f.y.high);
-  double widest_y_tick = 0;
-  for (double v : y_ticks.values) {
-    widest_y_tick = std::max(widest_y_tick, TextWidth(TickLabel(v, y_ticks.decimals), kTickSize));
-  }
+  const ChartMargins margins = MarginsFor(chart, f.y);
   const double legend_width = LegendWidth(chart);
-  f.left = 10 + kLabelSize + 8 + widest_y_tick + kTickLength + 3;
+  f.left = std::max(margins.left, layout.min_margins.left);
   f.top = chart.title.empty() ? 14 : 38;
   f.right = width - 16 - (legend_width > 0 ? legend_width + 14 : 0);
+  if (width - f.right < layout.min_margins.right) f.right = width - layout.min_margins.right;
   f.bottom = height - (kTickLength + 3 + kTickSize + 6 + kLabelSize + 12);
   if (f.right - f.left < 80) f.right = f.left + 80;  // very long labels: the legend spills
   DrawAxes(chart, f, x_ticks, y_ticks, canvas);
   const double n = static_cast<double>(chart.series.size());
   for (size_t i = 0; i < chart.series.size(); ++i) {
-    const double dodge = (static_cast<double>(i) - (n - 1) / 2) * kDodge;
+    const double dodge = layout.dodge ? (static_cast<double>(i) - (n - 1) / 2) * kDodge : 0.0;
     DrawSeries(chart.series[i], dodge, SeriesColour(chart.series[i], i), f, canvas);
   }
   if (legend_width > 0) DrawLegend(chart, f.right + 14, f.top, canvas);

@@ -2,6 +2,7 @@
 // mean ± std error bars, legend outside the plot on the right. Drawn on any Canvas.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,13 +30,33 @@ struct AxisRange {
 };
 AxisRange PaddedRange(double min_value, double max_value, double margin_fraction);
 
+/// Room left of a chart's plot area (y label and tick labels) and right of it (the legend).
+struct ChartMargins {
+  double left = 0, right = 0;
+};
+
+/// Fixed axes and margins for a chart drawn with others: charts stacked over one x axis get
+/// the same x range and margins, so that their plot areas line up.
+struct ChartLayout {
+  std::optional<AxisRange> x_range, y_range;  // nullopt: the data's padded extent
+  ChartMargins min_margins;                   // at least this much room beside the plot area
+  /// Shift series sideways so that error bars at one x stay apart; false draws every series
+  /// at its x exactly (charts without error bars whose x must match another chart's).
+  bool dodge = true;
+};
+
+/// The room `chart` needs beside its plot area under `layout` (its min_margins ignored).
+ChartMargins LineChartMargins(const LineChart& chart, const ChartLayout& layout = {});
+
 /// Logical size of a chart; the PNG is drawn at kChartPngScale pixels per unit.
 inline constexpr double kLineChartWidth = 720;
 inline constexpr double kLineChartHeight = 440;
 inline constexpr double kChartPngScale = 2.0;
 
-/// Draws `chart` filling a canvas of width x height logical units.
+/// Draws `chart` filling a canvas of width x height logical units. An empty x label is left
+/// out (its room stays).
 /// @throws std::invalid_argument when a series' x, mean and std differ in length.
-void DrawLineChart(const LineChart& chart, double width, double height, Canvas& canvas);
+void DrawLineChart(const LineChart& chart, double width, double height, Canvas& canvas,
+                   const ChartLayout& layout = {});
 
 }  // namespace srl::runtime

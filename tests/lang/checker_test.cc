@@ -197,6 +197,51 @@ figure space { kind = latent   latent_of = v3 }
   EXPECT_EQ(checked->figures[0].Reference("latent_of"), "v3");
 }
 
+TEST_F(CheckerTest, DiagnosticsFigureNamesAVariantAndItsSeeds) {
+  auto checked = CheckText(std::string(kBase) + R"(
+learner npreps { features = camera }
+variant wide { npreps.epsilon = 1 }
+figure all { kind = diagnostics   diagnostics_of = wide }
+figure two { kind = diagnostics   diagnostics_of = wide   seeds = [1, 0] }
+)");
+  ASSERT_TRUE(checked) << RenderAll(sink_);
+  ASSERT_EQ(checked->figures.size(), 2u);
+  EXPECT_EQ(checked->figures[0].Symbol("kind"), "diagnostics");
+  EXPECT_EQ(checked->figures[0].Reference("diagnostics_of"), "wide");
+  EXPECT_TRUE(checked->figures[0].IntegerList("seeds").empty());  // all seeds
+  EXPECT_EQ(checked->figures[1].IntegerList("seeds"), (std::vector<int64_t>{1, 0}));
+}
+
+TEST_F(CheckerTest, DiagnosticsFigureSeedsAreCheckedAgainstTheFilesSeedCount) {
+  const std::string text = std::string(kBase) + R"(
+learner npreps { features = camera }
+variant wide { npreps.epsilon = 1 }
+figure f { kind = diagnostics   diagnostics_of = wide   seeds = [1] }
+)";
+  // A command line with fewer seeds (srl batch --quick) leaves seed 1 out of the figure.
+  auto checked = CheckText(text, {"experiment.seeds=1"});
+  ASSERT_TRUE(checked) << RenderAll(sink_);
+  EXPECT_EQ(checked->runs.size(), 1u);
+  // One with more does not make seed 2 a seed of the files.
+  std::string more = text;
+  more.replace(more.find("[1]"), 3, "[2]");
+  EXPECT_FALSE(CheckText(more, {"experiment.seeds=3"}));
+  EXPECT_EQ(
+      Messages(),
+      (std::vector<std::string>{"seed 2 is out of range: variant 'wide' has 2 seeds (0 to 1)"}));
+}
+
+TEST_F(CheckerTest, DiagnosticsFigureSeedsCannotBeSwept) {
+  CheckText(std::string(kBase) + R"(
+learner npreps { features = camera }
+variant wide { npreps.epsilon = 1 }
+figure f { kind = diagnostics   diagnostics_of = wide   seeds = [[0], [1]] }
+figure g { kind = diagnostics   diagnostics_of = wide   seeds = [-1] }
+)");
+  EXPECT_EQ(Messages(), (std::vector<std::string>{"a figure cannot sweep 'seeds'",
+                                                  "'seeds' must be >= 0, got -1"}));
+}
+
 TEST_F(CheckerTest, DiagnosticsComeSortedByPlace) {
   CheckText(R"(experiment t { seeds = 0 }
 world pendulum { dt = 1 kg }

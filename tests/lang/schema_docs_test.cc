@@ -73,7 +73,7 @@ TEST(SchemaDocsTest, KeysAreTheAgreedList) {
         "warm_start"}},
       {"evaluate", {"rollouts", "seed", "policy"}},
       {"table", {"kind", "metric", "within", "min_steps", "title", "paper"}},
-      {"figure", {"kind", "title", "latent_of", "paper"}},
+      {"figure", {"kind", "title", "latent_of", "diagnostics_of", "seeds", "paper"}},
       {"variant", {}},
   };
   std::map<std::string, std::vector<std::string>> actual;

@@ -1,4 +1,5 @@
-// What the report renderer writes into figures: legend labels that count runs correctly.
+// What the report renderer writes into figures: legend labels that count runs correctly, the
+// title and legend of a diagnostics figure.
 #include "runtime/batch/aggregate.h"
 
 #include <gtest/gtest.h>
@@ -34,6 +35,30 @@ TEST_F(CurvesLegendTest, CountsRunsAndFailedRunsInTheSingularAndPlural) {
   EXPECT_NE(svg.find(">raw (2 failed runs, until they failed)<"), std::string::npos);
   EXPECT_NE(svg.find(">raw (1 of 3 runs, 2 failed)<"), std::string::npos);
   EXPECT_NE(svg.find(">vae (1 run)<"), std::string::npos);
+}
+
+class DiagnosticsRendererTest : public ScratchTest {};
+
+lang::FieldValue Text(const std::string& text) {
+  lang::FieldValue value;
+  value.type = lang::ValueType::kString;
+  value.value = text;
+  return value;
+}
+
+TEST_F(DiagnosticsRendererTest, FigureHasTheBlocksTitleAndEachSeedInEveryPanelsLegend) {
+  const lang::ComponentSpec figure{"figure", "", "why", {{"title", Text("Seeds 0 and 3")}}, {}};
+  const std::string stem = (scratch_ / "why").string();
+  ReportRenderer().Diagnostics(figure, {{"seed 0", Records(3, -60)}, {"seed 3", {}}}, stem);
+  const std::string svg = ReadFile(stem + ".svg");
+  EXPECT_NE(svg.find(">Seeds 0 and 3</text>"), std::string::npos) << svg;
+  size_t entries = 0;
+  for (size_t at = svg.find(">seed 3</text>"); at != std::string::npos;
+       at = svg.find(">seed 3</text>", at + 1)) {
+    ++entries;
+  }
+  EXPECT_EQ(entries, 5u);
+  EXPECT_TRUE(std::filesystem::exists(stem + ".png"));
 }
 
 }  // namespace

@@ -31,13 +31,15 @@ class ScratchTest : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(scratch_); }
 
-  /// Loads `text` saved as <scratch>/<file>; fails the test on diagnostics.
-  const lang::CheckedExperiment& Load(const std::string& file, const std::string& text) {
+  /// Loads `text` saved as <scratch>/<file> with command-line `overrides`; fails the test on
+  /// diagnostics.
+  const lang::CheckedExperiment& Load(const std::string& file, const std::string& text,
+                                      const std::vector<std::string>& overrides = {}) {
     const std::string path = (scratch_ / file).string();
     WriteFileAtomically(path, text);
     sources_.push_back(std::make_unique<lang::SourceSet>());
     lang::DiagnosticSink sink;
-    auto experiment = lang::LoadExperiment(path, {}, *sources_.back(), sink);
+    auto experiment = lang::LoadExperiment(path, overrides, *sources_.back(), sink);
     EXPECT_TRUE(experiment.has_value()) << file;
     experiments_.push_back(std::make_unique<lang::CheckedExperiment>(std::move(*experiment)));
     return *experiments_.back();

@@ -55,6 +55,66 @@ TEST_F(PlanTest, LatentFigureReadsTheFirstSeedOfItsVariant) {
   EXPECT_EQ(plan.jobs[figure.inputs.front()].name, "lat/b/seed-0");
 }
 
+TEST_F(PlanTest, DiagnosticsFigureReadsTheChosenSeedsOfItsVariant) {
+  const auto& e = Load("a.srl", TwoVariantExperiment("diag", 4,
+                                                     "figure some {\n  kind = diagnostics\n"
+                                                     "  diagnostics_of = b\n  seeds = [3, 1]\n}\n"
+                                                     "figure all {\n  kind = diagnostics\n"
+                                                     "  diagnostics_of = a\n}\n"));
+  const BatchPlan plan = MakePlan({&e}, "out");
+  // Runs 0-3 are a's seeds, 4-7 b's; then the default table, the two figures, the index.
+  const Job& some = plan.jobs[9];
+  ASSERT_EQ(some.name, "diag/some");
+  EXPECT_EQ(some.inputs, (std::vector<int>{5, 7}));  // in plan order
+  EXPECT_EQ(plan.jobs[5].name, "diag/b/seed-1");
+  EXPECT_EQ(plan.jobs[7].name, "diag/b/seed-3");
+  EXPECT_EQ(some.outputs, (std::vector<std::string>{"out/diag/some.svg", "out/diag/some.png"}));
+  const Job& all = plan.jobs[10];
+  ASSERT_EQ(all.name, "diag/all");
+  EXPECT_EQ(all.inputs, (std::vector<int>{0, 1, 2, 3}));
+}
+
+TEST_F(PlanTest, DiagnosticsFigureWithoutVariantsReadsTheExperimentsRuns) {
+  std::string text = TwoVariantExperiment("solo", 3);
+  text.erase(text.find("variant a"));  // no variants: runs solo/seed-0 .. solo/seed-2
+  text += "figure d {\n  kind = diagnostics\n  seeds = [2, 0]\n}\n";
+  const auto& e = Load("a.srl", text);
+  const BatchPlan plan = MakePlan({&e}, "out");
+  // Runs 0-2, the default table, the figure, the index.
+  const Job& figure = plan.jobs[4];
+  ASSERT_EQ(figure.name, "solo/d");
+  EXPECT_EQ(figure.inputs, (std::vector<int>{0, 2}));
+  EXPECT_EQ(plan.jobs[2].name, "solo/seed-2");
+}
+
+TEST_F(PlanTest, DiagnosticsFigureOfASweptVariantReadsItsFirstSweepPoint) {
+  std::string text = TwoVariantExperiment("sw", 2,
+                                          "figure d {\n  kind = diagnostics\n"
+                                          "  diagnostics_of = b\n}\n");
+  text.replace(text.find("npreps.rollouts = 3"), 19, "npreps.rollouts = [3, 5]");
+  const auto& e = Load("a.srl", text);
+  const BatchPlan plan = MakePlan({&e}, "out");
+  // a/seed-0, a/seed-1, b/rollouts=3/seed-0, b/rollouts=3/seed-1, b/rollouts=5/...
+  const Job& figure = plan.jobs[7];
+  ASSERT_EQ(figure.kind, JobKind::kFigure);
+  EXPECT_EQ(figure.inputs, (std::vector<int>{2, 3}));
+  EXPECT_EQ(plan.jobs[3].name, "sw/b/rollouts=3/seed-1");
+}
+
+TEST_F(PlanTest, DiagnosticsFigureUnderACommandLineWithFewerSeedsShowsThoseThereAre) {
+  const std::string figures =
+      "figure some {\n  kind = diagnostics\n  diagnostics_of = b\n  seeds = [0, 3]\n}\n"
+      "figure late {\n  kind = diagnostics\n  diagnostics_of = b\n  seeds = [3]\n}\n";
+  // As with --quick: the files' 4 seeds cut to 2 on the command line.
+  const auto& e = Load("a.srl", TwoVariantExperiment("cut", 4, figures), {"experiment.seeds=2"});
+  const BatchPlan plan = MakePlan({&e}, "out");
+  // Runs a/seed-0, a/seed-1, b/seed-0, b/seed-1; the default table; the two figures.
+  ASSERT_EQ(plan.jobs[5].name, "cut/some");
+  EXPECT_EQ(plan.jobs[5].inputs, (std::vector<int>{2}));  // seed 3 is left out
+  ASSERT_EQ(plan.jobs[6].name, "cut/late");
+  EXPECT_EQ(plan.jobs[6].inputs, (std::vector<int>{2, 3}));  // none listed is there: all
+}
+
 TEST_F(PlanTest, TwoFilesDeclaringOneExperimentAreRejected) {
   const auto& a = Load("a.srl", TwoVariantExperiment("same", 1));
   const auto& b = Load("b.srl", TwoVariantExperiment("same", 1));

@@ -48,11 +48,18 @@ class RecordingRenderer : public Renderer {
     calls.push_back("latent " + figure.name + " " + latent_csv);
     for (const char* extension : {".svg", ".png"}) WriteFileAtomically(stem + extension, "l");
   }
+  void Diagnostics(const lang::ComponentSpec& figure, const std::vector<DiagnosticsRun>& runs,
+                   const std::string& stem) override {
+    calls.push_back("diagnostics " + figure.name);
+    diagnostics_runs = runs;
+    for (const char* extension : {".svg", ".png"}) WriteFileAtomically(stem + extension, "d");
+  }
 
   std::vector<std::string> calls;
   std::vector<SummaryRow> table_rows;
   std::vector<GoalRow> goal_rows;
   std::vector<GroupCurves> curve_groups;
+  std::vector<DiagnosticsRun> diagnostics_runs;
   bool fail_figures = false;
   bool full_disk = false;
 };
@@ -321,6 +328,49 @@ TEST_F(WorkerFaultTest, WorkerThatCannotStartSaysWhy) {
   ASSERT_EQ(summary.failures.size(), 1u);
   EXPECT_EQ(summary.failures[0].rfind("r/a/seed-0: worker ended with exit code 3, see ", 0), 0u)
       << summary.failures[0];
+}
+
+TEST_F(RunnerTest, DiagnosticsFigureReadsItsSeedsAndRedrawsOnlyWhenOneChanges) {
+  // Jobs: runs r/a/seed-0, r/a/seed-1, r/b/seed-0, r/b/seed-1, table 4, figure 5, index 6.
+  const BatchPlan plan =
+      MakeTestPlan("figure d {\n  kind = diagnostics\n  diagnostics_of = b\n  seeds = [1]\n}\n");
+  ASSERT_EQ(plan.jobs[5].inputs, (std::vector<int>{3}));
+  WriteAllRuns(plan);
+  Execute(plan);
+  EXPECT_EQ(renderer_.calls, (std::vector<std::string>{"table results", "diagnostics d"}));
+  ASSERT_EQ(renderer_.diagnostics_runs.size(), 1u);
+  EXPECT_EQ(renderer_.diagnostics_runs[0].label, "seed 1");
+  ASSERT_EQ(renderer_.diagnostics_runs[0].records.size(), 3u);
+  EXPECT_EQ(renderer_.diagnostics_runs[0].records.back().eval_reward, 32.0);  // offset 30
+  // Another seed of b changes: the figure does not read it.
+  Manifest manifest = testing::CompletedManifest(*plan.jobs[2].run);
+  manifest.status = RunStatus::kFailed;
+  WriteFileAtomically(plan.jobs[2].outputs.front() + "/manifest.json", ManifestJson(manifest));
+  Execute(plan);
+  EXPECT_EQ(observer_.started, (std::vector<int>{4, 6}));
+  // Its own run fails: redrawn, the failed run up to where it got.
+  manifest = testing::CompletedManifest(*plan.jobs[3].run);
+  manifest.status = RunStatus::kFailed;
+  manifest.failure = RunFailure{"learn.dual", "degenerate", 2};
+  WriteFileAtomically(plan.jobs[3].outputs.front() + "/manifest.json", ManifestJson(manifest));
+  Execute(plan);
+  EXPECT_EQ(observer_.started, (std::vector<int>{4, 5, 6}));
+  ASSERT_EQ(renderer_.diagnostics_runs.size(), 1u);
+  EXPECT_EQ(renderer_.diagnostics_runs[0].label, "seed 1 (failed after 2 updates)");
+  EXPECT_EQ(renderer_.diagnostics_runs[0].records.size(), 3u);
+}
+
+TEST_F(RunnerTest, DiagnosticsFigureNamesSeedsNotRunYet) {
+  const BatchPlan plan =
+      MakeTestPlan("figure d {\n  kind = diagnostics\n  diagnostics_of = a\n}\n");
+  WriteCompletedRun(*plan.jobs[1].run, plan.jobs[1].outputs.front(), 10.0);
+  options_.selected_runs.clear();  // --no-runs
+  Execute(plan);
+  ASSERT_EQ(renderer_.diagnostics_runs.size(), 2u);
+  EXPECT_EQ(renderer_.diagnostics_runs[0].label, "seed 0 (not run yet)");
+  EXPECT_TRUE(renderer_.diagnostics_runs[0].records.empty());
+  EXPECT_EQ(renderer_.diagnostics_runs[1].label, "seed 1");
+  EXPECT_EQ(renderer_.diagnostics_runs[1].records.size(), 3u);
 }
 
 TEST_F(RunnerTest, LatentFigureReadsTheRunsLatentCsv) {
