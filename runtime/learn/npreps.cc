@@ -186,6 +186,10 @@ std::string_view ToString(PolicyMeanRange range) { return EnumName(range); }
 std::optional<PolicyMeanRange> ParsePolicyMeanRange(std::string_view text) {
   return EnumFromName<PolicyMeanRange>(text);
 }
+std::string_view ToString(PolicyStep step) { return EnumName(step); }
+std::optional<PolicyStep> ParsePolicyStep(std::string_view text) {
+  return EnumFromName<PolicyStep>(text);
+}
 std::string_view ToString(PolicyKind kind) { return EnumName(kind); }
 std::optional<PolicyKind> ParsePolicyKind(std::string_view text) {
   return EnumFromName<PolicyKind>(text);
@@ -305,16 +309,35 @@ UpdateResult NpRepsUpdate(const NpRepsConfig& config, const SampleBatch& batch,
       config.policy_weights == PolicyWeightScale::kMax
           ? Eigen::VectorXd(solution.weights / solution.weights.maxCoeff())
           : solution.weights;
+  const RffPolicyOptions policy_options = PolicyOptions(config, previous);
   RffPolicyFit fit = FitRffPolicy(batch.x, target, policy_weights, rollouts, median_state,
-                                  action_limit, PolicyOptions(config, previous),
-                                  DeriveSeed(seed, "rff"), censored ? &*censored : nullptr);
+                                  action_limit, policy_options, DeriveSeed(seed, "rff"),
+                                  censored ? &*censored : nullptr);
+  // With policy_step = bounded, the fit at these hyper-parameters is pulled towards the
+  // previous policy until its mean KL from it is at most epsilon (policy_step.h); the
+  // regression then has one more row per state of the previous policy's roll-outs.
+  AnchoredData regression{batch.x, fit.targets, policy_weights, {}};
+  if (config.policy_step == PolicyStep::kBounded) {
+    PolicyStepOptions step;
+    step.bound = config.epsilon;
+    BoundedPolicy bounded =
+        BoundPolicyStep(std::move(fit.policy), batch.x, target, policy_weights,
+                        censored ? &*censored : nullptr, action_limit, batch.previous,
+                        policy_options, step);
+    fit.policy = std::move(bounded.policy);
+    report.policy_free_kl = bounded.free_kl;
+    report.policy_step_multiplier = bounded.multiplier;
+    report.policy_step_fits = bounded.fits;
+    report.policy_step_reached = bounded.reached;
+    regression = std::move(bounded.data);
+  }
   // The GP the RFF model approximates, at the hyper-parameters its search chose: the acting
   // policy with policy = gp, otherwise the reference the RFF policy is measured against. With
   // censoring it conditions on the RFF fit's completed targets.
   auto exact_gp = [&] {
     return std::make_unique<GpPolicy>(
-        WeightedGp(batch.x, fit.targets, policy_weights, fit.hyper.lengths, fit.hyper.prior_std,
-                   fit.hyper.noise_std),
+        WeightedGp(regression.x, regression.targets, regression.weights, fit.hyper.lengths,
+                   fit.hyper.prior_std, fit.hyper.noise_std),
         d, static_cast<int>(target.cols()), action_limit,
         config.policy_mean == PolicyMeanRange::kBounded);
   };

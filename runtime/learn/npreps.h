@@ -17,6 +17,7 @@
 #include "runtime/learn/dual.h"
 #include "runtime/learn/embedding.h"
 #include "runtime/learn/kernels.h"
+#include "runtime/learn/policy_step.h"
 #include "runtime/learn/rff_policy.h"
 #include "runtime/learn/state_kernel_cv.h"
 
@@ -40,6 +41,9 @@ std::string_view ToString(PolicyMeanRange range);
 std::optional<PolicyMeanRange> ParsePolicyMeanRange(std::string_view text);
 std::string_view ToString(PolicyKind kind);
 std::optional<PolicyKind> ParsePolicyKind(std::string_view text);
+/// policy_step = free | bounded.
+std::string_view ToString(PolicyStep step);
+std::optional<PolicyStep> ParsePolicyStep(std::string_view text);
 
 /// Where an update's two hyper-parameter searches start: off = from the median rule and fixed
 /// values, every update; on = from the previous update's optima, with a smaller simplex and
@@ -83,6 +87,7 @@ struct NpRepsConfig {
   PolicyWeightScale policy_weights = PolicyWeightScale::kMean;
   PolicyMeanRange policy_mean = PolicyMeanRange::kFree;
   PolicyKind policy = PolicyKind::kRff;
+  PolicyStep policy_step = PolicyStep::kFree;
   WarmStart warm_start = WarmStart::kOn;
 
   /// One message per problem ("epsilon = -1: must be > 0"); empty when valid.
@@ -154,6 +159,11 @@ struct NpRepsConfig {
               "acting policy: rff (random Fourier features, the papers' form) or gp (the exact "
               "weighted GP it approximates, at the same hyper-parameters)"),
       policy);
+    v(KeyDecl("policy_step",
+              "how far an update may move the fitted policy: free (the papers' weighted fit) or "
+              "bounded (its mean KL from the previous policy, over the states that policy "
+              "visited, at most epsilon)"),
+      policy_step);
     v(KeyDecl("warm_start",
               "start of each update's two hyper-parameter searches: on (the previous update's "
               "optima, smaller simplex, fewer evaluations) or off (median rule and fixed values)"),
@@ -170,6 +180,9 @@ struct SampleBatch {
   /// policy_target = sampled); empty = the clipped actions.
   Eigen::MatrixXd sampled_actions;
   Eigen::VectorXd rewards;  ///< n
+  /// The policy being updated, where it acted (the window's newest roll-outs) and the Gaussian
+  /// it drew from there; empty when unknown. Read with policy_step = bounded.
+  PolicyAnchor previous;
   /// Roll-out of each transition; a roll-out's transitions are contiguous and in time order,
   /// so its first transition's x is the roll-out's initial state.
   std::vector<int> rollout_id;
@@ -222,6 +235,12 @@ struct UpdateReport {
   /// 300 window states (gp_policy.h; 0 and 1 for policy = gp).
   double gp_mean_gap = 0.0;
   double gp_std_ratio = 1.0;
+  /// policy_step = bounded: the fit's mean KL from the previous policy before the bound, nu
+  /// (0 where it did not bind), the refits it took and whether the bound was reached.
+  double policy_free_kl = 0.0;
+  double policy_step_multiplier = 0.0;
+  int policy_step_fits = 0;
+  bool policy_step_reached = true;
   /// Both searches' optima, the `previous` of the next update with warm_start = on.
   SearchOptimum optimum;
   /// Dimension of the dual's subspace and D's effective rank (DualSolution).

@@ -123,6 +123,7 @@ class RffPolicy : public GaussianPolicy {
   Eigen::MatrixXd Mean(const Eigen::MatrixXd& features) const override;
   Eigen::VectorXd Variance(const Eigen::MatrixXd& features) const override;
 
+  const RandomFourierFeatures& features() const { return features_; }
   const Eigen::VectorXd& lengths() const { return lengths_; }
   const BayesianLinearFit& fit() const { return fit_; }
   const Eigen::VectorXd& action_limit() const { return action_limit_; }

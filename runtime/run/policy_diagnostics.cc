@@ -5,19 +5,10 @@
 
 namespace srl::runtime {
 
-Eigen::VectorXd GaussianKl(const Eigen::MatrixXd& m1, const Eigen::MatrixXd& s1,
-                           const Eigen::MatrixXd& m0, const Eigen::MatrixXd& s0) {
-  const Eigen::ArrayXXd ratio = (s1.array() / s0.array()).square();
-  const Eigen::ArrayXXd shift = ((m1 - m0).array() / s0.array()).square();
-  return (0.5 * (ratio + shift - 1.0 - ratio.log())).rowwise().sum().matrix();
-}
-
 PolicyDiagnostics DiagnosePolicy(const Policy& policy, const Eigen::MatrixXd& window_x,
                                  const Eigen::MatrixXd& sampled,
                                  const Eigen::VectorXd& action_limit,
-                                 const Eigen::MatrixXd& previous_x,
-                                 const Eigen::MatrixXd& previous_mean,
-                                 const Eigen::MatrixXd& previous_std) {
+                                 const learn::PolicyAnchor& previous) {
   constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
   PolicyDiagnostics out{kNan, kNan, kNan, kNan, kNan};
   Eigen::MatrixXd mean, spread;
@@ -33,10 +24,7 @@ PolicyDiagnostics DiagnosePolicy(const Policy& policy, const Eigen::MatrixXd& wi
     }
     out.at_limit = static_cast<double>(hits) / static_cast<double>(sampled.rows());
   }
-  if (previous_x.rows() > 0 && previous_mean.rows() == previous_x.rows() &&
-      policy.Distribution(previous_x, &mean, &spread)) {
-    out.kl_from_previous = GaussianKl(mean, spread, previous_mean, previous_std).mean();
-  }
+  out.kl_from_previous = learn::MeanKlFrom(policy, previous);
   return out;
 }
 

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 
 #include "runtime/core/component.h"
+#include "runtime/learn/policy_step.h"
 
 namespace srl::runtime {
 
@@ -23,18 +24,12 @@ struct PolicyDiagnostics {
   double kl_from_previous = 0.0;
 };
 
-/// `window_x`, `sampled`: the window's features and sampled actions. `previous_x`,
-/// `previous_mean`, `previous_std`: the states the previous policy visited and its
-/// distribution there (Rollout::policy_mean/std), possibly empty.
+/// `window_x`, `sampled`: the window's features and sampled actions. `previous`: the states
+/// the previous policy visited and its distribution there (Rollout::policy_mean/std), possibly
+/// empty.
 PolicyDiagnostics DiagnosePolicy(const Policy& policy, const Eigen::MatrixXd& window_x,
                                  const Eigen::MatrixXd& sampled,
                                  const Eigen::VectorXd& action_limit,
-                                 const Eigen::MatrixXd& previous_x,
-                                 const Eigen::MatrixXd& previous_mean,
-                                 const Eigen::MatrixXd& previous_std);
-
-/// KL(N(m1, s1^2) || N(m0, s0^2)) per row, summed over columns.
-Eigen::VectorXd GaussianKl(const Eigen::MatrixXd& m1, const Eigen::MatrixXd& s1,
-                           const Eigen::MatrixXd& m0, const Eigen::MatrixXd& s0);
+                                 const learn::PolicyAnchor& previous);
 
 }  // namespace srl::runtime

@@ -64,9 +64,10 @@ class RunLoop {
   void CollectTraining(const Policy& policy, int iteration, int count, StageTimes& times);
   /// The roll-outs the update of `iteration` learns from.
   std::vector<const StoredRollout*> Window(int iteration) const;
-  learn::SampleBatch WindowBatch(const std::vector<const StoredRollout*>& window) const;
+  /// The window's transitions, with the policy being updated (`iteration` - 1) where it acted.
+  learn::SampleBatch WindowBatch(const std::vector<const StoredRollout*>& window,
+                                 int iteration) const;
   void Diagnose(const Policy& policy, const learn::SampleBatch& batch,
-                const std::vector<const StoredRollout*>& window, int iteration,
                 IterationRecord& record) const;
   /// The roll-outs of the learner's window after the last iteration.
   std::vector<const Rollout*> LastWindow() const;
@@ -178,7 +179,8 @@ std::vector<const StoredRollout*> RunLoop::Window(int iteration) const {
   return rollouts;
 }
 
-learn::SampleBatch RunLoop::WindowBatch(const std::vector<const StoredRollout*>& window) const {
+learn::SampleBatch RunLoop::WindowBatch(const std::vector<const StoredRollout*>& window,
+                                        int iteration) const {
   std::vector<const Rollout*> rollouts;
   for (const StoredRollout* r : window) rollouts.push_back(&r->data);
   const encode::TransitionData transitions = TransitionsOf(rollouts);
@@ -198,35 +200,41 @@ learn::SampleBatch RunLoop::WindowBatch(const std::vector<const StoredRollout*>&
   }
   batch.gamma = 1.0 - setup_.world->reset_probability();
   batch.layout = setup_.layout;
-  return batch;
-}
 
-void RunLoop::Diagnose(const Policy& policy, const learn::SampleBatch& batch,
-                       const std::vector<const StoredRollout*>& window, int iteration,
-                       IterationRecord& record) const {
-  // The states the previous policy visited: its roll-outs are the window's newest.
+  // The states the previous policy visited: its roll-outs are the window's newest, and each
+  // records the distribution it drew from (empty when one does not).
   long rows = 0;
   for (const StoredRollout* r : window) rows += r->iteration == iteration - 1 ? r->data.steps() : 0;
   const Eigen::Index actions = batch.actions.cols();
-  Eigen::MatrixXd x(rows, batch.x.cols()), mean(rows, actions), spread(rows, actions);
-  long row = 0, out = 0;
+  learn::PolicyAnchor& previous = batch.previous;
+  previous.x.resize(rows, batch.x.cols());
+  previous.mean.resize(rows, actions);
+  previous.std.resize(rows, actions);
+  long out = 0;
   bool described = true;
+  row = 0;
   for (const StoredRollout* r : window) {
     const int steps = r->data.steps();
     if (r->iteration == iteration - 1) {
-      described = described && r->data.policy_mean.rows() == steps;
+      described = described && r->data.policy_mean.rows() == steps &&
+                  r->data.policy_std.rows() == steps;
       if (described) {
-        x.middleRows(out, steps) = batch.x.middleRows(row, steps);
-        mean.middleRows(out, steps) = r->data.policy_mean;
-        spread.middleRows(out, steps) = r->data.policy_std;
+        previous.x.middleRows(out, steps) = batch.x.middleRows(row, steps);
+        previous.mean.middleRows(out, steps) = r->data.policy_mean;
+        previous.std.middleRows(out, steps) = r->data.policy_std;
       }
       out += steps;
     }
     row += steps;
   }
-  if (!described) x.resize(0, batch.x.cols());
+  if (!described) previous = learn::PolicyAnchor{};
+  return batch;
+}
+
+void RunLoop::Diagnose(const Policy& policy, const learn::SampleBatch& batch,
+                       IterationRecord& record) const {
   const PolicyDiagnostics d = DiagnosePolicy(policy, batch.x, batch.sampled_actions,
-                                             setup_.world->action_limit(), x, mean, spread);
+                                             setup_.world->action_limit(), batch.previous);
   record.policy_std_mean = d.std_mean;
   record.policy_std_min = d.std_min;
   record.policy_std_max = d.std_max;
@@ -274,7 +282,7 @@ void RunLoop::Iteration(int iteration) {
   const std::optional<encode::TrainSummary> fit = features_.Refit(state_, iteration);
   times.encoder_s = SecondsSince(encoder_start);
   const std::vector<const StoredRollout*> window = Window(iteration);
-  const learn::SampleBatch batch = WindowBatch(window);
+  const learn::SampleBatch batch = WindowBatch(window, iteration);
   if (options_.save_windows) {
     WriteFileAtomically(Path("window-" + std::to_string(iteration) + ".csv"), WindowCsv(batch));
   }
@@ -323,7 +331,7 @@ void RunLoop::Iteration(int iteration) {
   }
   record.bellman_rank = report.bellman_rank;
   record.bellman_effective_rank = report.bellman_effective_rank;
-  Diagnose(*update.policy, batch, window, iteration, record);
+  Diagnose(*update.policy, batch, record);
   if (fit) {
     record.encoder_loss = fit->training_loss;
     record.encoder_reconstruction = fit->reconstruction_error;

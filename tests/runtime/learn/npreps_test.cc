@@ -278,6 +278,34 @@ TEST(NpRepsTest, CensoredTargetReadsLimitActionsAsTailMass) {
   EXPECT_THROW(NpRepsUpdate(config, batch, kLimit, 5), std::invalid_argument);
 }
 
+// policy_step = bounded: the update's policy stays within epsilon of the policy that drew the
+// newest roll-outs (here one as wide as the fit, its mean two stds away: KL = 2), the dual is
+// untouched, and with the default the anchor is ignored.
+TEST(NpRepsTest, BoundedStepKeepsThePolicyWithinEpsilonOfThePrevious) {
+  SampleBatch batch = LinearBatch(12, 6, 15);
+  NpRepsConfig config = SmallConfig();
+  const UpdateResult unanchored = NpRepsUpdate(config, batch, kLimit, 5);
+  batch.previous.x = batch.x.bottomRows(30);  // the last two roll-outs
+  ASSERT_TRUE(unanchored.policy->Distribution(batch.previous.x, &batch.previous.mean,
+                                              &batch.previous.std));
+  batch.previous.mean += 2.0 * batch.previous.std;
+  const UpdateResult free = NpRepsUpdate(config, batch, kLimit, 5);
+  EXPECT_EQ(free.policy->Mean(batch.x), unanchored.policy->Mean(batch.x));
+  EXPECT_EQ(free.report.policy_step_multiplier, 0.0);
+  const double free_kl = MeanKlFrom(*free.policy, batch.previous);
+  ASSERT_GT(free_kl, config.epsilon);
+  config.policy_step = PolicyStep::kBounded;
+  const UpdateResult bounded = NpRepsUpdate(config, batch, kLimit, 5);
+  EXPECT_EQ(bounded.report.dual_value, free.report.dual_value);
+  EXPECT_DOUBLE_EQ(bounded.report.policy_free_kl, free_kl);
+  EXPECT_GT(bounded.report.policy_step_multiplier, 0.0);
+  EXPECT_TRUE(bounded.report.policy_step_reached);
+  const double kl = MeanKlFrom(*bounded.policy, batch.previous);
+  EXPECT_LE(kl, config.epsilon);
+  EXPECT_GE(kl, 0.9 * config.epsilon);
+  EXPECT_TRUE(std::isfinite(bounded.report.gp_mean_gap));
+}
+
 TEST(NpRepsTest, StatesOnlyRepresenters) {
   NpRepsConfig config = SmallConfig();
   config.representers = RepresenterSet::kStates;
@@ -357,7 +385,7 @@ TEST(NpRepsTest, ConfigValidatesAndNamesParse) {
                       "cv_evaluations", "lambda_min",       "lambda_max",     "ridge",
                       "hessian",        "rff_features",     "policy_fit",     "initial_std",
                       "noise_floor",    "policy_target",    "policy_weights", "policy_mean",
-                      "policy",         "warm_start"}));
+                      "policy",         "policy_step",    "warm_start"}));
   EXPECT_EQ(ParsePolicyTarget(ToString(PolicyTarget::kSampled)), PolicyTarget::kSampled);
   EXPECT_EQ(ParsePolicyWeightScale(ToString(PolicyWeightScale::kMax)), PolicyWeightScale::kMax);
   EXPECT_EQ(ParsePolicyTarget("unclipped"), std::nullopt);
@@ -368,6 +396,10 @@ TEST(NpRepsTest, ConfigValidatesAndNamesParse) {
   EXPECT_EQ(ParsePolicyKind(ToString(PolicyKind::kGp)), PolicyKind::kGp);
   EXPECT_EQ(ParsePolicyKind(ToString(PolicyKind::kRff)), PolicyKind::kRff);
   EXPECT_EQ(ParsePolicyKind("exact"), std::nullopt);
+  EXPECT_EQ(ParsePolicyStep(ToString(PolicyStep::kBounded)), PolicyStep::kBounded);
+  EXPECT_EQ(ParsePolicyStep(ToString(PolicyStep::kFree)), PolicyStep::kFree);
+  EXPECT_EQ(ParsePolicyStep("kl"), std::nullopt);
+  EXPECT_EQ(NpRepsConfig{}.policy_step, PolicyStep::kFree);
   EXPECT_EQ(ParseWarmStart(ToString(WarmStart::kOn)), WarmStart::kOn);
   EXPECT_EQ(ParseWarmStart(ToString(WarmStart::kOff)), WarmStart::kOff);
   EXPECT_EQ(ParseWarmStart("true"), std::nullopt);
