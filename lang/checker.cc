@@ -153,9 +153,10 @@ ComponentSpec MakeOutput(const Instance& instance, const std::vector<std::string
   CheckVariantReference(instance, spec, "latent_of", "latent", variants, context);
   const std::string diagnosed =
       CheckVariantReference(instance, spec, "diagnostics_of", "diagnostics", variants, context);
+  // Only an experiment without variants has an entry for "" (a missing reference is
+  // diagnosed above).
   const auto seeds = variant_seeds.find(diagnosed);
-  if (spec.Symbol("kind") == "diagnostics" && (!diagnosed.empty() || variants.empty()) &&
-      seeds != variant_seeds.end()) {
+  if (spec.Symbol("kind") == "diagnostics" && seeds != variant_seeds.end()) {
     CheckFigureSeeds(instance, diagnosed, seeds->second, context);
   }
   return spec;
@@ -241,7 +242,13 @@ std::optional<CheckedExperiment> Check(const CheckInput& input, DiagnosticSink& 
   result.file = main_file ? main_file->name() : "";
   result.description = check::MakeComponent(experiment).Symbol("description");
   for (const check::Variant& variant : collected.variants) result.variants.push_back(variant.name);
-  const std::map<std::string, int64_t> variant_seeds = SeedCountsOfTheFiles(collected, context);
+  // Only a diagnostics figure lists seeds; the plans are built again only if there is one.
+  const bool lists_seeds =
+      std::any_of(collected.figures.begin(), collected.figures.end(), [](const Instance& figure) {
+        return check::MakeComponent(figure).Symbol("kind") == "diagnostics";
+      });
+  const std::map<std::string, int64_t> variant_seeds =
+      lists_seeds ? SeedCountsOfTheFiles(collected, context) : std::map<std::string, int64_t>{};
   for (const Instance& table : collected.tables) {
     result.tables.push_back(MakeOutput(table, result.variants, variant_seeds, context));
   }

@@ -69,7 +69,7 @@ TEST(SchemaDocsTest, KeysAreTheAgreedList) {
        {"features", "epsilon", "initial_rollouts", "rollouts", "keep", "representers",
         "state_bandwidth", "state_kernel", "cv_representers", "cv_evaluations", "lambda_min", "lambda_max", "ridge",
         "hessian", "rff_features", "policy_fit", "initial_std", "noise_floor",
-        "policy_target", "policy_weights", "policy_mean", "policy",
+        "policy_target", "policy_weights", "policy_mean", "policy", "policy_step",
         "warm_start"}},
       {"evaluate", {"rollouts", "seed", "policy"}},
       {"table", {"kind", "metric", "within", "min_steps", "title", "paper"}},
