@@ -377,7 +377,7 @@ void CopyRun(const BatchPlan& plan, int source, int copy) {
   if (!manifest) throw std::runtime_error("corrupt " + (from / "manifest.json").string() + ": " + error);
   const auto kept = [](const fs::path& file) {
     const std::string name = file.filename().string();
-    return name == "log.txt" || name == "batch.lock";
+    return name == "log.txt" || name == "batch.lock" || name == "run.lock";
   };
   fs::remove(to / "manifest.json");
   for (const auto& entry : fs::directory_iterator(to))

@@ -14,6 +14,7 @@
 #include "runtime/run/final_policy.h"
 #include "runtime/run/latent_export.h"
 #include "runtime/run/policy_diagnostics.h"
+#include "runtime/run/run_folder_lock.h"
 #include "runtime/run/run_key.h"
 #include "runtime/run/run_outputs.h"
 #include "runtime/run/run_state.h"
@@ -415,6 +416,7 @@ void WriteSetupFailure(const lang::RunSpec& run, const RunOptions& options,
 
 RunOutcome ExecuteRun(const lang::RunSpec& run, const RunOptions& options,
                       RunObserver& observer) {
+  const RunFolderLock lock(options.folder);
   RunLoop loop(run, options, observer);
   return loop.Run();
 }

@@ -57,8 +57,10 @@ void WriteSetupFailure(const lang::RunSpec& run, const RunOptions& options,
 /// iteration; they are not rethrown. A damaged checkpoint or weight file is not trusted: the
 /// run starts afresh (RunObserver::OnNotResumed says why). A completed run's manifest
 /// records the checksums of its records (runtime/run/run_outputs.h).
+/// The run holds its folder's RunFolderLock throughout.
 /// @throws std::invalid_argument when the run cannot be set up (see BuildRunSetup);
-///         FileError (a std::system_error) when the folder cannot be written or read.
+///         FileError (a std::system_error) when the folder cannot be written or read; a
+///         std::system_error when another process is running in the folder.
 RunOutcome ExecuteRun(const lang::RunSpec& run, const RunOptions& options,
                       RunObserver& observer);
 

@@ -70,7 +70,7 @@ expect_completed() {
 # manifests, logs, timings and checkpoints (they hold times and hosts), the run locks and
 # Slurm's logs.
 expect_same_results() {
-  diff -r -x manifest.json -x log.txt -x timings.csv -x checkpoint.bin -x batch.lock \
+  diff -r -x manifest.json -x log.txt -x timings.csv -x checkpoint.bin -x batch.lock -x run.lock \
     -x slurm "$1" "$2" >&2 || fail "$2 differs from $1 (above)"
 }
 

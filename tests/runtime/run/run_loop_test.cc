@@ -12,6 +12,7 @@
 #include "runtime/core/atomic_file.h"
 #include "runtime/report/goal_record.h"
 #include "runtime/report/manifest.h"
+#include "runtime/run/run_folder_lock.h"
 #include "runtime/run/run_key.h"
 #include "runtime/run/run_outputs.h"
 
@@ -113,6 +114,34 @@ TEST_F(RunLoopTest, SetupFailureManifestIsTheStartingManifestFailed) {
   EXPECT_EQ(ManifestJson(*written), ManifestJson(expected));
   EXPECT_TRUE(written->libraries.empty());
   EXPECT_EQ(written->failure->stage, "setup");
+}
+
+// A folder another process is running in (its lock held: flock locks conflict between open
+// files, so holding one here stands for another process) is left alone: nothing is written
+// and the error names the folder. Once the lock is released the run goes ahead.
+TEST_F(RunLoopTest, AFolderInUseIsNotRunTwice) {
+  const lang::RunSpec run = LoadRun({"experiment.iterations=1"});
+  NullObserver observer;
+  const std::string folder = Folder("busy");
+  {
+    const RunFolderLock other(folder);
+    try {
+      Execute(run, folder, observer);
+      ADD_FAILURE() << "ran in a folder in use";
+    } catch (const std::system_error& e) {
+      EXPECT_NE(std::string(e.what()).find(folder + " is being run by another process"),
+                std::string::npos)
+          << e.what();
+    }
+    std::vector<std::string> files;
+    for (const auto& entry : fs::directory_iterator(folder)) {
+      files.push_back(entry.path().filename().string());
+    }
+    EXPECT_EQ(files, std::vector<std::string>{"run.lock"});
+  }
+  EXPECT_EQ(Execute(run, folder, observer).status, RunStatus::kCompleted);
+  // The run released the lock when it ended.
+  EXPECT_NO_THROW(RunFolderLock{folder});
 }
 
 TEST_F(RunLoopTest, SameSeedGivesBitIdenticalCurves) {
