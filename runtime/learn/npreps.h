@@ -162,7 +162,8 @@ struct NpRepsConfig {
     v(KeyDecl("policy_step",
               "how far an update may move the fitted policy: free (the papers' weighted fit) or "
               "bounded (its mean KL from the previous policy, over the states that policy "
-              "visited, at most epsilon)"),
+              "visited, at most epsilon)")
+          .HashedWhenSet(),
       policy_step);
     v(KeyDecl("warm_start",
               "start of each update's two hyper-parameter searches: on (the previous update's "

@@ -144,6 +144,17 @@ TEST_F(RunLoopTest, AFolderInUseIsNotRunTwice) {
   EXPECT_NO_THROW(RunFolderLock{folder});
 }
 
+// policy_step came after the records of results/: at its default it must not change the run
+// key (the records are the same), or every committed run would read as stale.
+TEST_F(RunLoopTest, TheBoundedStepEntersTheRunKeyOnlyWhenSet) {
+  const lang::RunSpec plain = LoadRun();
+  EXPECT_EQ(plain.canonical_config.find("policy_step"), std::string::npos);
+  EXPECT_EQ(LoadRun({"learner.policy_step=free"}).canonical_config, plain.canonical_config);
+  const lang::RunSpec bounded = LoadRun({"learner.policy_step=bounded"});
+  EXPECT_NE(bounded.canonical_config.find("policy_step = bounded"), std::string::npos);
+  EXPECT_NE(RunConfigHash(bounded), RunConfigHash(plain));
+}
+
 TEST_F(RunLoopTest, SameSeedGivesBitIdenticalCurves) {
   const lang::RunSpec run = LoadRun({"experiment.iterations=3"});
   NullObserver observer;
