@@ -325,10 +325,7 @@ UpdateResult NpRepsUpdate(const NpRepsConfig& config, const SampleBatch& batch,
                         censored ? &*censored : nullptr, action_limit, batch.previous,
                         policy_options, step);
     fit.policy = std::move(bounded.policy);
-    report.policy_free_kl = bounded.free_kl;
-    report.policy_step_multiplier = bounded.multiplier;
-    report.policy_step_fits = bounded.fits;
-    report.policy_step_reached = bounded.reached;
+    report.policy_step = bounded.outcome;
     regression = std::move(bounded.data);
   }
   // The GP the RFF model approximates, at the hyper-parameters its search chose: the acting

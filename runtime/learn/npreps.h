@@ -236,12 +236,8 @@ struct UpdateReport {
   /// 300 window states (gp_policy.h; 0 and 1 for policy = gp).
   double gp_mean_gap = 0.0;
   double gp_std_ratio = 1.0;
-  /// policy_step = bounded: the fit's mean KL from the previous policy before the bound, nu
-  /// (0 where it did not bind), the refits it took and whether the bound was reached.
-  double policy_free_kl = 0.0;
-  double policy_step_multiplier = 0.0;
-  int policy_step_fits = 0;
-  bool policy_step_reached = true;
+  /// policy_step = bounded: what the bound did (all zero with free).
+  PolicyStepOutcome policy_step;
   /// Both searches' optima, the `previous` of the next update with warm_start = on.
   SearchOptimum optimum;
   /// Dimension of the dual's subspace and D's effective rank (DualSolution).

@@ -72,14 +72,14 @@ BoundedPolicy BoundPolicyStep(std::unique_ptr<RffPolicy> fitted, const Eigen::Ma
                                 "do not match the window");
   }
   BoundedPolicy out;
-  out.free_kl = MeanKlFrom(*fitted, anchor);
-  out.kl = out.free_kl;
+  out.outcome.free_kl = MeanKlFrom(*fitted, anchor);
+  out.outcome.kl = out.outcome.free_kl;
   out.data.x = x;
   out.data.targets = fitted->fit().targets;
   out.data.weights = weights;
   if (censored != nullptr) out.data.sides = *censored;
   out.policy = std::move(fitted);
-  if (!(out.free_kl > options.bound)) return out;  // it holds, or there is no anchor
+  if (!(out.outcome.free_kl > options.bound)) return out;  // it holds, or there is no anchor
 
   const RffPolicy& free = *out.policy;
   const BayesianLinearFit& free_fit = free.fit();
@@ -97,17 +97,17 @@ BoundedPolicy BoundPolicyStep(std::unique_ptr<RffPolicy> fitted, const Eigen::Ma
     if (!std::isfinite(trial.kl)) {
       throw NumericalError("learn.policy", "the bounded policy fit's KL is not finite");
     }
-    ++out.fits;
+    ++out.outcome.fits;
     return trial;
   };
   // g(u) = log KL - log bound at u = log nu: positive at the free end, falls as nu grows.
   const double target = std::log(options.bound);
-  double lo = std::log(options.min_multiplier), g_lo = std::log(out.free_kl) - target;
+  double lo = std::log(options.min_multiplier), g_lo = std::log(out.outcome.free_kl) - target;
   double hi = 0.0;  // anchors as heavy as the samples
   Trial best = fit_at(hi);
   double g_hi = std::log(best.kl) - target;
   const double top = std::log(options.max_multiplier);
-  while (g_hi > 0.0 && hi < top && out.fits < options.max_fits) {
+  while (g_hi > 0.0 && hi < top && out.outcome.fits < options.max_fits) {
     lo = hi;
     g_lo = g_hi;
     hi = std::min(hi + std::log(100.0), top);
@@ -115,7 +115,7 @@ BoundedPolicy BoundPolicyStep(std::unique_ptr<RffPolicy> fitted, const Eigen::Ma
     g_hi = std::log(best.kl) - target;
   }
   if (g_hi > 0.0) {
-    out.reached = false;
+    out.outcome.reached = false;
   } else {
     // Illinois regula falsi on [lo, hi], g(lo) > 0 >= g(hi); `best` is always the hi end
     // (a policy within the bound). f_lo, f_hi are the secant's values, halved at an end that
@@ -123,7 +123,7 @@ BoundedPolicy BoundPolicyStep(std::unique_ptr<RffPolicy> fitted, const Eigen::Ma
     const double accept = std::log(1.0 - options.tolerance);
     double f_lo = g_lo, f_hi = g_hi, g_best = g_hi;
     int kept = 0;  // +1: lo was kept by the last step, -1: hi was
-    while (g_best < accept && out.fits < options.max_fits) {
+    while (g_best < accept && out.outcome.fits < options.max_fits) {
       double u = hi - f_hi * (hi - lo) / (f_hi - f_lo);
       const double margin = 0.01 * (hi - lo);
       if (!(u > lo + margin && u < hi - margin)) u = 0.5 * (lo + hi);
@@ -144,8 +144,8 @@ BoundedPolicy BoundPolicyStep(std::unique_ptr<RffPolicy> fitted, const Eigen::Ma
     }
   }
   out.policy = std::move(best.policy);
-  out.kl = best.kl;
-  out.multiplier = std::exp(hi);
+  out.outcome.kl = best.kl;
+  out.outcome.multiplier = std::exp(hi);
   out.data = std::move(best.data);
   return out;
 }

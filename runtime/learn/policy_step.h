@@ -71,8 +71,8 @@ struct PolicyStepOptions {
   int max_fits = 30;
 };
 
-struct BoundedPolicy {
-  std::unique_ptr<RffPolicy> policy;
+/// What a bounded step did.
+struct PolicyStepOutcome {
   /// The KL of the unbounded fit and of the returned policy; nu (0: the bound did not bind).
   double free_kl = 0.0;
   double kl = 0.0;
@@ -81,6 +81,11 @@ struct BoundedPolicy {
   /// above the bound (the noise's change alone exceeds it): the policy at that nu is returned.
   int fits = 0;
   bool reached = true;
+};
+
+struct BoundedPolicy {
+  std::unique_ptr<RffPolicy> policy;
+  PolicyStepOutcome outcome;
   /// The regression data at the returned nu (the window's rows only when it did not bind) and
   /// the fit's completed targets on them, for the exact GP the policy is compared with.
   AnchoredData data;

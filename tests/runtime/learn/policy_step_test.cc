@@ -125,15 +125,15 @@ TEST(PolicyStepTest, BoundsTheKlFromThePreviousPolicy) {
   const BoundedPolicy bounded =
       BoundPolicyStep(std::move(fit.policy), problem.x, problem.a, Eigen::VectorXd::Ones(120),
                       nullptr, problem.limit, problem.anchor, problem.options, step);
-  EXPECT_EQ(bounded.free_kl, free_kl);
-  EXPECT_TRUE(bounded.reached);
-  EXPECT_GT(bounded.multiplier, 0.0);
-  EXPECT_GT(bounded.fits, 0);
-  EXPECT_LE(bounded.fits, step.max_fits);
+  EXPECT_EQ(bounded.outcome.free_kl, free_kl);
+  EXPECT_TRUE(bounded.outcome.reached);
+  EXPECT_GT(bounded.outcome.multiplier, 0.0);
+  EXPECT_GT(bounded.outcome.fits, 0);
+  EXPECT_LE(bounded.outcome.fits, step.max_fits);
   // The returned policy's KL is the recorded one, within [0.9, 1] of the bound.
-  EXPECT_DOUBLE_EQ(MeanKlFrom(*bounded.policy, problem.anchor), bounded.kl);
-  EXPECT_LE(bounded.kl, 0.5);
-  EXPECT_GE(bounded.kl, 0.45);
+  EXPECT_DOUBLE_EQ(MeanKlFrom(*bounded.policy, problem.anchor), bounded.outcome.kl);
+  EXPECT_LE(bounded.outcome.kl, 0.5);
+  EXPECT_GE(bounded.outcome.kl, 0.45);
   // It keeps the free fit's hyper-parameters and moves the mean towards the previous one (0),
   // in the same direction: on average it shrinks the move, it does not reverse it.
   EXPECT_EQ(bounded.policy->fit().noise_std, free_noise);
@@ -156,17 +156,17 @@ TEST(PolicyStepTest, LeavesAFitWithinTheBoundAlone) {
       BoundPolicyStep(std::move(fit.policy), problem.x, problem.a, Eigen::VectorXd::Ones(120),
                       nullptr, problem.limit, problem.anchor, problem.options, step);
   EXPECT_EQ(loose.policy.get(), free);
-  EXPECT_EQ(loose.multiplier, 0.0);
-  EXPECT_EQ(loose.fits, 0);
-  EXPECT_EQ(loose.kl, loose.free_kl);
+  EXPECT_EQ(loose.outcome.multiplier, 0.0);
+  EXPECT_EQ(loose.outcome.fits, 0);
+  EXPECT_EQ(loose.outcome.kl, loose.outcome.free_kl);
   EXPECT_EQ(loose.data.x.rows(), 120);
   // Without an anchor there is nothing to bound: the KL is unknown and the fit stands.
   RffPolicyFit again = problem.Fit();
   const BoundedPolicy unanchored =
       BoundPolicyStep(std::move(again.policy), problem.x, problem.a, Eigen::VectorXd::Ones(120),
                       nullptr, problem.limit, PolicyAnchor{}, problem.options, PolicyStepOptions{});
-  EXPECT_TRUE(std::isnan(unanchored.free_kl));
-  EXPECT_EQ(unanchored.fits, 0);
+  EXPECT_TRUE(std::isnan(unanchored.outcome.free_kl));
+  EXPECT_EQ(unanchored.outcome.fits, 0);
 }
 
 TEST(PolicyStepTest, BoundsACensoredFit) {
@@ -180,9 +180,9 @@ TEST(PolicyStepTest, BoundsACensoredFit) {
   const BoundedPolicy bounded =
       BoundPolicyStep(std::move(fit.policy), problem.x, executed, Eigen::VectorXd::Ones(120),
                       &sides, problem.limit, problem.anchor, problem.options, PolicyStepOptions{});
-  EXPECT_TRUE(bounded.reached);
-  EXPECT_LE(bounded.kl, 0.5);
-  EXPECT_GE(bounded.kl, 0.45);
+  EXPECT_TRUE(bounded.outcome.reached);
+  EXPECT_LE(bounded.outcome.kl, 0.5);
+  EXPECT_GE(bounded.outcome.kl, 0.45);
   EXPECT_EQ(bounded.data.sides.rows(), 120 + 48);
 }
 
@@ -195,9 +195,9 @@ TEST(PolicyStepTest, SaysWhenOnlyTheNoiseExceedsTheBound) {
   const BoundedPolicy bounded =
       BoundPolicyStep(std::move(fit.policy), problem.x, problem.a, Eigen::VectorXd::Ones(120),
                       nullptr, problem.limit, problem.anchor, problem.options, PolicyStepOptions{});
-  EXPECT_FALSE(bounded.reached);
-  EXPECT_GT(bounded.kl, 0.5);
-  EXPECT_LT(bounded.kl, bounded.free_kl);
+  EXPECT_FALSE(bounded.outcome.reached);
+  EXPECT_GT(bounded.outcome.kl, 0.5);
+  EXPECT_LT(bounded.outcome.kl, bounded.outcome.free_kl);
   EXPECT_LT(bounded.policy->Mean(problem.anchor.x).cwiseAbs().maxCoeff(), 0.05);
 }
 
