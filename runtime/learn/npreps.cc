@@ -132,8 +132,12 @@ EmbeddingCvOptions CvOptions(const NpRepsConfig& config, const SearchOptimum& pr
   return cv;
 }
 
-RffPolicyOptions PolicyOptions(const NpRepsConfig& config, const SearchOptimum& previous) {
+RffPolicyOptions PolicyOptions(const NpRepsConfig& config, const SearchOptimum& previous,
+                               const Eigen::VectorXd& action_limit) {
   RffPolicyOptions policy;
+  // The initial policy's std, the widest of its dimensions (docs/algorithms.md 4.3-4.4).
+  if (config.policy_prior == PolicyPrior::kInitial)
+    policy.prior_std_max = config.initial_std_fraction * action_limit.maxCoeff();
   policy.feature_count = config.rff_features;
   policy.method = config.policy_fit;
   policy.noise_floor_fraction = config.noise_floor_fraction;
@@ -181,6 +185,10 @@ std::optional<PolicyTarget> ParsePolicyTarget(std::string_view text) {
 std::string_view ToString(PolicyWeightScale scale) { return EnumName(scale); }
 std::optional<PolicyWeightScale> ParsePolicyWeightScale(std::string_view text) {
   return EnumFromName<PolicyWeightScale>(text);
+}
+std::string_view ToString(PolicyPrior prior) { return EnumName(prior); }
+std::optional<PolicyPrior> ParsePolicyPrior(std::string_view text) {
+  return EnumFromName<PolicyPrior>(text);
 }
 std::string_view ToString(PolicyMeanRange range) { return EnumName(range); }
 std::optional<PolicyMeanRange> ParsePolicyMeanRange(std::string_view text) {
@@ -309,7 +317,7 @@ UpdateResult NpRepsUpdate(const NpRepsConfig& config, const SampleBatch& batch,
       config.policy_weights == PolicyWeightScale::kMax
           ? Eigen::VectorXd(solution.weights / solution.weights.maxCoeff())
           : solution.weights;
-  const RffPolicyOptions policy_options = PolicyOptions(config, previous);
+  const RffPolicyOptions policy_options = PolicyOptions(config, previous, action_limit);
   RffPolicyFit fit = FitRffPolicy(batch.x, target, policy_weights, rollouts, median_state,
                                   action_limit, policy_options, DeriveSeed(seed, "rff"),
                                   censored ? &*censored : nullptr);

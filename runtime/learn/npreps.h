@@ -39,6 +39,8 @@ std::optional<PolicyWeightScale> ParsePolicyWeightScale(std::string_view text);
 /// policy_mean = free | bounded, policy = rff | gp.
 std::string_view ToString(PolicyMeanRange range);
 std::optional<PolicyMeanRange> ParsePolicyMeanRange(std::string_view text);
+std::string_view ToString(PolicyPrior prior);
+std::optional<PolicyPrior> ParsePolicyPrior(std::string_view text);
 std::string_view ToString(PolicyKind kind);
 std::optional<PolicyKind> ParsePolicyKind(std::string_view text);
 /// policy_step = free | bounded.
@@ -86,6 +88,7 @@ struct NpRepsConfig {
   PolicyTarget policy_target = PolicyTarget::kCensored;
   PolicyWeightScale policy_weights = PolicyWeightScale::kMean;
   PolicyMeanRange policy_mean = PolicyMeanRange::kFree;
+  PolicyPrior policy_prior = PolicyPrior::kFree;
   PolicyKind policy = PolicyKind::kRff;
   PolicyStep policy_step = PolicyStep::kFree;
   WarmStart warm_start = WarmStart::kOn;
@@ -155,6 +158,11 @@ struct NpRepsConfig {
               "range of the policy's mean: free (the regression's mean) or bounded (clipped to "
               "the action limit, so draws stay on both sides of it)"),
       policy_mean);
+    v(KeyDecl("policy_prior",
+              "prior std sigma_p of the policy's mean function: free (the held-out search's "
+              "choice) or initial (at most the initial policy's std)")
+          .HashedWhenSet(),
+      policy_prior);
     v(KeyDecl("policy",
               "acting policy: rff (random Fourier features, the papers' form) or gp (the exact "
               "weighted GP it approximates, at the same hyper-parameters)"),

@@ -80,12 +80,14 @@ Posterior FactorPosterior(const Eigen::MatrixXd& phi, const Eigen::MatrixXd& act
 // Theta of the policy search -> (multiplier, sigma_p, sigma_n), inside a generous box.
 struct PolicyParameterBox {
   double noise_floor;
+  double prior_max;
   std::array<double, 3> centre;
 
   std::array<double, 3> Decode(const Eigen::VectorXd& theta) const {
     std::array<double, 3> out;
     for (int k = 0; k < 3; ++k)
       out[k] = std::exp(std::clamp(theta[k], centre[k] - 8, centre[k] + 8));
+    out[1] = std::min(out[1], prior_max);
     out[2] = std::max(out[2], noise_floor);
     return out;
   }
@@ -381,7 +383,13 @@ RffPolicyFit FitRffPolicy(const Eigen::MatrixXd& x, const Eigen::MatrixXd& actio
       std::sqrt((actions.rowwise() - mean_a).squaredNorm() /
                 static_cast<double>(std::max<Eigen::Index>(actions.size() - 1, 1)));
   const double std_a = std::max(spread, std::max(floor, 1e-12));
-  const PolicyParameterBox box{floor, {0.0, std::log(std_a), std::log(0.5 * std_a)}};
+  if (!(options.prior_std_max > 0.0)) {
+    throw std::invalid_argument("learn.policy: prior_std_max must be > 0");
+  }
+  const PolicyParameterBox box{
+      floor,
+      options.prior_std_max,
+      {0.0, std::log(std::min(std_a, options.prior_std_max)), std::log(0.5 * std_a)}};
   std::array<std::vector<int>, 2> folds;
   if (options.method == PolicyFitMethod::kHeldOut) {
     if (rollouts.count() < 2) {

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <span>
 #include <vector>
@@ -203,6 +204,18 @@ constexpr std::array<Spelling<PolicyMeanRange>, 2> Spellings(PolicyMeanRange) {
   return {{{PolicyMeanRange::kFree, "free"}, {PolicyMeanRange::kBounded, "bounded"}}};
 }
 
+/// Scale of the policy's prior over mean functions (sigma_p, the GP signal std): free (what the
+/// held-out search chooses) or initial (at most the initial policy's std, so that at states the
+/// weights leave out the policy falls back to no more than the wide initial exploration;
+/// docs/algorithms.md 4.3).
+enum class PolicyPrior {
+  kFree,
+  kInitial,
+};
+constexpr std::array<Spelling<PolicyPrior>, 2> Spellings(PolicyPrior) {
+  return {{{PolicyPrior::kFree, "free"}, {PolicyPrior::kInitial, "initial"}}};
+}
+
 /// The acting policy of an update: the RFF approximation (the papers' form) or the exact
 /// weighted GP it stands for, with the hyper-parameters the RFF search chose.
 enum class PolicyKind {
@@ -223,6 +236,8 @@ struct RffPolicyOptions {
   double point_tolerance = 1e-2;
   /// sigma_n >= noise_floor_fraction * min_k action_limit_k.
   double noise_floor_fraction = 1e-3;
+  /// sigma_p <= prior_std_max (infinity: only the search's box bounds it).
+  double prior_std_max = std::numeric_limits<double>::infinity();
   /// Where Nelder-Mead starts: empty = (0, log std(a), log 0.5 std(a)); otherwise the theta of
   /// a previous fit (PolicyHyperParameters::theta).
   Eigen::VectorXd start;
@@ -263,6 +278,7 @@ struct RffPolicyFit {
 /// With `censored`, `actions` are the executed actions, those at the limit censored: both the
 /// held-out density (tail mass for a censored test action) and every fit (Newton) use the censored
 /// likelihood; the evidence method has no closed form then and is refused.
+/// sigma_p is at most options.prior_std_max.
 /// @throws std::invalid_argument when options.start is neither empty nor of size 3, or the
 /// sides do not match the actions, or with censoring and the evidence method.
 RffPolicyFit FitRffPolicy(const Eigen::MatrixXd& x, const Eigen::MatrixXd& actions,

@@ -69,6 +69,7 @@ const std::vector<Column>& Columns() {
       SRL_INT_COLUMN(solver_iterations),
       SRL_DOUBLE_COLUMN(lambda),
       SRL_DOUBLE_COLUMN(policy_noise_std),
+      SRL_DOUBLE_COLUMN(policy_prior_std),
       SRL_DOUBLE_COLUMN(policy_std_mean),
       SRL_DOUBLE_COLUMN(policy_std_min),
       SRL_DOUBLE_COLUMN(policy_std_max),

@@ -27,6 +27,7 @@ struct IterationRecord {
   double lambda = 0.0;
   // Exploration diagnostics of the update (docs/learner.md, "Diagnostics")
   double policy_noise_std = 0.0;   // sigma_n of the new policy
+  double policy_prior_std = 0.0;   // its sigma_p (prior std of the mean function)
   double policy_std_mean = 0.0;    // its predictive std over the window's states
   double policy_std_min = 0.0;
   double policy_std_max = 0.0;

@@ -322,6 +322,7 @@ void RunLoop::Iteration(int iteration) {
   record.solver_iterations = report.solver_iterations;
   record.lambda = report.lambda;
   record.policy_noise_std = report.policy.noise_std;
+  record.policy_prior_std = report.policy.prior_std;
   record.gp_mean_gap = report.gp_mean_gap;
   record.gp_std_ratio = report.gp_std_ratio;
   record.state_lengths = JoinNumbers(report.state_kernel_lengths);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -323,6 +324,46 @@ TEST(RffPolicyTest, NoiseFloorHolds) {
       FitRffPolicy(x, a, Eigen::VectorXd::Ones(n), SplitRollouts(ids), Eigen::VectorXd::Ones(1),
                    Eigen::VectorXd::Constant(1, 2.0), options, 1);
   EXPECT_GE(fit.hyper.noise_std, 0.02);
+}
+
+// Censored draws leave the likelihood flat beyond the limit, so the free search may widen the
+// prior over mean functions far past the actions; with a cap the predictive std away from the
+// data is at most that of the prior the cap allows.
+TEST(RffPolicyTest, PriorStdCapBoundsThePolicyAwayFromItsData) {
+  Rng rng(5);
+  const int rollouts = 8, steps = 25, n = rollouts * steps;
+  const double limit = 2.0;
+  Eigen::MatrixXd x(n, 1), a(n, 1);
+  std::vector<int> ids;
+  for (int i = 0; i < n; ++i) {
+    x(i, 0) = UniformReal(rng, -1.0, 1.0);
+    a(i, 0) = std::clamp(6.0 * x(i, 0) + Normal(rng, 0.0, 0.5), -limit, limit);
+    ids.push_back(i / steps);
+  }
+  const Eigen::VectorXd limits = Eigen::VectorXd::Constant(1, limit);
+  const CensoredSides sides = CensoredSidesOf(a, limits);
+  const Eigen::VectorXd base = MedianRuleGroupLengths(x, FeatureLayout{}, 1.0, 1);
+  RffPolicyOptions options;
+  const RffPolicyFit free = FitRffPolicy(x, a, Eigen::VectorXd::Ones(n), SplitRollouts(ids), base,
+                                         limits, options, 2, &sides);
+  options.prior_std_max = limit;
+  const RffPolicyFit capped = FitRffPolicy(x, a, Eigen::VectorXd::Ones(n), SplitRollouts(ids), base,
+                                           limits, options, 2, &sides);
+  EXPECT_GT(free.hyper.prior_std, 2.0 * limit);  // the cap binds on this window
+  EXPECT_LE(capped.hyper.prior_std, limit);
+  const Eigen::MatrixXd far = Eigen::MatrixXd::Constant(1, 1, 40.0);
+  const double bound = std::hypot(limit, capped.hyper.noise_std);
+  EXPECT_LE(std::sqrt(capped.policy->Variance(far)[0]), 1.01 * bound);
+  EXPECT_GT(std::sqrt(free.policy->Variance(far)[0]), 2.0 * bound);
+  // Where the data are, both fits follow them: inside the limits the means agree with the
+  // uncensored line 6x to within the noise.
+  const Eigen::MatrixXd inside = Eigen::MatrixXd::Constant(1, 1, 0.1);
+  EXPECT_NEAR(capped.policy->Mean(inside)(0, 0), 0.6, 0.5);
+  EXPECT_NEAR(free.policy->Mean(inside)(0, 0), 0.6, 0.5);
+  options.prior_std_max = 0.0;
+  EXPECT_THROW(FitRffPolicy(x, a, Eigen::VectorXd::Ones(n), SplitRollouts(ids), base, limits,
+                            options, 2, &sides),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -41,6 +41,7 @@ TEST(IterationRecordTest, CurveCsvRoundTripsEveryField) {
   a.solver_iterations = 17;
   a.lambda = 0.01;
   a.policy_noise_std = 0.03;
+  a.policy_prior_std = 41.5;
   a.policy_std_mean = 2.5;
   a.policy_std_min = 0.25;
   a.policy_std_max = 7.0;
