@@ -385,7 +385,7 @@ TEST(NpRepsTest, ConfigValidatesAndNamesParse) {
                       "cv_evaluations", "lambda_min",       "lambda_max",     "ridge",
                       "hessian",        "rff_features",     "policy_fit",     "initial_std",
                       "noise_floor",    "policy_target",    "policy_weights", "policy_mean",
-                      "policy",         "policy_step",    "warm_start"}));
+                      "policy_prior",   "policy",           "policy_step",    "warm_start"}));
   EXPECT_EQ(ParsePolicyTarget(ToString(PolicyTarget::kSampled)), PolicyTarget::kSampled);
   EXPECT_EQ(ParsePolicyWeightScale(ToString(PolicyWeightScale::kMax)), PolicyWeightScale::kMax);
   EXPECT_EQ(ParsePolicyTarget("unclipped"), std::nullopt);
@@ -396,6 +396,9 @@ TEST(NpRepsTest, ConfigValidatesAndNamesParse) {
   EXPECT_EQ(ParsePolicyKind(ToString(PolicyKind::kGp)), PolicyKind::kGp);
   EXPECT_EQ(ParsePolicyKind(ToString(PolicyKind::kRff)), PolicyKind::kRff);
   EXPECT_EQ(ParsePolicyKind("exact"), std::nullopt);
+  EXPECT_EQ(ParsePolicyPrior(ToString(PolicyPrior::kInitial)), PolicyPrior::kInitial);
+  EXPECT_EQ(ParsePolicyPrior(ToString(PolicyPrior::kFree)), PolicyPrior::kFree);
+  EXPECT_EQ(ParsePolicyPrior("capped"), std::nullopt);
   EXPECT_EQ(ParsePolicyStep(ToString(PolicyStep::kBounded)), PolicyStep::kBounded);
   EXPECT_EQ(ParsePolicyStep(ToString(PolicyStep::kFree)), PolicyStep::kFree);
   EXPECT_EQ(ParsePolicyStep("kl"), std::nullopt);
