@@ -36,7 +36,7 @@ std::string_view ToString(PolicyTarget target);
 std::string_view ToString(PolicyWeightScale scale);
 std::optional<PolicyTarget> ParsePolicyTarget(std::string_view text);
 std::optional<PolicyWeightScale> ParsePolicyWeightScale(std::string_view text);
-/// policy_mean = free | bounded, policy = rff | gp.
+/// policy_mean = free | bounded, policy_prior = free | initial, policy = rff | gp.
 std::string_view ToString(PolicyMeanRange range);
 std::optional<PolicyMeanRange> ParsePolicyMeanRange(std::string_view text);
 std::string_view ToString(PolicyPrior prior);
