@@ -136,8 +136,10 @@ RffPolicyOptions PolicyOptions(const NpRepsConfig& config, const SearchOptimum& 
                                const Eigen::VectorXd& action_limit) {
   RffPolicyOptions policy;
   // The initial policy's std, the widest of its dimensions (docs/algorithms.md 4.3-4.4).
-  if (config.policy_prior == PolicyPrior::kInitial)
-    policy.prior_std_max = config.initial_std_fraction * action_limit.maxCoeff();
+  if (config.policy_prior == PolicyPrior::kInitial) {
+    policy.prior_std_max =
+        GaussianInitialPolicy(action_limit, config.initial_std_fraction).std().maxCoeff();
+  }
   policy.feature_count = config.rff_features;
   policy.method = config.policy_fit;
   policy.noise_floor_fraction = config.noise_floor_fraction;

@@ -206,6 +206,24 @@ TEST(NpRepsTest, GpPolicyOptionActsWithTheExactGp) {
   EXPECT_EQ(gp.report.gp_std_ratio, 1.0);
 }
 
+// policy_prior = initial reaches the policy search: sigma_p is at most the initial policy's std,
+// here set to half the free search's choice so that the cap binds.
+TEST(NpRepsTest, PolicyPriorOptionCapsSigmaPAtTheInitialStd) {
+  const testing::LinearSystem system;
+  const SampleBatch batch = LinearBatch(9, 12, 25, system);
+  NpRepsConfig config = SmallConfig();
+  const UpdateReport free = NpRepsUpdate(config, batch, kLimit, 3).report;
+  const double cap = 0.5 * free.policy.prior_std;
+  config.initial_std_fraction = cap / kLimit.maxCoeff();
+  EXPECT_EQ(NpRepsUpdate(config, batch, kLimit, 3).report.policy.prior_std,
+            free.policy.prior_std);  // the initial std alone changes nothing in an update
+  config.policy_prior = PolicyPrior::kInitial;
+  const UpdateReport capped = NpRepsUpdate(config, batch, kLimit, 3).report;
+  EXPECT_LE(capped.policy.prior_std, cap * (1 + 1e-12));
+  EXPECT_GT(capped.policy.prior_std, 0.0);
+  EXPECT_EQ(capped.dual_value, free.dual_value);  // only the policy stage sees the option
+}
+
 TEST(NpRepsTest, EvidenceOptionReachesThePolicyStage) {
   const SampleBatch batch = LinearBatch(10, 5, 12);
   NpRepsConfig config = SmallConfig();
