@@ -242,13 +242,14 @@ bool SelectRuns(const batch::BatchPlan& plan, const ParsedFlags& flags,
   return true;
 }
 
-std::string EmitArguments(const std::vector<std::string>& positional,
-                          const std::vector<std::string>& include_dirs, const std::string& out,
-                          bool quick) {
-  std::string arguments;
-  for (const std::string& argument : positional) arguments += argument + " ";
-  for (const std::string& dir : include_dirs) arguments += "--include-dir " + dir + " ";
-  return arguments + (quick ? "--quick " : "") + "--out " + out;
+std::vector<std::string> EmitArguments(const std::vector<std::string>& positional,
+                                       const std::vector<std::string>& include_dirs,
+                                       const std::string& out, bool quick) {
+  std::vector<std::string> arguments = positional;
+  for (const std::string& dir : include_dirs) arguments.insert(arguments.end(), {"--include-dir", dir});
+  if (quick) arguments.push_back("--quick");
+  arguments.insert(arguments.end(), {"--out", out});
+  return arguments;
 }
 
 int Execute(const batch::BatchPlan& plan, const batch::BatchOptions& options,
@@ -339,7 +340,7 @@ int RunBatch(const Invocation& in, const ParsedFlags& flags) {
   if (emit) {
     // One task per run that is computed: copies of identical runs are made by the aggregation.
     const int tasks = std::max<int>(1, static_cast<int>(batch::ShardRunJobs(plan, 1, 1).size()));
-    const std::string arguments =
+    const std::vector<std::string> arguments =
         EmitArguments(flags.positional, options.include_dirs, out, flags.Has("quick"));
     in.out << batch::SlurmScript({SelfPath(), arguments, out, tasks});
     return kExitOk;

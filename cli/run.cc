@@ -1,4 +1,6 @@
 // `srl run FILE`: train and evaluate every run of an experiment, then print a summary.
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <new>
@@ -52,6 +54,12 @@ class ReportingPrinter : public ProgressPrinter {
  private:
   int status_fd_;
 };
+
+// The most memory this process has held, KiB.
+long PeakRssKib() {
+  struct rusage usage = {};
+  return getrusage(RUSAGE_SELF, &usage) == 0 ? usage.ru_maxrss : 0;
+}
 
 }  // namespace
 
@@ -171,8 +179,9 @@ int RunRun(const Invocation& in, const ParsedFlags& flags) {
       // The system refused a file (or memory): no result of the run, so nothing is recorded
       // as failed; its folder holds what was written before, which a new start resumes.
       progress.EndRun();
-      const std::string what =
-          dynamic_cast<const std::bad_alloc*>(&e) ? std::string("out of memory") : e.what();
+      const std::string what = dynamic_cast<const std::bad_alloc*>(&e)
+                                   ? runtime::batch::OutOfMemoryText(PeakRssKib())
+                                   : std::string(e.what());
       ++faults;
       in.err << "srl run: error: " << run.name << " stopped: " << what << "\n";
       progress.Fault(what);

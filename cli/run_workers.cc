@@ -3,10 +3,13 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -18,6 +21,8 @@
 
 #include "cli/command.h"
 #include "cli/progress.h"
+#include "runtime/batch/freshness.h"
+#include "runtime/batch/worker_report.h"
 
 namespace srl::cli {
 namespace {
@@ -35,69 +40,114 @@ std::string ReadWhole(const fs::path& path) {
 struct Worker {
   size_t index = 0;
   pid_t pid = -1;
+  int report_fd = -1;  // the read end of its --status-fd pipe
+  std::string report;  // what it reported so far
+  long oom_kills_at_start = -1;
 };
 
-pid_t StartWorker(const std::vector<std::string>& args, const fs::path& log_path) {
+// Starts `args` with a pipe for its report (worker_report.h), whose write end the worker is
+// told as --status-fd. Its stderr goes to the log. pid -1 when no process could be made.
+Worker StartWorker(std::vector<std::string> args, const fs::path& log_path) {
+  int fds[2];
+  if (pipe2(fds, O_CLOEXEC) != 0) return {};
+  // Never 0-2, which the child replaces with /dev/null and its log.
+  for (int& fd : fds) {
+    if (fd > STDERR_FILENO) continue;
+    const int moved = fcntl(fd, F_DUPFD_CLOEXEC, STDERR_FILENO + 1);
+    close(fd);
+    fd = moved;
+  }
+  args.insert(args.end(), {"--status-fd", std::to_string(fds[1])});
   std::vector<char*> argv;
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   const pid_t parent = getpid();
   const pid_t pid = fork();
-  if (pid != 0) return pid;
-  // The child: no worker outlives an `srl run` that is killed.
-  prctl(PR_SET_PDEATHSIG, SIGTERM);
-  if (getppid() != parent) _exit(127);
-  const int log = open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-  const int null = open("/dev/null", O_RDWR | O_CLOEXEC);
-  if (log < 0 || null < 0) _exit(127);
-  dup2(null, STDIN_FILENO);
-  dup2(null, STDOUT_FILENO);
-  dup2(log, STDERR_FILENO);
-  execv("/proc/self/exe", argv.data());
-  _exit(127);
-}
-
-// A worker that the system (or a held run folder) stopped says why on its stderr, the log:
-// "srl run: error: NAME stopped: REASON". The last such REASON, or "" if there is none.
-std::string StopReason(const std::string& log) {
-  const std::string marker = " stopped: ";
-  std::string reason;
-  std::istringstream lines(log);
-  for (std::string line; std::getline(lines, line);) {
-    const size_t at = line.find(marker);
-    if (line.rfind("srl run: error: ", 0) == 0 && at != std::string::npos) {
-      reason = line.substr(at + marker.size());
+  if (pid == 0) {
+    // The child: no worker outlives an `srl run` that is killed.
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != parent) _exit(runtime::batch::kExitCannotStart);
+    const int log = open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+    const int null = open("/dev/null", O_RDWR | O_CLOEXEC);
+    if (log < 0 || null < 0) {
+      const std::string what = log < 0 ? "cannot write '" + log_path.string() + "'"
+                                       : std::string("cannot open '/dev/null'");
+      runtime::batch::WriteReport(fds[1], runtime::batch::FaultLine(
+                                              "worker could not start: " + what + ": " +
+                                              std::strerror(errno)));
+      _exit(runtime::batch::kExitCannotStart);
     }
+    dup2(null, STDIN_FILENO);
+    dup2(null, STDOUT_FILENO);
+    dup2(log, STDERR_FILENO);
+    fcntl(fds[1], F_SETFD, 0);  // the report pipe survives exec
+    execv("/proc/self/exe", argv.data());
+    runtime::batch::WriteReport(
+        fds[1], runtime::batch::FaultLine(std::string("worker could not start: cannot execute "
+                                                      "'/proc/self/exe': ") +
+                                          std::strerror(errno)));
+    _exit(runtime::batch::kExitCannotStart);
   }
-  return reason;
+  close(fds[1]);
+  if (pid < 0) {
+    close(fds[0]);
+    return {};
+  }
+  fcntl(fds[0], F_SETFL, O_NONBLOCK);
+  return {0, pid, fds[0], "", runtime::batch::OutOfMemoryKills()};
 }
 
-WorkerRunOutcome ReadOutcome(const fs::path& folder, int wait_status) {
+// Reads what the worker has reported since the last call; closes the pipe at its end.
+void DrainReport(Worker& worker) {
+  char buffer[4096];
+  while (worker.report_fd >= 0) {
+    const ssize_t n = read(worker.report_fd, buffer, sizeof(buffer));
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) return;  // nothing more for now
+    if (n == 0) {
+      close(worker.report_fd);
+      worker.report_fd = -1;
+      return;
+    }
+    worker.report.append(buffer, static_cast<size_t>(n));
+  }
+}
+
+// The run's outcome as `srl batch` judges its workers (runtime/batch/worker_report.h): the run
+// folder says done or failed; the report, the exit status or a signal say why it is neither.
+WorkerRunOutcome ReadOutcome(const lang::RunSpec& run, const fs::path& folder,
+                             int wait_status, const std::string& report,
+                             const runtime::batch::WorkerUsage& usage) {
   WorkerRunOutcome out;
   std::string error;
-  const std::optional<runtime::Manifest> manifest =
-      runtime::ParseManifestJson(ReadWhole(folder / "manifest.json"), &error);
   const std::optional<std::vector<runtime::IterationRecord>> records =
       runtime::ParseCurveCsv(ReadWhole(folder / "curve.csv"), &error);
   if (records) out.records = *records;
-  const bool exited = WIFEXITED(wait_status);
-  const int code = exited ? WEXITSTATUS(wait_status) : -1;
-  if (manifest && manifest->status == runtime::RunStatus::kCompleted && code == 0) return out;
-  out.failed = true;
-  if (manifest && manifest->failure && code == 1) {
-    out.failure = manifest->failure;
-    return out;
+  const runtime::batch::JobState state = runtime::batch::RunJobState(run, folder.string());
+  const runtime::batch::WorkerVerdict verdict = runtime::batch::JudgeWorker(
+      state, wait_status, runtime::batch::ParseWorkerReport(report), (folder / "log.txt").string(),
+      usage);
+  switch (verdict.end) {
+    case runtime::batch::WorkerEnd::kDone:
+      return out;
+    case runtime::batch::WorkerEnd::kFailed: {
+      out.failed = true;
+      const std::optional<runtime::Manifest> manifest =
+          runtime::ParseManifestJson(ReadWhole(folder / "manifest.json"), &error);
+      out.failure = manifest && manifest->failure
+                        ? *manifest->failure
+                        : runtime::RunFailure{"worker", verdict.message, -1};
+      return out;
+    }
+    case runtime::batch::WorkerEnd::kFault:
+      out.failed = out.stopped = true;
+      out.failure = runtime::RunFailure{"worker", verdict.message, -1};
+      return out;
+    case runtime::batch::WorkerEnd::kBroken:
+      break;
   }
-  std::string how = exited ? "exit code " + std::to_string(code)
-                           : "signal " + std::to_string(WTERMSIG(wait_status));
-  out.stopped = !exited || code == kExitEnvironmentFault;
-  const std::string log = (folder / "log.txt").string();
-  const std::string reason = code == kExitEnvironmentFault ? StopReason(ReadWhole(log)) : "";
-  out.failure = runtime::RunFailure{
-      "worker",
-      reason.empty() ? "the worker process ended with " + how + ", see " + log
-                     : reason + " (the worker's exit code 4, see " + log + ")",
-      -1};
+  out.failed = true;
+  out.failure = runtime::RunFailure{"worker", verdict.message, -1};
   return out;
 }
 
@@ -150,13 +200,15 @@ std::vector<WorkerRunOutcome> ExecuteRunsInWorkers(const std::vector<const lang:
       std::vector<std::string> args = {"srl", "run", options.experiment_file, "--run",
                                        runs[next]->name, "--out", options.out, "--quiet"};
       args.insert(args.end(), options.worker_flags.begin(), options.worker_flags.end());
-      const pid_t pid = StartWorker(args, folders[next] / "log.txt");
-      if (pid < 0) {
+      Worker worker = StartWorker(args, folders[next] / "log.txt");
+      if (worker.pid < 0) {
         outcomes[next].failed = outcomes[next].stopped = true;
-        outcomes[next].failure = runtime::RunFailure{"worker", "could not start a worker", -1};
+        outcomes[next].failure = runtime::RunFailure{
+            "worker", std::string("cannot start a worker: ") + std::strerror(errno), -1};
         ++finished;
       } else {
-        active.push_back({next, pid});
+        worker.index = next;
+        active.push_back(std::move(worker));
       }
       ++next;
     }
@@ -166,8 +218,16 @@ std::vector<WorkerRunOutcome> ExecuteRunsInWorkers(const std::vector<const lang:
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
     for (auto it = active.begin(); it != active.end();) {
       int status = 0;
-      if (waitpid(it->pid, &status, WNOHANG) == it->pid) {
-        outcomes[it->index] = ReadOutcome(folders[it->index], status);
+      struct rusage usage = {};
+      DrainReport(*it);  // a full pipe would block the worker
+      if (wait4(it->pid, &status, WNOHANG, &usage) == it->pid) {
+        DrainReport(*it);
+        if (it->report_fd >= 0) close(it->report_fd);  // a grandchild may hold it open
+        const long kills = runtime::batch::OutOfMemoryKills();
+        const runtime::batch::WorkerUsage measured{
+            usage.ru_maxrss, it->oom_kills_at_start >= 0 && kills > it->oom_kills_at_start};
+        outcomes[it->index] =
+            ReadOutcome(*runs[it->index], folders[it->index], status, it->report, measured);
         ++finished;
         it = active.erase(it);
       } else {

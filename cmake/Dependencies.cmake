@@ -11,6 +11,11 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 option(SRL_EIGEN_BLAS "Eigen calls the system BLAS/LAPACK for large operations" ON)
 add_library(srl_eigen INTERFACE)
 target_link_libraries(srl_eigen INTERFACE Eigen3::Eigen)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12's intrinsics headers warn on their own text once inlined (gcc12_intrinsics.h).
+  target_compile_options(srl_eigen INTERFACE
+                         "SHELL:-include ${PROJECT_SOURCE_DIR}/cmake/gcc12_intrinsics.h")
+endif()
 if(SRL_EIGEN_BLAS)
   # The generic libblas/liblapack, the same files Ipopt's MUMPS links: one BLAS in the process.
   set(BLA_VENDOR Generic)

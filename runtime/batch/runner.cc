@@ -1,6 +1,8 @@
 #include "runtime/batch/runner.h"
 
 #include <fcntl.h>
+#include <sys/file.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -14,6 +16,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "runtime/batch/out_of_memory.h"
 #include "runtime/batch/worker_process.h"
 #include "runtime/batch/worker_report.h"
 #include "runtime/core/atomic_file.h"
@@ -26,6 +29,13 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 volatile std::sig_atomic_t g_stop_signal = 0;
+
+// What wait4 measured of a worker, and whether the kernel's out-of-memory killer ended a
+// process while it ran (the count is machine-wide; a SIGKILL in that window is taken as its).
+WorkerUsage Usage(const struct rusage& usage, long oom_kills_at_start) {
+  const long now = OutOfMemoryKills();
+  return {usage.ru_maxrss, oom_kills_at_start >= 0 && now > oom_kills_at_start};
+}
 
 // Runs the workers; after each round of reaping, `on_progress` is told which run jobs are
 // still queued or running, so that aggregates whose inputs are all done can be made.
@@ -59,6 +69,7 @@ class Executor {
   void Start(int job);
   void Reap();
   void Forward(int signal);
+  bool OutOfMemoryFailsTheRun(int job, const std::string& message);
   void Copy(int job, int source);
   void NotCopied(int job, int source);
   void CopyWaitingOn(int source);
@@ -173,7 +184,8 @@ void Executor::CopyWaitingOn(int source) {
 void Executor::Reap() {
   while (!running_.empty()) {
     int status = 0;
-    const pid_t pid = waitpid(-1, &status, WNOHANG);
+    struct rusage usage = {};
+    const pid_t pid = wait4(-1, &status, WNOHANG, &usage);
     if (pid == 0) return;
     if (pid < 0) {
       if (errno == EINTR) continue;
@@ -182,6 +194,7 @@ void Executor::Reap() {
     const auto it = running_.find(pid);
     if (it == running_.end()) continue;
     const int job = it->second.run.job;
+    const long oom_kills_at_start = it->second.process.oom_kills_at_start;
     const WorkerReport report = CollectReport(it->second.process);
     const std::string log_path = it->second.process.log_path;
     running_.erase(it);
@@ -193,12 +206,14 @@ void Executor::Reap() {
     // The folder says whether the run is done or failed; the exit and the report say why
     // it is neither.
     states_[job] = RunJobState(*run.run, run.outputs.front());
-    const WorkerVerdict verdict = JudgeWorker(states_[job], status, report, log_path);
+    const WorkerVerdict verdict = JudgeWorker(
+        states_[job], status, report, log_path, Usage(usage, oom_kills_at_start));
     switch (verdict.end) {
       case WorkerEnd::kDone:
         Ended(job, true, nullptr, "");
         break;
       case WorkerEnd::kFault:
+        if (verdict.out_of_memory && OutOfMemoryFailsTheRun(job, verdict.message)) break;
         Ended(job, false, &faults_, "not done: " + verdict.message);
         break;
       case WorkerEnd::kFailed:
@@ -208,6 +223,23 @@ void Executor::Reap() {
     }
     CopyWaitingOn(job);
   }
+}
+
+// An out-of-memory stop: the run is tried again by a later batch, or recorded as failed once
+// it has run out of memory kOutOfMemoryAttempts times in a row (out_of_memory.h). True when
+// it failed.
+bool Executor::OutOfMemoryFailsTheRun(int job, const std::string& message) {
+  const Job& run = plan_.jobs[job];
+  bool failed = false;
+  try {
+    failed = RecordOutOfMemoryStop(run.outputs.front(), message);
+  } catch (const FileError&) {
+    return false;  // nothing recorded: a fault, as before
+  }
+  if (!failed) return false;
+  states_[job] = RunJobState(*run.run, run.outputs.front());
+  Ended(job, false, &failures_, states_[job].reason);
+  return true;
 }
 
 void Executor::Forward(int signal) {
@@ -256,6 +288,35 @@ void RunAggregate(const BatchPlan& plan, int j, const std::vector<JobState>& sta
     }
   }
 }
+
+// Held by a batch that aggregates, while it runs: `<out>/aggregate.lock`. Whoever holds it
+// is the only writer of the tables, figures and the index, so the temporaries that a killed
+// batch left in their folders are removed first (on a nearly full disk they hold the space
+// the tables need). A second batch on the same folder skips that and writes as before.
+class AggregateLock {
+ public:
+  explicit AggregateLock(const BatchPlan& plan) {
+    std::error_code ec;
+    fs::create_directories(plan.out, ec);
+    const std::string path = (fs::path(plan.out) / "aggregate.lock").string();
+    fd_ = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0 || flock(fd_, LOCK_EX | LOCK_NB) != 0) return;
+    std::set<std::string> folders = {plan.out};
+    for (const Job& job : plan.jobs) {
+      if (job.kind == JobKind::kRun) continue;
+      for (const std::string& output : job.outputs) folders.insert(fs::path(output).parent_path());
+    }
+    for (const std::string& folder : folders) RemoveLeftoverTemporaries(folder);
+  }
+  ~AggregateLock() {
+    if (fd_ >= 0) close(fd_);
+  }
+  AggregateLock(const AggregateLock&) = delete;
+  AggregateLock& operator=(const AggregateLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
 
 }  // namespace
 
@@ -338,22 +399,6 @@ std::vector<JobState> PredictStates(const BatchPlan& plan, const BatchOptions& o
 namespace {
 
 // Appends `text` to a log file; @throws FileError when the system refuses.
-void AppendToLog(const std::string& path, const std::string& text) {
-  const int fd = open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-  if (fd < 0) throw FileError(errno, "write", path);
-  size_t written = 0;
-  while (written < text.size()) {
-    const ssize_t n = write(fd, text.data() + written, text.size() - written);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const int error = n < 0 ? errno : ENOSPC;
-      close(fd);
-      throw FileError(error, "write", path);
-    }
-    written += static_cast<size_t>(n);
-  }
-  if (close(fd) != 0) throw FileError(errno, "write", path);
-}
 
 }  // namespace
 
@@ -396,7 +441,7 @@ void CopyRun(const BatchPlan& plan, int source, int copy) {
   manifest->copied_from = from_job.name;
   // Not a "== " line: those count the workers started for the run. Before the manifest, so
   // that a log the system refuses leaves the copy undone rather than unrecorded.
-  AppendToLog((to / "log.txt").string(), "-- " + UtcNowIso8601() +
+  AppendToFile((to / "log.txt").string(), "-- " + UtcNowIso8601() +
                                              " srl batch copied the results of " + from_job.name +
                                              " (same configuration and seed)\n");
   WriteFileAtomically((to / "manifest.json").string(), ManifestJson(*manifest));
@@ -432,6 +477,8 @@ BatchSummary ExecuteBatch(const BatchPlan& plan, const BatchOptions& options, Re
   // Tables and figures are made as soon as every run they read is done, so a long batch
   // delivers each experiment's results when its runs end; the index comes last.
   std::vector<std::string> aggregate_failures, aggregate_faults;
+  std::optional<AggregateLock> aggregate_lock;
+  if (options.aggregate) aggregate_lock.emplace(plan);
   std::vector<bool> made(plan.jobs.size(), false);
   const auto make_ready = [&](const std::vector<bool>& pending) {
     for (size_t j = 0; options.aggregate && j < plan.jobs.size(); ++j) {

@@ -39,6 +39,19 @@ std::optional<Shard> FromRank(const Environment& environment, const char* rank_n
   return Checked(*rank + 1, *size, std::string(rank_name) + "/" + size_name, error);
 }
 
+// `word` as one word of bash: in single quotes, each quote in it written as '\''.
+std::string ShellQuoted(const std::string& word) {
+  std::string quoted = "'";
+  for (const char c : word) {
+    if (c == '\'') {
+      quoted += "'\\''";
+    } else {
+      quoted += c;
+    }
+  }
+  return quoted + "'";
+}
+
 }  // namespace
 
 std::optional<Shard> ParseShard(const std::string& text, std::string* error) {
@@ -56,6 +69,11 @@ std::optional<Shard> ParseShard(const std::string& text, std::string* error) {
 }
 
 std::optional<Shard> ShardFromEnvironment(const Environment& environment, std::string* error) {
+  bool found = false;
+  // srun -n N: task SLURM_PROCID of SLURM_NTASKS (1 of 1 in a plain batch script).
+  std::optional<Shard> task =
+      FromRank(environment, "SLURM_PROCID", "SLURM_NTASKS", &found, error);
+  if (found && !task) return std::nullopt;
   if (const std::optional<long> id = Variable(environment, "SLURM_ARRAY_TASK_ID")) {
     const long min = Variable(environment, "SLURM_ARRAY_TASK_MIN").value_or(1);
     std::optional<long> count = Variable(environment, "SLURM_ARRAY_TASK_COUNT");
@@ -69,22 +87,32 @@ std::optional<Shard> ShardFromEnvironment(const Environment& environment, std::s
           "SLURM_ARRAY_TASK_MAX";
       return std::nullopt;
     }
-    return Checked(*id - min + 1, *count, "SLURM_ARRAY_TASK_ID", error);
+    const std::optional<Shard> array = Checked(*id - min + 1, *count, "SLURM_ARRAY_TASK_ID", error);
+    if (!array || !task) return array;
+    // Array task K of N running T tasks: shard (K - 1) T + task of N T.
+    return Shard{(array->index - 1) * task->count + task->index, array->count * task->count};
   }
-  bool found = false;
-  auto shard = FromRank(environment, "OMPI_COMM_WORLD_RANK", "OMPI_COMM_WORLD_SIZE", &found, error);
+  std::optional<Shard> shard =
+      FromRank(environment, "OMPI_COMM_WORLD_RANK", "OMPI_COMM_WORLD_SIZE", &found, error);
   if (found) return shard;
   shard = FromRank(environment, "PMI_RANK", "PMI_SIZE", &found, error);
   if (found) return shard;
-  *error = "--shard auto: none of SLURM_ARRAY_TASK_ID, OMPI_COMM_WORLD_RANK, PMI_RANK is set";
+  if (task) return task;
+  *error =
+      "--shard auto: none of SLURM_ARRAY_TASK_ID, OMPI_COMM_WORLD_RANK, PMI_RANK, SLURM_PROCID "
+      "is set";
   return std::nullopt;
 }
 
 std::string SlurmScript(const SlurmScriptOptions& options) {
   std::ostringstream out;
-  const std::string batch = "\"$SRL\" batch " + options.arguments;
+  std::string arguments;
+  for (const std::string& argument : options.arguments) {
+    arguments.append(arguments.empty() ? "" : " ").append(ShellQuoted(argument));
+  }
   // --requeue: a preempted or requeued task starts again and resumes its run from the
-  // checkpoint; --open-mode=append: its log keeps the lines of the earlier attempt.
+  // checkpoint; --open-mode=append: its log keeps the lines of the earlier attempt. Paths go
+  // on sbatch's command line, where the shell's quoting holds, not in #SBATCH lines.
   out << "#!/bin/bash\n"
       << "# Regenerates results with a Slurm job array: `bash` this file to submit it.\n"
       << "# Each array task runs one shard of the runs into the shared folder " << options.out
@@ -93,25 +121,26 @@ std::string SlurmScript(const SlurmScriptOptions& options) {
       << "#SBATCH --array=1-" << options.tasks << "\n"
       << "#SBATCH --ntasks=1\n"
       << "#SBATCH --cpus-per-task=1\n"
-      << "#SBATCH --output=" << options.out << "/slurm/%A_%a.log\n"
       << "#SBATCH --requeue\n"
       << "#SBATCH --open-mode=append\n"
       << "set -euo pipefail\n"
-      << "SRL=\"${SRL:-" << options.srl << "}\"\n"
+      << "default_srl=" << ShellQuoted(options.srl) << "\n"
+      << "SRL=\"${SRL:-$default_srl}\"\n"
+      << "out=" << ShellQuoted(options.out) << "\n"
+      << "args=(" << arguments << ")\n"
       << "if [ -z \"${SLURM_ARRAY_TASK_ID:-}\" ]; then\n"
-      << "  mkdir -p " << options.out << "/slurm\n"
-      << "  array_job=$(sbatch --parsable \"$0\")\n"
+      << "  mkdir -p \"$out/slurm\"\n"
+      << "  array_job=$(sbatch --parsable --output=\"$out/slurm/%A_%a.log\" \"$0\")\n"
       << "  array_job=${array_job%%;*}  # --parsable prints ID or ID;CLUSTER\n"
       << "  aggregate_job=$(sbatch --parsable --dependency=afterany:\"${array_job}\" \\\n"
       << "    --job-name=srl-aggregate \\\n"
-      << "    --output=" << options.out << "/slurm/aggregate-%j.log \\\n"
-      << "    --wrap \""
-      << "\\\"$SRL\\\" batch " << options.arguments << "\")\n"
+      << "    --output=\"$out/slurm/aggregate-%j.log\" \\\n"
+      << "    --wrap \"$(printf '%q ' \"$SRL\" batch \"${args[@]}\")\")\n"
       << "  echo \"submitted job array ${array_job} and its aggregation, job "
          "${aggregate_job%%;*}\"\n"
       << "  exit 0\n"
       << "fi\n"
-      << "exec " << batch << " --shard auto --quiet\n";
+      << "exec \"$SRL\" batch \"${args[@]}\" --shard auto --quiet\n";
   return out.str();
 }
 

@@ -146,18 +146,6 @@ std::string StartFailure(const std::string& line, const WorkerProcess& worker) {
   return "worker could not start: " + what + ": " + std::strerror(error_number);
 }
 
-// Temporary files of writers that were killed before they renamed them (atomic_file.h:
-// ".<name>.tmp.<pid>"). Under the folder's lock no writer of this folder is alive, so they
-// are leftovers, which on a nearly full disk hold the space the run needs.
-void RemoveLeftoverTemporaries(const std::string& folder) {
-  std::error_code ec;
-  for (const auto& entry : fs::directory_iterator(folder, ec)) {
-    const std::string name = entry.path().filename().string();
-    if (name.size() > 1 && name[0] == '.' && name.find(".tmp.") != std::string::npos)
-      fs::remove(entry.path(), ec);
-  }
-}
-
 }  // namespace
 
 int LockRunFolder(const std::string& folder) {
@@ -179,6 +167,8 @@ std::optional<WorkerProcess> StartWorker(const BatchPlan& plan, const Job& job,
   if (ec) throw FileError(ec.value(), "create folder", folder);
   const int lock = LockRunFolder(folder);
   if (lock < 0) return std::nullopt;
+  // Under the lock no writer of this folder is alive: temporaries are leftovers, which on a
+  // nearly full disk hold the space the run needs.
   RemoveLeftoverTemporaries(folder);
   int pipe_fds[2];
   if (pipe2(pipe_fds, O_CLOEXEC) != 0) {
@@ -209,7 +199,7 @@ std::optional<WorkerProcess> StartWorker(const BatchPlan& plan, const Job& job,
     throw std::system_error(fork_error, std::generic_category(), "cannot start a worker");
   }
   fcntl(pipe_fds[0], F_SETFL, O_NONBLOCK);
-  return WorkerProcess{pid, pipe_fds[0], launch.log_path, options.worker};
+  return WorkerProcess{pid, pipe_fds[0], launch.log_path, options.worker, OutOfMemoryKills()};
 }
 
 WorkerReport CollectReport(WorkerProcess& worker) {

@@ -20,6 +20,7 @@ struct WorkerProcess {
   int report_fd = -1;  // the read end of its report pipe, until CollectReport
   std::string log_path;
   std::string executable;
+  long oom_kills_at_start = -1;  // OutOfMemoryKills() when it started
 };
 
 /// Takes `<folder>/batch.lock` so that two batches sharing a results folder never run one

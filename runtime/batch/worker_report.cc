@@ -3,8 +3,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <csignal>
 #include <cstring>
+#include <fstream>
 #include <new>
 #include <sstream>
 #include <system_error>
@@ -55,12 +58,38 @@ WorkerReport ParseWorkerReport(std::string_view text) {
   return report;
 }
 
+long OutOfMemoryKills() {
+  std::ifstream vmstat("/proc/vmstat");
+  std::string name;
+  long value = 0;
+  while (vmstat >> name >> value) {
+    if (name == "oom_kill") return value;
+  }
+  return -1;
+}
+
+std::string OutOfMemoryText(long peak_rss_kib) {
+  return "out of memory (peak " + std::to_string((peak_rss_kib + 1023) / 1024) + " MiB)";
+}
+
 WorkerVerdict JudgeWorker(const JobState& state, int wait_status, const WorkerReport& report,
-                          const std::string& log_path) {
+                          const std::string& log_path, const WorkerUsage& usage) {
   if (state.freshness == Freshness::kFresh) return {WorkerEnd::kDone, ""};
   const bool exited = WIFEXITED(wait_status);
   const int code = exited ? WEXITSTATUS(wait_status) : -1;
-  if (!report.faults.empty()) return {WorkerEnd::kFault, Joined(report.faults)};
+  if (!report.faults.empty()) {
+    const bool memory = std::any_of(report.faults.begin(), report.faults.end(),
+                                    [](const std::string& fault) {
+                                      return fault.rfind("out of memory", 0) == 0;
+                                    });
+    return {WorkerEnd::kFault, Joined(report.faults), memory};
+  }
+  if (WIFSIGNALED(wait_status) && WTERMSIG(wait_status) == SIGKILL && usage.oom_killed) {
+    return {WorkerEnd::kFault,
+            "worker killed by the kernel's out-of-memory killer (peak " +
+                std::to_string((usage.peak_rss_kib + 1023) / 1024) + " MiB)",
+            true};
+  }
   if (WIFSIGNALED(wait_status)) {
     const int signal = WTERMSIG(wait_status);
     return {WorkerEnd::kFault,

@@ -57,13 +57,30 @@ enum class WorkerEnd {
 struct WorkerVerdict {
   WorkerEnd end = WorkerEnd::kBroken;
   std::string message;  // why, when not done; names the file and the system's reason
+  /// A fault of memory: the worker could not allocate, or the kernel's out-of-memory killer
+  /// ended it. message then names the worker's peak memory.
+  bool out_of_memory = false;
 };
 
+/// What the parent measured of an ended worker besides its wait status.
+struct WorkerUsage {
+  long peak_rss_kib = 0;    // wait4's ru_maxrss; 0 when not known
+  bool oom_killed = false;  // the kernel's out-of-memory kills rose while the worker ran
+};
+
+/// The kernel's count of processes its out-of-memory killer ended, machine-wide
+/// (/proc/vmstat oom_kill, which counts in every cgroup); -1 when it cannot be read.
+long OutOfMemoryKills();
+
+/// "out of memory (peak N MiB)": how a worker that could not allocate reports it.
+std::string OutOfMemoryText(long peak_rss_kib);
+
 /// Judges an ended worker from the state of its run folder (read after it ended), its wait
-/// status (waitpid) and its report. A fresh folder is done, whatever the exit; else a fault
+/// status (wait4) and its report. A fresh folder is done, whatever the exit; else a fault
 /// (a report of one, exit kExitEnvironmentFault, kExitCannotStart or 130, or a signal)
-/// comes before what the folder says, since the folder was not brought up to date.
+/// comes before what the folder says, since the folder was not brought up to date. A SIGKILL
+/// while usage.oom_killed is named as the out-of-memory killer's, with the peak memory.
 WorkerVerdict JudgeWorker(const JobState& state, int wait_status, const WorkerReport& report,
-                          const std::string& log_path);
+                          const std::string& log_path, const WorkerUsage& usage = {});
 
 }  // namespace srl::runtime::batch

@@ -26,6 +26,17 @@ class FileError : public std::system_error {
 /// @throws FileError naming `path` and the system's reason.
 void WriteFileAtomically(const std::string& path, std::string_view contents);
 
+/// Appends `text` to `path` (created when missing) whole, retrying on EINTR: for logs, which
+/// are read line by line and never replaced.
+/// @throws FileError naming `path` and the system's reason.
+void AppendToFile(const std::string& path, std::string_view text);
+
+/// Removes the temporary files that killed writers of WriteFileAtomically left in `folder`
+/// (".<name>.tmp.<pid>"); the caller must know that no writer of the folder is alive (it holds
+/// the folder's lock). Not recursive; a folder that cannot be listed is left as it is.
+/// Returns how many were removed.
+int RemoveLeftoverTemporaries(const std::string& folder);
+
 /// Reads a whole file; @throws FileError naming the path when it cannot be read.
 std::string ReadFile(const std::string& path);
 

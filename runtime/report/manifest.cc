@@ -5,11 +5,25 @@
 #include <ctime>
 #include <nlohmann/json.hpp>
 
+#include "lang/graph_spec.h"
+#include "lang/hash.h"
 #include "srl/build_info.h"
 
 namespace srl::runtime {
 
 using Json = nlohmann::ordered_json;
+
+namespace {
+
+// The checksum that guards a manifest's own bytes: of its JSON without "manifest_checksum".
+// Checksums of the other files cover them, this one covers the record that holds those.
+std::string ContentChecksum(const Json& manifest) {
+  Json content = manifest;
+  content.erase("manifest_checksum");
+  return lang::HashHex(lang::Fnv1a64(content.dump(2)));
+}
+
+}  // namespace
 
 std::string ToString(RunStatus status) {
   switch (status) {
@@ -55,12 +69,21 @@ std::string ManifestJson(const Manifest& m) {
   if (!m.copied_from.empty()) j["copied_from"] = m.copied_from;
   if (!m.checksums.empty()) j["checksums"] = m.checksums;
   j["config"] = m.canonical_config;
+  j["manifest_checksum"] = ContentChecksum(j);
   return j.dump(2) + "\n";
 }
 
 std::optional<Manifest> ParseManifestJson(const std::string& text, std::string* error) {
   try {
     const Json j = Json::parse(text);
+    if (j.contains("manifest_checksum")) {
+      const std::string recorded = j.at("manifest_checksum").get<std::string>();
+      const std::string found = ContentChecksum(j);
+      if (recorded != found) {
+        throw std::runtime_error("checksum mismatch (manifest_checksum records " + recorded +
+                                 ", its contents give " + found + ")");
+      }
+    }
     Manifest m;
     m.run_name = j.at("run").get<std::string>();
     m.experiment = j.at("experiment").get<std::string>();

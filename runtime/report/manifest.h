@@ -47,9 +47,12 @@ struct Manifest {
   std::map<std::string, std::string> checksums;
 };
 
-/// Pretty-printed JSON, keys in a fixed order.
+/// Pretty-printed JSON, keys in a fixed order; the last key, "manifest_checksum", is the
+/// checksum of the text before it was added (the same JSON without that key).
 std::string ManifestJson(const Manifest& manifest);
-/// Reads ManifestJson output; nullopt with *error set when malformed.
+/// Reads ManifestJson output; nullopt with *error set when malformed or when its contents do
+/// not match its manifest_checksum (a manifest without one, as written before it existed, is
+/// taken as it parses).
 std::optional<Manifest> ParseManifestJson(const std::string& text, std::string* error);
 
 /// Build facts of this binary (version, revision, compiler, flags) filled into `manifest`.

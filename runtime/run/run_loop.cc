@@ -28,7 +28,7 @@ namespace {
 // Numbers as FormatDouble writes them, space-separated (the record's list columns).
 std::string JoinNumbers(const Eigen::VectorXd& values) {
   std::string out;
-  for (Eigen::Index k = 0; k < values.size(); ++k) out += (k ? " " : "") + FormatDouble(values[k]);
+  for (Eigen::Index k = 0; k < values.size(); ++k) out.append(k ? " " : "").append(FormatDouble(values[k]));
   return out;
 }
 

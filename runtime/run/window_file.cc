@@ -20,7 +20,7 @@ bool WidthsOf(const std::vector<std::string>& header, Eigen::Index& d, Eigen::In
   const Eigen::Index cells = static_cast<Eigen::Index>(header.size());
   if (cells < 2 || header.front() != "rollout" || header.back() != "reward") return false;
   d = 0;
-  while (1 + d < cells && header[1 + d] == "x" + std::to_string(d + 1)) ++d;
+  while (1 + d < cells && header[1 + d] == std::string("x").append(std::to_string(d + 1))) ++d;
   k = (cells - 2 - 2 * d) / 2;
   if (d == 0 || k < 1 || 2 + 2 * d + 2 * k != cells) return false;
   std::vector<std::string> expected{"rollout"};
@@ -49,11 +49,11 @@ std::string WindowCsv(const learn::SampleBatch& batch) {
   out += "\n";
   for (Eigen::Index i = 0; i < n; ++i) {
     out += std::to_string(batch.rollout_id[static_cast<size_t>(i)]);
-    for (Eigen::Index j = 0; j < d; ++j) out += "," + FormatDouble(batch.x(i, j));
-    for (Eigen::Index j = 0; j < d; ++j) out += "," + FormatDouble(batch.x_next(i, j));
-    for (Eigen::Index j = 0; j < k; ++j) out += "," + FormatDouble(batch.actions(i, j));
-    for (Eigen::Index j = 0; j < k; ++j) out += "," + FormatDouble(sampled(i, j));
-    out += "," + FormatDouble(batch.rewards[i]) + "\n";
+    for (Eigen::Index j = 0; j < d; ++j) out.append(",").append(FormatDouble(batch.x(i, j)));
+    for (Eigen::Index j = 0; j < d; ++j) out.append(",").append(FormatDouble(batch.x_next(i, j)));
+    for (Eigen::Index j = 0; j < k; ++j) out.append(",").append(FormatDouble(batch.actions(i, j)));
+    for (Eigen::Index j = 0; j < k; ++j) out.append(",").append(FormatDouble(sampled(i, j)));
+    out.append(",").append(FormatDouble(batch.rewards[i])).append("\n");
   }
   return out;
 }

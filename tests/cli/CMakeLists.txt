@@ -21,3 +21,9 @@ add_test(NAME srl_slurm_batch
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_batch_test.sh $<TARGET_FILE:srl>
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(srl_slurm_batch PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 900)
+
+# `srl run -j` when the system stops a worker: a full disk (a small tmpfs: needs root, skipped
+# otherwise), a killed worker, memory that runs out.
+srl_add_test(NAME srl_cli_run_fault_tests SOURCES run_faults_test.cc LIBS srl_core LABELS cli)
+target_compile_definitions(srl_cli_run_fault_tests PRIVATE SRL_BINARY="$<TARGET_FILE:srl>")
+add_dependencies(srl_cli_run_fault_tests srl)

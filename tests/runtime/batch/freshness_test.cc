@@ -49,6 +49,21 @@ TEST_F(FreshnessTest, HalfWrittenManifestIsCorrupt) {
   EXPECT_EQ(state.reason.rfind("corrupt manifest.json: ", 0), 0u) << state.reason;
 }
 
+// A manifest whose value was altered but still parses as JSON: its own checksum names it, and
+// the run is computed again instead of being trusted.
+TEST_F(FreshnessTest, AlteredManifestIsCorrupt) {
+  WriteCompletedRun(*run_, folder_);
+  std::string text = ReadFile(folder_ + "/manifest.json");
+  const size_t at = text.find("\"iterations_completed\": ");
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at + std::string("\"iterations_completed\": ").size(), "1");
+  WriteFileAtomically(folder_ + "/manifest.json", text);
+  const JobState state = State();
+  EXPECT_EQ(state.freshness, Freshness::kStale);
+  EXPECT_TRUE(state.damaged);
+  EXPECT_EQ(state.reason.rfind("corrupt manifest.json: checksum mismatch", 0), 0u) << state.reason;
+}
+
 TEST_F(FreshnessTest, TruncatedCurveIsCorrupt) {
   WriteCompletedRun(*run_, folder_);
   const std::string curve = ReadFile(folder_ + "/curve.csv");

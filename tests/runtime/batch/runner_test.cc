@@ -2,7 +2,13 @@
 // them, tables and figures go through a recording renderer.
 #include "runtime/batch/runner.h"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/file.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
 
 #include "runtime/batch/dry_run.h"
 #include "runtime/report/goal_record.h"
@@ -232,6 +238,73 @@ TEST_F(RunnerTest, FigureTheSystemCannotWriteIsAFaultNotAFailure) {
   summary = Execute(plan);
   EXPECT_TRUE(summary.faults.empty());
   EXPECT_EQ(observer_.started, (std::vector<int>{5}));
+}
+
+// A batch killed inside a table write (its temporary made, not yet renamed) leaves the
+// temporary; the next batch removes it before it writes the experiment's outputs.
+TEST_F(RunnerTest, TemporaryOfABatchKilledInsideATableWriteIsRemovedByTheNextBatch) {
+  const BatchPlan plan = MakeTestPlan("");
+  WriteAllRuns(plan);
+  const fs::path folder = scratch_ / "out" / "r";
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    // The writer's side of WriteFileAtomically up to its rename, then the kill.
+    class KilledInTable : public RecordingRenderer {
+      void Table(const lang::CheckedExperiment&, const lang::ComponentSpec&,
+                 const std::vector<SummaryRow>&, const std::string& stem) override {
+        const fs::path target(stem + ".md");
+        WriteFileAtomically((target.parent_path() / ("." + target.filename().string() +
+                                                     ".tmp." + std::to_string(getpid())))
+                                .string(),
+                            "half a tab");
+        raise(SIGKILL);
+      }
+    } renderer;
+    CountingObserver observer;
+    ExecuteBatch(plan, options_, renderer, observer);
+    _exit(0);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
+  const fs::path leftover = folder / (".results.md.tmp." + std::to_string(child));
+  ASSERT_TRUE(fs::exists(leftover));
+  const BatchSummary summary = Execute(plan);
+  EXPECT_TRUE(summary.failures.empty());
+  EXPECT_FALSE(fs::exists(leftover));
+  EXPECT_TRUE(fs::exists(folder / "results.md"));
+  for (const auto& entry : fs::recursive_directory_iterator(scratch_ / "out"))
+    EXPECT_EQ(entry.path().filename().string().find(".tmp."), std::string::npos) << entry.path();
+}
+
+// A second batch on the same folder while one aggregates leaves the first one's temporaries.
+TEST_F(RunnerTest, TemporariesAreLeftWhileAnotherBatchAggregates) {
+  const BatchPlan plan = MakeTestPlan("");
+  WriteAllRuns(plan);
+  const fs::path live = scratch_ / "out" / "r" / ".results.md.tmp.1";
+  WriteFileAtomically(live.string(), "another batch's");
+  int ready[2];
+  ASSERT_EQ(pipe(ready), 0);
+  const pid_t holder = fork();  // flock is per open file: the holder must be another process
+  ASSERT_GE(holder, 0);
+  if (holder == 0) {
+    const int fd = open((scratch_ / "out" / "aggregate.lock").c_str(), O_RDWR | O_CREAT, 0644);
+    if (fd < 0 || flock(fd, LOCK_EX) != 0) _exit(1);
+    if (write(ready[1], "x", 1) != 1) _exit(1);
+    pause();
+    _exit(0);
+  }
+  close(ready[1]);
+  char byte = 0;
+  ASSERT_EQ(read(ready[0], &byte, 1), 1);  // the holder has the lock
+  close(ready[0]);
+  Execute(plan);
+  EXPECT_TRUE(fs::exists(live));
+  kill(holder, SIGKILL);
+  waitpid(holder, nullptr, 0);
+  Execute(plan);
+  EXPECT_FALSE(fs::exists(live));
 }
 
 TEST_F(RunnerTest, DamagedRunFolderIsNotTrustedAndSaidSo) {

@@ -62,16 +62,61 @@ TEST(ShardTest, MpiRanksFromOpenMpiOrPmi) {
 
 TEST(ShardTest, SlurmScriptSubmitsAnArrayAndADependentAggregation) {
   const std::string script =
-      SlurmScript({"/opt/srl/bin/srl", "experiments/ --out results", "results", 12});
+      SlurmScript({"/opt/srl/bin/srl", {"experiments/", "--out", "results"}, "results", 12});
   EXPECT_EQ(script.rfind("#!/bin/bash\n", 0), 0u);
   EXPECT_NE(script.find("#SBATCH --array=1-12\n"), std::string::npos);
   EXPECT_NE(script.find("sbatch --parsable --dependency=afterany:\"${array_job}\""),
             std::string::npos);
   // A preempted task is requeued (resuming its runs) and appends to its log.
   EXPECT_NE(script.find("#SBATCH --requeue\n#SBATCH --open-mode=append\n"), std::string::npos);
-  EXPECT_NE(script.find("exec \"$SRL\" batch experiments/ --out results --shard auto --quiet\n"),
+  EXPECT_NE(script.find("args=('experiments/' '--out' 'results')\n"), std::string::npos);
+  EXPECT_NE(script.find("exec \"$SRL\" batch \"${args[@]}\" --shard auto --quiet\n"),
             std::string::npos);
-  EXPECT_NE(script.find("SRL=\"${SRL:-/opt/srl/bin/srl}\""), std::string::npos);
+  EXPECT_NE(script.find("default_srl='/opt/srl/bin/srl'\nSRL=\"${SRL:-$default_srl}\""),
+            std::string::npos);
+}
+
+// Paths with spaces and quotes stay one word each (the real-Slurm test submits such a one).
+TEST(ShardTest, SlurmScriptQuotesEveryPath) {
+  const std::string script = SlurmScript(
+      {"/opt/my srl/srl", {"my experiments/", "--out", "it's results"}, "it's results", 2});
+  EXPECT_NE(script.find("default_srl='/opt/my srl/srl'\n"), std::string::npos);
+  EXPECT_NE(script.find("out='it'\\''s results'\n"), std::string::npos);
+  EXPECT_NE(script.find("args=('my experiments/' '--out' 'it'\\''s results')\n"),
+            std::string::npos);
+  EXPECT_NE(script.find("--output=\"$out/slurm/%A_%a.log\" \"$0\""), std::string::npos);
+  EXPECT_EQ(script.find("#SBATCH --output"), std::string::npos);
+}
+
+TEST(ShardTest, SrunTasksAndArrayTasksTimesSrunTasks) {
+  std::string error;
+  // srun -n 4: task 2 of 4 is shard 3/4.
+  EXPECT_EQ(ShardText(ShardFromEnvironment(
+                Variables({{"SLURM_PROCID", "2"}, {"SLURM_NTASKS", "4"}}), &error)),
+            "3/4");
+  // An array task alone (its batch step is task 0 of 1) keeps the array's shard.
+  EXPECT_EQ(ShardText(ShardFromEnvironment(Variables({{"SLURM_ARRAY_TASK_ID", "2"},
+                                                      {"SLURM_ARRAY_TASK_COUNT", "3"},
+                                                      {"SLURM_PROCID", "0"},
+                                                      {"SLURM_NTASKS", "1"}}),
+                                           &error)),
+            "2/3");
+  // Array task 2 of 3 running srun -n 2: its task 1 is shard 4 of 6.
+  EXPECT_EQ(ShardText(ShardFromEnvironment(Variables({{"SLURM_ARRAY_TASK_ID", "2"},
+                                                      {"SLURM_ARRAY_TASK_COUNT", "3"},
+                                                      {"SLURM_PROCID", "1"},
+                                                      {"SLURM_NTASKS", "2"}}),
+                                           &error)),
+            "4/6");
+  // mpirun inside a Slurm job: the MPI ranks win over the job's inherited task variables.
+  EXPECT_EQ(ShardText(ShardFromEnvironment(Variables({{"SLURM_PROCID", "0"},
+                                                      {"SLURM_NTASKS", "1"},
+                                                      {"OMPI_COMM_WORLD_RANK", "1"},
+                                                      {"OMPI_COMM_WORLD_SIZE", "2"}}),
+                                           &error)),
+            "2/2");
+  EXPECT_FALSE(ShardFromEnvironment(
+      Variables({{"SLURM_PROCID", "4"}, {"SLURM_NTASKS", "4"}}), &error));
 }
 
 class CostTest : public testing::ScratchTest {};

@@ -159,8 +159,11 @@ TEST(CensoredRegressionTest, FitIsTheMapOfTheCensoredRegression) {
   EXPECT_LT((data.phi * (refit.mean - censored.mean)).lpNorm<Eigen::Infinity>(), 1e-8);
   // Censored targets were completed beyond the limit; observed ones kept.
   for (Eigen::Index i = 0; i < data.clipped.rows(); ++i) {
-    if (sides(i, 0) == 0) EXPECT_EQ(censored.targets(i, 0), data.clipped(i, 0));
-    if (sides(i, 0) != 0) EXPECT_GT(sides(i, 0) * censored.targets(i, 0), 30.0);
+    if (sides(i, 0) == 0) {
+      EXPECT_EQ(censored.targets(i, 0), data.clipped(i, 0));
+    } else {
+      EXPECT_GT(sides(i, 0) * censored.targets(i, 0), 30.0);
+    }
   }
 }
 

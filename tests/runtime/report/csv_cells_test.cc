@@ -34,7 +34,7 @@ TEST(CsvCellsTest, WrittenFieldsReadBackUnchanged) {
   const Cells fields = {"plain", "with,comma", "with \"quotes\"", "line\nbreak", "cr\r", "",
                         "\"", "±0.5 (3 of 5 runs)"};
   std::string record;
-  for (size_t i = 0; i < fields.size(); ++i) record += (i ? "," : "") + CsvField(fields[i]);
+  for (size_t i = 0; i < fields.size(); ++i) record.append(i ? "," : "").append(CsvField(fields[i]));
   EXPECT_EQ(CsvField("plain"), "plain");
   EXPECT_EQ(CsvField("a,b"), "\"a,b\"");
   EXPECT_EQ(CsvField("say \"hi\""), "\"say \"\"hi\"\"\"");

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <utility>
+#include <vector>
+
 namespace srl::runtime {
 namespace {
 
@@ -42,6 +45,35 @@ TEST(ManifestTest, JsonRoundTripsAllFields) {
   EXPECT_EQ(ManifestJson(m).find("copied_from"), std::string::npos);
   m.checksums.clear();  // nor a run that has not completed
   EXPECT_EQ(ManifestJson(m).find("checksums"), std::string::npos);
+}
+
+// A manifest that parses but was altered (a value edited, as a bit flip or a hand edit does)
+// is named by its own checksum; one written before manifests had one still parses.
+TEST(ManifestTest, AlteredValueIsCaughtByTheManifestsOwnChecksum) {
+  Manifest m;
+  m.run_name = "fig4/vae5/seed-2";
+  m.status = RunStatus::kCompleted;
+  m.iterations_planned = m.iterations_completed = 20;
+  m.final_reward = -28.5;
+  m.wall_seconds = 300.5;
+  m.checksums = {{"curve.csv", "00112233445566ff"}};
+  const std::string json = ManifestJson(m);
+  ASSERT_NE(json.find("\"manifest_checksum\": \""), std::string::npos);
+  std::string error;
+  ASSERT_TRUE(ParseManifestJson(json, &error)) << error;
+  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+           {"-28.5", "-18.5"}, {"\"completed\"", "\"failed\""}, {"5566ff", "5566fe"}}) {
+    std::string altered = json;
+    altered.replace(altered.find(from), from.size(), to);
+    error.clear();
+    EXPECT_FALSE(ParseManifestJson(altered, &error)) << from;
+    EXPECT_EQ(error.rfind("checksum mismatch (manifest_checksum records ", 0), 0u) << error;
+  }
+  // Without the key (older manifests): taken as it parses.
+  const size_t key = json.find(",\n  \"manifest_checksum\"");
+  ASSERT_NE(key, std::string::npos);
+  const std::string older = json.substr(0, key) + "\n}\n";
+  ASSERT_TRUE(ParseManifestJson(older, &error)) << error;
 }
 
 TEST(ManifestTest, MalformedJsonIsAnErrorNotACrash) {
