@@ -74,7 +74,11 @@ std::string OutOfMemoryText(long peak_rss_kib) {
 
 WorkerVerdict JudgeWorker(const JobState& state, int wait_status, const WorkerReport& report,
                           const std::string& log_path, const WorkerUsage& usage) {
-  if (state.freshness == Freshness::kFresh) return {WorkerEnd::kDone, ""};
+  // A fresh run whose worker reported a fault was finished by someone else (another process
+  // held its folder): the fault, not the run, is this worker's outcome.
+  if (state.freshness == Freshness::kFresh && report.faults.empty()) {
+    return {WorkerEnd::kDone, ""};
+  }
   const bool exited = WIFEXITED(wait_status);
   const int code = exited ? WEXITSTATUS(wait_status) : -1;
   if (!report.faults.empty()) {

@@ -76,10 +76,11 @@ long OutOfMemoryKills();
 std::string OutOfMemoryText(long peak_rss_kib);
 
 /// Judges an ended worker from the state of its run folder (read after it ended), its wait
-/// status (wait4) and its report. A fresh folder is done, whatever the exit; else a fault
-/// (a report of one, exit kExitEnvironmentFault, kExitCannotStart or 130, or a signal)
-/// comes before what the folder says, since the folder was not brought up to date. A SIGKILL
-/// while usage.oom_killed is named as the out-of-memory killer's, with the peak memory.
+/// status (wait4) and its report. A fresh folder is done, whatever the exit, unless the
+/// worker reported a fault (another process held the folder and finished it); else a fault
+/// (a report of one, exit kExitEnvironmentFault, kExitCannotStart or 130, or a signal) comes
+/// before what the folder says, since the folder was not brought up to date. A SIGKILL while
+/// usage.oom_killed is named as the out-of-memory killer's, with the peak memory.
 WorkerVerdict JudgeWorker(const JobState& state, int wait_status, const WorkerReport& report,
                           const std::string& log_path, const WorkerUsage& usage = {});
 

@@ -518,10 +518,14 @@ TEST_F(BatchCliTest, EmitSlurmScriptSubmitsAnArrayWhoseTasksShareTheRuns) {
   Result submit = Shell("PATH=" + (scratch_ / "bin").string() + ":$PATH bash batch.sh");
   EXPECT_EQ(submit.exit_code, 0) << submit.err;
   const std::string calls = ReadFile((scratch_ / "sbatch.calls").string());
-  EXPECT_EQ(calls.rfind("--parsable batch.sh\n--parsable --dependency=afterany:41 ", 0), 0u)
+  EXPECT_EQ(calls.rfind("--parsable --output=res/slurm/%A_%a.log batch.sh\n"
+                        "--parsable --dependency=afterany:41 ",
+                        0),
+            0u)
       << calls;
   EXPECT_EQ(submit.out, "submitted job array 41 and its aggregation, job 41\n");
-  EXPECT_NE(calls.find("--wrap \"" + std::string(SRL_BINARY) + "\" batch exp --out res\n"),
+  // The aggregation's command line is quoted word by word (printf %q), then split by sh.
+  EXPECT_NE(calls.find("--wrap " + std::string(SRL_BINARY) + " batch exp --out res \n"),
             std::string::npos)
       << calls;
   // The eight array tasks as Slurm would start them, then the aggregation.
@@ -542,7 +546,8 @@ TEST_F(BatchCliTest, EmitSlurmPassesIncludeDirsToTheTasks) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   // Absolute, so that a task started in another folder reads the same one.
   const std::string shared = (fs::canonical(scratch_) / "shared").string();
-  EXPECT_NE(r.out.find("batch exp --include-dir " + shared + " --out res"), std::string::npos)
+  EXPECT_NE(r.out.find("args=('exp' '--include-dir' '" + shared + "' '--out' 'res')"),
+            std::string::npos)
       << r.out;
 }
 

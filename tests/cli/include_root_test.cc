@@ -156,7 +156,7 @@ TEST_F(IncludeRootCliTest, IncludeDirAdmitsAnOutsideFolder) {
   Write("exp/main.srl", "include \"evaluate.srl\"\n" + std::string(kExperiment));
   EXPECT_EQ(Srl("check " + Path("exp/main.srl")).exit_code, 2);
   const std::string dir = " --include-dir " + Path("shared");
-  for (const std::string& command : {"check", "graph"}) {
+  for (const std::string command : {"check", "graph"}) {
     const Result r = Srl(command + " " + Path("exp/main.srl") + dir);
     EXPECT_EQ(r.exit_code, 0) << command << "\n" << r.err;
   }
@@ -169,7 +169,7 @@ TEST_F(IncludeRootCliTest, IncludeDirAdmitsAnOutsideFolder) {
 
 TEST_F(IncludeRootCliTest, IncludeDirMustBeAFolder) {
   Write("exp/main.srl", kExperiment);
-  for (const std::string& command : {"check", "fmt", "graph", "run", "simulate", "batch"}) {
+  for (const std::string command : {"check", "fmt", "graph", "run", "simulate", "batch"}) {
     const Result r =
         Srl(command + " " + Path("exp/main.srl") + " --include-dir " + Path("no_such_folder"));
     EXPECT_EQ(r.exit_code, 2) << command;
