@@ -1,5 +1,6 @@
 // Check(): collect the blocks, apply top-level, variant and command-line overrides, validate
-// every variant, bound the expansion, expand, and warn about blocks no run uses.
+// every variant, bound the expansion, check tables, figures and claims, expand, and warn
+// about blocks no run uses.
 #include "lang/checker.h"
 
 #include <algorithm>
@@ -255,10 +256,13 @@ std::optional<CheckedExperiment> Check(const CheckInput& input, DiagnosticSink& 
   for (const Instance& figure : collected.figures) {
     result.figures.push_back(MakeOutput(figure, result.variants, variant_seeds, context));
   }
+  result.claims = check::CheckClaims(collected, result, context);
   if (context.errors() > 0) return std::nullopt;
   std::set<int> used;
   for (const RunPlan& plan : plans) check::ExpandPlan(plan, result.name, result.runs, used);
   WarnUnused(collected, used, main_file, context);
+  check::CheckClaimedVariantsDoNotSweep(collected, result, context);
+  if (context.errors() > 0) return std::nullopt;
   return result;
 }
 

@@ -50,7 +50,7 @@ namespace {
 
 bool AllowedInVariant(const std::string& keyword) {
   return keyword != "experiment" && keyword != "table" && keyword != "figure" &&
-         keyword != "variant";
+         keyword != "claim" && keyword != "variant";
 }
 
 std::string Article(const std::string& word) {
@@ -208,11 +208,26 @@ void CollectVariant(const ast::Block& block, Collected& out,
   out.variants.push_back(std::move(variant));
 }
 
+// The dotted entries outside any block, each path once per file.
+void CollectTopLevelEntries(const ast::File& file, Collected& out, Context& context) {
+  std::map<std::string, SourceRange> paths;
+  for (const ast::Entry& entry : file.entries) {
+    auto [it, inserted] = paths.emplace(entry.DottedPath(), entry.path.front().range);
+    if (!inserted) {
+      Diagnostic* d = context.Error(entry.path.front().range,
+                                    StrCat("duplicate key '", entry.DottedPath(), "'"));
+      if (d) d->notes.push_back({it->second, "first set here"});
+      continue;
+    }
+    out.top_level.push_back(&entry);
+  }
+}
+
 }  // namespace
 
 Collected Collect(const CheckInput& input, Context& context) {
   Collected out;
-  std::map<std::string, SourceRange> names, variant_names, output_names;
+  std::map<std::string, SourceRange> names, variant_names, output_names, claim_names;
   std::optional<SourceRange> experiment_range;
   const std::vector<std::string> keywords = BlockKeywords(context.schemas());
   for (const ast::File* file : input.files) {
@@ -248,19 +263,13 @@ Collected Collect(const CheckInput& input, Context& context) {
         }
         continue;
       }
-      if (ClaimName(names, *instance, context)) out.base.push_back(std::move(*instance));
-    }
-    std::map<std::string, SourceRange> paths;
-    for (const ast::Entry& entry : file->entries) {
-      auto [it, inserted] = paths.emplace(entry.DottedPath(), entry.path.front().range);
-      if (!inserted) {
-        Diagnostic* d = context.Error(entry.path.front().range,
-                                      StrCat("duplicate key '", entry.DottedPath(), "'"));
-        if (d) d->notes.push_back({it->second, "first set here"});
+      if (keyword == "claim") {
+        if (ClaimName(claim_names, *instance, context)) out.claims.push_back(std::move(*instance));
         continue;
       }
-      out.top_level.push_back(&entry);
+      if (ClaimName(names, *instance, context)) out.base.push_back(std::move(*instance));
     }
+    CollectTopLevelEntries(*file, out, context);
   }
   return out;
 }

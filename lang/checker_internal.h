@@ -50,7 +50,7 @@ struct Variant {
 struct Collected {
   std::vector<Instance> base;  // experiment first, then components in order of definition
   std::vector<Variant> variants;
-  std::vector<Instance> tables, figures;
+  std::vector<Instance> tables, figures, claims;
   std::vector<const ast::Entry*> top_level;  // dotted entries outside any block
   bool has_experiment = false;
 };
@@ -124,5 +124,14 @@ void ExpandPlan(const RunPlan& plan, const std::string& experiment, std::vector<
 /// Fills a ComponentSpec from an instance with the given option per swept key.
 ComponentSpec MakeComponent(const Instance& instance,
                             const std::map<std::string, size_t>& chosen = {});
+
+// checker_claims.cc: claim blocks against the experiment's variants.
+/// The specs of the claims that check (keys, variant names, metric); errors are reported,
+/// and so is a table named 'claims' beside claims (its files would be the claims' files).
+std::vector<ComponentSpec> CheckClaims(const Collected& collected,
+                                       const CheckedExperiment& experiment, Context& context);
+/// After expansion: a variant a claim names runs one configuration (no sweep point).
+void CheckClaimedVariantsDoNotSweep(const Collected& collected, const CheckedExperiment& experiment,
+                                    Context& context);
 
 }  // namespace srl::lang::check

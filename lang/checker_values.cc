@@ -74,6 +74,12 @@ class Converter {
       case ValueType::kDims:
         if (const auto* d = std::get_if<ast::Dims>(&value.node)) return Dims(*d);
         break;
+      case ValueType::kReferenceList:
+        if (const auto* s = std::get_if<ast::Symbol>(&value.node)) {
+          return std::vector<std::string>{s->text};  // one name is a list of one
+        }
+        if (const auto* l = std::get_if<ast::List>(&value.node)) return Names(*l);
+        break;
     }
     WrongType(value);
     return std::nullopt;
@@ -218,6 +224,22 @@ class Converter {
     return integers;
   }
 
+  std::optional<FieldValue::Storage> Names(const ast::List& list) {
+    std::vector<std::string> names;
+    bool ok = true;
+    for (const ast::Value& item : list.items) {
+      if (const auto* symbol = std::get_if<ast::Symbol>(&item.node)) {
+        names.push_back(symbol->text);
+        continue;
+      }
+      context_.Error(item.range(), StrCat("items of ", Quoted(field_.name), " must be names, not ",
+                                          WhatIsWritten(item)));
+      ok = false;
+    }
+    if (!ok) return std::nullopt;
+    return names;
+  }
+
   std::optional<FieldValue::Storage> Dims(const ast::Dims& dims) {
     std::vector<int64_t> extents;
     bool ok = true;
@@ -238,7 +260,8 @@ class Converter {
 };
 
 bool IsListType(ValueType type) {
-  return type == ValueType::kNumberList || type == ValueType::kIntegerList;
+  return type == ValueType::kNumberList || type == ValueType::kIntegerList ||
+         type == ValueType::kReferenceList;
 }
 
 // A list is a sweep for a scalar key, and for a list key when every item is a list.

@@ -32,6 +32,8 @@ std::string JoinList(const std::vector<T>& items) {
     if (i > 0) text += ", ";
     if constexpr (std::is_same_v<T, double>) {
       text += FormatNumber(items[i]);
+    } else if constexpr (std::is_same_v<T, std::string>) {
+      text += items[i];
     } else {
       text += std::to_string(items[i]);
     }
@@ -67,6 +69,8 @@ const char* ValueTypeName(ValueType type) {
       return "integer list";
     case ValueType::kDims:
       return "dims";
+    case ValueType::kReferenceList:
+      return "reference list";
   }
   return "value";
 }
@@ -99,6 +103,8 @@ std::string FieldValue::CanonicalText() const {
       }
       return text;
     }
+    case ValueType::kReferenceList:
+      return JoinList(std::get<std::vector<std::string>>(value));
   }
   return "";
 }
@@ -159,6 +165,12 @@ const std::vector<int64_t>& ComponentSpec::Dims(std::string_view key) const {
   const FieldValue& v = Field(key);
   if (v.type != ValueType::kDims) ThrowWrongType(*this, key, v, "dims");
   return std::get<std::vector<int64_t>>(v.value);
+}
+
+const std::vector<std::string>& ComponentSpec::ReferenceList(std::string_view key) const {
+  const FieldValue& v = Field(key);
+  if (v.type != ValueType::kReferenceList) ThrowWrongType(*this, key, v, "reference list");
+  return std::get<std::vector<std::string>>(v.value);
 }
 
 const ComponentSpec* RunSpec::Find(std::string_view component_name) const {

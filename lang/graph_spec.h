@@ -16,15 +16,16 @@ namespace srl::lang {
 
 /// The type of a field, as declared by its schema.
 enum class ValueType {
-  kNumber,       // double, SI units
-  kInteger,      // int64_t
-  kBool,         // bool
-  kEnum,         // std::string, one of the schema's values
-  kString,       // std::string
-  kReference,    // Reference, the name of another block
-  kNumberList,   // std::vector<double>
-  kIntegerList,  // std::vector<int64_t>, e.g. hidden layer sizes
-  kDims,         // std::vector<int64_t>, e.g. `20 x 20`
+  kNumber,         // double, SI units
+  kInteger,        // int64_t
+  kBool,           // bool
+  kEnum,           // std::string, one of the schema's values
+  kString,         // std::string
+  kReference,      // Reference, the name of another block
+  kNumberList,     // std::vector<double>
+  kIntegerList,    // std::vector<int64_t>, e.g. hidden layer sizes
+  kDims,           // std::vector<int64_t>, e.g. `20 x 20`
+  kReferenceList,  // std::vector<std::string>, names of blocks (a claim's `than`)
 };
 /// "number", "integer", "bool", "enum", "string", "reference", "number list", ...
 const char* ValueTypeName(ValueType type);
@@ -37,7 +38,7 @@ struct Reference {
 
 struct FieldValue {
   using Storage = std::variant<double, int64_t, bool, std::string, Reference, std::vector<double>,
-                               std::vector<int64_t>>;
+                               std::vector<int64_t>, std::vector<std::string>>;
   ValueType type = ValueType::kNumber;
   Storage value;
   /// Where the value was written (invalid when defaulted); points into the SourceSet the
@@ -53,7 +54,7 @@ struct FieldValue {
   }
 };
 
-/// One configured block: a world, sensor, encoder, learner, evaluate, table or figure.
+/// One configured block: a world, sensor, encoder, learner, evaluate, table, figure or claim.
 /// `fields` holds EVERY field of the block's schema (defaults filled), keyed by name.
 /// Accessors throw std::logic_error if the key is missing or holds another type.
 struct ComponentSpec {
@@ -75,6 +76,8 @@ struct ComponentSpec {
   /// An integer list (`hidden = [512]`).
   const std::vector<int64_t>& IntegerList(std::string_view key) const;
   const std::vector<int64_t>& Dims(std::string_view key) const;
+  /// The names of a reference list (`than = [raw, pca5]`).
+  const std::vector<std::string>& ReferenceList(std::string_view key) const;
 };
 
 /// One concrete run: a variant, one point of its sweeps, one seed.
@@ -109,6 +112,8 @@ struct CheckedExperiment {
   std::vector<RunSpec> runs;          // variant order, then sweep points, then seeds
   std::vector<ComponentSpec> tables;
   std::vector<ComponentSpec> figures;
+  /// `claim` blocks: fields paper, better, than, metric, after, title.
+  std::vector<ComponentSpec> claims;
 };
 
 /// 16 lower-case hex digits (of Fnv1a64, lang/hash.h).

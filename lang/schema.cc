@@ -51,6 +51,8 @@ std::string FieldSchema::ExpectedText() const {
     }
     case ValueType::kString:
       return "a string";
+    case ValueType::kReferenceList:
+      return StrCat("the name of ", Article(reference_targets.front()));
     case ValueType::kReference: {
       std::string text = "the name of ";
       for (size_t i = 0; i < reference_targets.size(); ++i) {

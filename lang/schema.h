@@ -62,7 +62,7 @@ struct BlockSchema {
 };
 
 /// Every block kind and key of the language, in documentation order: experiment, the
-/// installed component blocks, then evaluate, table, figure, variant.
+/// installed component blocks, then evaluate, table, figure, claim, variant.
 /// @throws std::logic_error before InstallComponentSchemas.
 const std::vector<BlockSchema>& Schemas();
 /// Installs the component blocks (world, sensor, encoder and learner kinds, in documentation

@@ -6,9 +6,9 @@ namespace {
 
 std::string UnitColumn(const FieldSchema& field) {
   if (field.fraction) return "fraction or %";
-  if (field.type == ValueType::kReference || field.type == ValueType::kEnum ||
-      field.type == ValueType::kBool || field.type == ValueType::kString ||
-      field.type == ValueType::kDims) {
+  if (field.type == ValueType::kReference || field.type == ValueType::kReferenceList ||
+      field.type == ValueType::kEnum || field.type == ValueType::kBool ||
+      field.type == ValueType::kString || field.type == ValueType::kDims) {
     return "";
   }
   if (field.dimension.dimensionless()) return "";
@@ -29,6 +29,9 @@ std::string TypeColumn(const FieldSchema& field) {
       // "the name of a sensor" -> "reference to a sensor"
       return "reference to " + field.ExpectedText().substr(std::string("the name of ").size());
     }
+    case ValueType::kReferenceList:
+      return "reference to " + field.ExpectedText().substr(std::string("the name of ").size()) +
+             " or a list of them";
     default:
       return ValueTypeName(field.type);
   }

@@ -1,4 +1,5 @@
-// The blocks that are the language's own: experiment, evaluate, table, figure and variant.
+// The blocks that are the language's own: experiment, evaluate, table, figure, claim and
+// variant.
 // The component blocks (world, sensor, encoder, learner kinds) are declared by their config
 // structs and installed by the runtime's catalog (runtime/kinds/catalog.h).
 #include <numbers>
@@ -42,6 +43,26 @@ FieldSchema OptionalRef(const KeyDecl& key, std::vector<std::string> targets) {
   field.default_text = "none";
   return field;
 }
+FieldSchema Required(FieldSchema field) {
+  field.default_value.reset();
+  return field;
+}
+FieldSchema RequiredRef(const KeyDecl& key, std::vector<std::string> targets) {
+  FieldSchema field = Required(Typed(key, ValueType::kReference, Reference{}));
+  field.reference_targets = std::move(targets);
+  return field;
+}
+FieldSchema RequiredRefList(const KeyDecl& key, std::vector<std::string> targets) {
+  FieldSchema field = Required(Typed(key, ValueType::kReferenceList, std::vector<std::string>{}));
+  field.reference_targets = std::move(targets);
+  return field;
+}
+// An integer key that is absent unless written (docs show its default as "none").
+FieldSchema OptionalInteger(const KeyDecl& key) {
+  FieldSchema field = Typed(key, ValueType::kInteger, int64_t{0});
+  field.default_text = "none";
+  return field;
+}
 FieldSchema OptionalIntegerList(const KeyDecl& key, std::string absent_text) {
   FieldSchema field = Typed(key, ValueType::kIntegerList, std::vector<int64_t>{});
   field.default_text = std::move(absent_text);
@@ -75,6 +96,23 @@ std::vector<FieldSchema> EvaluateKeys() {
       Enum(KeyDecl("policy",
                    "headline policy: stochastic (with exploration) or mean (both are logged)"),
            {"stochastic", "mean"}),
+  };
+}
+
+// A claim of the paper, tested on the experiment's runs (docs/batch.md, "Claims").
+std::vector<FieldSchema> ClaimKeys() {
+  return {
+      Required(String(KeyDecl("paper", "the claim as the paper states it, with its section"))),
+      RequiredRef(KeyDecl("better", "the variant the paper finds better"), {"variant"}),
+      RequiredRefList(KeyDecl("than", "the variants it is found better than"), {"variant"}),
+      Enum(KeyDecl("metric",
+                   "compared per seed: the final evaluation, the area under the curve, or the "
+                   "evaluation after `after` roll-outs"),
+           {"final", "area", "after"}),
+      OptionalInteger(KeyDecl("after", "metric after: the roll-outs at which the curves are read")
+                          .In(Dimension::Rollouts())
+                          .Min(1)),
+      String(KeyDecl("title", "short name of the claim in claims.md")),
   };
 }
 
@@ -122,6 +160,10 @@ std::vector<BlockSchema> LanguageBlocksAfter() {
             "all"),
         String(KeyDecl("paper", "what the paper reported for it"))},
        "A figure of the experiment."},
+      {"claim", "", ClaimKeys(),
+       "A claim of the paper that the experiment tests: per seed, the difference of `metric` "
+       "between `better` and each variant of `than`, with a paired t-test and a Wilcoxon "
+       "signed-rank test."},
       {"variant",
        "",
        {},

@@ -52,6 +52,27 @@ TEST(FormatterTest, CanonicalLayout) {
             "evaluate {}\n");
 }
 
+TEST(FormatterTest, ClaimBlockIsCanonicalAndIdempotent) {
+  const std::string canonical =
+      "claim vae_beats_raw {\n"
+      "  paper = \"III-B: most VAE features beat raw images\"\n"
+      "  better = vae5\n"
+      "  than = [raw, pca5, dae10]  # the baselines\n"
+      "  metric = after\n"
+      "  after = 100 rollouts\n"
+      "}\n"
+      "\n"
+      "claim one {\n"
+      "  better = a\n"
+      "  than = b\n"
+      "}\n";
+  EXPECT_EQ(Formatted("claim vae_beats_raw{paper=\"III-B: most VAE features beat raw images\" "
+                      "better=vae5 than=[ raw,pca5 , dae10, ] # the baselines\n"
+                      "metric=after after=100rollouts}  claim one { better = a than = b }"),
+            canonical);
+  EXPECT_EQ(Formatted(canonical), canonical);
+}
+
 TEST(FormatterTest, IncludesThenEntriesThenBlocks) {
   EXPECT_EQ(Formatted("world w {}\nencoder.latent = 3\ninclude \"base.srl\"\nseeds = 2\n"),
             "include \"base.srl\"\n"

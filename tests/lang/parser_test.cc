@@ -153,6 +153,17 @@ TEST_F(ParserTest, ValuesOfEveryKind) {
             "e=1e-6}");
 }
 
+TEST_F(ParserTest, ClaimBlockWithANameListAndARolloutCount) {
+  // `after` is a value, then a key; `rollouts` is a unit, then `title` the next key.
+  EXPECT_EQ(ParsedDump("claim vae_beats_raw { paper = \"III-B\"  better = vae5\n"
+                       "  than = [raw, pca5, dae10,]  metric = after  after = 100 rollouts\n"
+                       "  title = \"VAE > raw\" }\n"
+                       "claim one { better = a than = b }"),
+            "claim vae_beats_raw{paper=str(III-B) better=sym(vae5) "
+            "than=[sym(raw),sym(pca5),sym(dae10)] metric=sym(after) after=100[rollouts] "
+            "title=str(VAE > raw)} claim one{better=sym(a) than=sym(b)}");
+}
+
 TEST_F(ParserTest, CompoundUnits) {
   EXPECT_EQ(ParsedDump("w { f = 0.25 N*m*s  g = 9.81 m/s^2  v = 1 rad / s  a = 2 s^-2 }"),
             "w{f=0.25[N*m*s] g=9.81[m/s^2] v=1[rad/s] a=2[s^-2]}");

@@ -74,6 +74,7 @@ TEST(SchemaDocsTest, KeysAreTheAgreedList) {
       {"evaluate", {"rollouts", "seed", "policy"}},
       {"table", {"kind", "metric", "within", "min_steps", "title", "paper"}},
       {"figure", {"kind", "title", "latent_of", "diagnostics_of", "seeds", "paper"}},
+      {"claim", {"paper", "better", "than", "metric", "after", "title"}},
       {"variant", {}},
   };
   std::map<std::string, std::vector<std::string>> actual;
@@ -85,8 +86,11 @@ TEST(SchemaDocsTest, DefaultsHaveTheirFieldsTypeAndLieInRange) {
   for (const BlockSchema& schema : Schemas()) {
     for (const FieldSchema& field : schema.fields) {
       SCOPED_TRACE(schema.Title() + "." + field.name);
+      // Required: references, and a claim's statement of the paper.
       if (field.required()) {
-        EXPECT_EQ(field.type, ValueType::kReference);
+        EXPECT_TRUE(field.type == ValueType::kReference ||
+                    field.type == ValueType::kReferenceList ||
+                    (schema.keyword == "claim" && field.name == "paper"));
         continue;
       }
       EXPECT_EQ(field.default_value->type, field.type);
@@ -95,6 +99,7 @@ TEST(SchemaDocsTest, DefaultsHaveTheirFieldsTypeAndLieInRange) {
       if (field.type == ValueType::kNumber) value = std::get<double>(field.default_value->value);
       if (field.type == ValueType::kInteger) value = std::get<int64_t>(field.default_value->value);
       if (field.type != ValueType::kNumber && field.type != ValueType::kInteger) continue;
+      if (field.DefaultText() == "none") continue;  // absent unless written (a claim's after)
       if (field.min) {
         EXPECT_TRUE(field.min_inclusive ? value >= *field.min : value > *field.min);
       }
