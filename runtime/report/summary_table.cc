@@ -54,6 +54,21 @@ double AreaUnderCurve(const std::vector<IterationRecord>& records) {
   return span > 0 ? area / span : records.back().eval_reward;
 }
 
+double FinalReward(const std::vector<IterationRecord>& records) {
+  return records.empty() ? 0.0 : records.back().eval_reward;
+}
+
+std::optional<double> RewardAfterRollouts(const std::vector<IterationRecord>& records,
+                                          int rollouts) {
+  if (records.empty() || records.back().rollouts < rollouts) return std::nullopt;
+  std::optional<double> reward;
+  for (const IterationRecord& record : records) {
+    if (record.rollouts > rollouts) break;
+    reward = record.eval_reward;
+  }
+  return reward;
+}
+
 std::string RunGroup(const std::string& run_name) {
   const size_t slash = run_name.rfind("/seed-");
   return slash == std::string::npos ? run_name : run_name.substr(0, slash);
@@ -81,7 +96,7 @@ std::vector<SummaryRow> Summarize(const std::vector<RunResult>& runs) {
         ++row.failed;
         continue;
       }
-      finals.push_back(run->records.back().eval_reward);
+      finals.push_back(FinalReward(run->records));
       areas.push_back(AreaUnderCurve(run->records));
     }
     MeanStd(finals, row.final_mean, row.final_std);

@@ -33,6 +33,16 @@ struct SummaryRow {
 /// curve's average height, in reward per step. A single point gives its own value.
 double AreaUnderCurve(const std::vector<IterationRecord>& records);
 
+/// eval_reward of the last evaluation: a table's "final reward". 0 for no records.
+double FinalReward(const std::vector<IterationRecord>& records);
+
+/// eval_reward of the last evaluation made after at most `rollouts` roll-outs: the curve read
+/// at x = rollouts, as a figure's curve holds its value until the next evaluation. nullopt
+/// when the curve does not reach `rollouts` (its last evaluation comes earlier) or starts
+/// after it.
+std::optional<double> RewardAfterRollouts(const std::vector<IterationRecord>& records,
+                                          int rollouts);
+
 /// One row per group, in order of first appearance; failed and missing runs are left out of
 /// the statistics and counted.
 std::vector<SummaryRow> Summarize(const std::vector<RunResult>& runs);
