@@ -31,7 +31,8 @@ bool IsMissing(Freshness freshness) {
   return freshness != Freshness::kFresh && freshness != Freshness::kFailed;
 }
 
-// The run results of a job's inputs, counted by IsFailed and IsMissing.
+}  // namespace
+
 std::vector<RunResult> InputResults(const BatchPlan& plan, const Job& job,
                                     const std::vector<JobState>& run_states) {
   std::vector<RunResult> results;
@@ -54,6 +55,8 @@ std::vector<RunResult> InputResults(const BatchPlan& plan, const Job& job,
   }
   return results;
 }
+
+namespace {
 
 std::string GroupLabel(const std::string& experiment, const std::string& group) {
   const std::string prefix = experiment + "/";

@@ -65,6 +65,13 @@ class ReportRenderer : public Renderer {
                    const std::string& stem) override;
 };
 
+/// The run results of a job's run inputs, in input order: failed when the run's manifest
+/// records a failure, missing when it is not done; the curve of a fresh run, and of a failed
+/// one as far as it was written. @throws std::runtime_error when a fresh run's curve.csv
+/// does not parse.
+std::vector<RunResult> InputResults(const BatchPlan& plan, const Job& job,
+                                    const std::vector<JobState>& run_states);
+
 /// Runs a table or figure job: reads its input run folders (a run that is not fresh counts
 /// as failed), renders, then writes the key file (atomically, after the outputs).
 /// @throws std::exception when an input cannot be read or a renderer fails; the key file is

@@ -98,6 +98,21 @@ int CurveRows(const std::string& folder) {
   return records ? static_cast<int>(records->size()) : std::numeric_limits<int>::max();
 }
 
+// The first output whose checksum differs from the one its key file records after the key
+// (lines `<file name> <checksum>`), or "".
+std::string ChangedOutput(const Job& job, const std::string& checksums) {
+  std::istringstream lines(checksums);
+  std::string name, checksum;
+  while (lines >> name >> checksum) {
+    std::string text;
+    for (const std::string& output : job.outputs) {
+      if (fs::path(output).filename() != name) continue;
+      if (!TryRead(output, &text) || lang::HashHex(lang::Fnv1a64(text)) != checksum) return name;
+    }
+  }
+  return "";
+}
+
 }  // namespace
 
 const char* FreshnessName(Freshness freshness) {
@@ -158,6 +173,12 @@ std::string AggregateKey(const BatchPlan& plan, const Job& job,
        << "\n";
   for (const auto& [key, value] : job.block.fields)
     text << key << "=" << value.CanonicalText() << "\n";
+  if (job.kind == JobKind::kClaims && job.experiment >= 0) {
+    for (const lang::ComponentSpec& claim : plan.experiments[job.experiment]->claims) {
+      for (const auto& [key, value] : claim.fields)
+        text << "claim " << claim.name << "." << key << "=" << value.CanonicalText() << "\n";
+    }
+  }
   for (int input : job.inputs) {
     const Job& in = plan.jobs[input];
     if (in.kind == JobKind::kRun) {
@@ -198,9 +219,23 @@ JobState AggregateJobState(const BatchPlan& plan, const Job& job, const std::str
   }
   if (!has_key && !any_output) return {Freshness::kMissing, "", 0};
   if (!has_key) return {Freshness::kStale, "no key file", 0};
-  if (stored != key + "\n") return {Freshness::kStale, "inputs changed", 0};
+  const size_t line_end = stored.find('\n');
+  if (line_end == std::string::npos || stored.substr(0, line_end) != key)
+    return {Freshness::kStale, "inputs changed", 0};
   if (!all_outputs) return {Freshness::kStale, "output missing", 0};
+  const std::string changed = ChangedOutput(job, stored.substr(line_end + 1));
+  if (!changed.empty()) return {Freshness::kStale, changed + " changed since it was written", 0};
   return {Freshness::kFresh, "", 0};
+}
+
+std::string KeyFileText(const Job& job, const std::string& key,
+                        const std::vector<std::string>& contents) {
+  std::string text = key + "\n";
+  for (size_t i = 0; i < contents.size() && i < job.outputs.size(); ++i) {
+    text += fs::path(job.outputs[i]).filename().string() + " " +
+            lang::HashHex(lang::Fnv1a64(contents[i])) + "\n";
+  }
+  return text;
 }
 
 }  // namespace srl::runtime::batch

@@ -48,16 +48,25 @@ std::string RunResultStatus(const JobState& state);
 /// Bumped when tables, figures or the index are drawn differently for the same inputs.
 inline constexpr const char* kRendererVersion = "4";
 
-/// The key of a table, figure or index job: a hash of its block (every field), the key and
-/// status of each input run (`run_states` indexed like plan.jobs), and kRendererVersion.
-/// The index's key covers the keys of its inputs.
+/// The key of a table, figure, claims or index job: a hash of its block (every field; for an
+/// experiment's claims job every field of its claims), the key and status of each input run
+/// (`run_states` indexed like plan.jobs), and kRendererVersion. The keys of the claims of
+/// all and of the index cover the keys of their inputs.
 std::string AggregateKey(const BatchPlan& plan, const Job& job,
                          const std::vector<JobState>& run_states);
 
-/// The state of a table or figure job: FRESH iff its key file holds `key` and every output
-/// exists; MISSING when nothing was written; STALE otherwise.
 /// `<out>/findings.md`: what a person concluded from the results, quoted by README.md.
 std::string FindingsFile(const BatchPlan& plan);
+
+/// The state of a table, figure, claims or index job: FRESH iff its key file holds `key` on
+/// its first line, every output exists and every output whose checksum the key file records
+/// (KeyFileText) still has it; MISSING when nothing was written; STALE otherwise, e.g.
+/// "claims.md changed since it was written" for an output edited by hand.
 JobState AggregateJobState(const BatchPlan& plan, const Job& job, const std::string& key);
+
+/// A key file that also records the checksum (FNV-1a 64) of the outputs with these contents
+/// (in the order of job.outputs), so that AggregateJobState finds them edited.
+std::string KeyFileText(const Job& job, const std::string& key,
+                        const std::vector<std::string>& contents);
 
 }  // namespace srl::runtime::batch

@@ -1,4 +1,4 @@
-// results/README.md: the index of every table and figure of a batch.
+// results/README.md: the index of every table, figure and claims file of a batch.
 #include <filesystem>
 #include <sstream>
 
@@ -25,6 +25,20 @@ std::string Cell(const std::string& text) {
   return cell.empty() ? "—" : cell;
 }
 
+// "claims vae_beats_raw, dyn_helps" and their statements of the paper.
+std::string ClaimNames(const lang::CheckedExperiment& experiment) {
+  std::string names;
+  for (const lang::ComponentSpec& claim : experiment.claims)
+    names += (names.empty() ? "claims " : ", ") + claim.name;
+  return names;
+}
+std::string ClaimPapers(const lang::CheckedExperiment& experiment) {
+  std::string papers;
+  for (const lang::ComponentSpec& claim : experiment.claims)
+    papers += (papers.empty() ? "" : "; ") + claim.Symbol("paper");
+  return papers;
+}
+
 void ExperimentSection(const BatchPlan& plan, int e, const std::vector<JobState>& run_states,
                        std::ostringstream& out) {
   const lang::CheckedExperiment& experiment = *plan.experiments[e];
@@ -46,14 +60,18 @@ void ExperimentSection(const BatchPlan& plan, int e, const std::vector<JobState>
     if (job.experiment != e || job.kind == JobKind::kRun) continue;
     const std::string base = experiment.name + "/" + job.block.name;
     std::string links;
+    std::string title = BlockText(job.block, "title"), paper = BlockText(job.block, "paper");
     if (job.kind == JobKind::kTable) {
       links = "table " + job.block.name + ": [md](" + base + ".md), [csv](" + base +
               ".csv), [tex](" + base + ".tex)";
+    } else if (job.kind == JobKind::kClaims) {
+      links = "claims: [md](" + base + ".md), [csv](" + base + ".csv)";
+      title = ClaimNames(experiment);
+      paper = ClaimPapers(experiment);
     } else {
       links = "figure " + job.block.name + ": [svg](" + base + ".svg), [png](" + base + ".png)";
     }
-    out << "| " << links << " | " << Cell(BlockText(job.block, "title")) << " | "
-        << Cell(BlockText(job.block, "paper")) << " |\n";
+    out << "| " << links << " | " << Cell(title) << " | " << Cell(paper) << " |\n";
   }
   for (const Job& job : plan.jobs) {
     if (job.experiment != e || job.kind != JobKind::kFigure) continue;
@@ -82,6 +100,11 @@ std::string IndexText(const BatchPlan& plan, const std::vector<JobState>& run_st
     out << "\n## Findings\n\n(From `findings.md`, written by hand from the tables below.)\n\n"
         << findings;
     if (findings.back() != '\n') out << "\n";
+  }
+  for (const Job& job : plan.jobs) {
+    if (job.kind != JobKind::kClaims || job.experiment >= 0) continue;
+    out << "\n## Claims\n\nEvery claim of the paper that the experiments test, with its "
+           "verdict: [claims.md](claims.md), [csv](claims.csv).\n";
   }
   for (size_t e = 0; e < plan.experiments.size(); ++e) {
     ExperimentSection(plan, static_cast<int>(e), run_states, out);

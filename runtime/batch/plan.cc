@@ -89,6 +89,44 @@ std::vector<int> FigureInputs(const lang::CheckedExperiment& experiment,
   throw NoRunOf(experiment, figure, variant);
 }
 
+// A claims job writing `stem`.md and .csv; its block has no fields (the claims are the
+// experiment's).
+Job ClaimsJob(std::string name, int experiment, std::vector<int> inputs, const std::string& stem) {
+  Job job;
+  job.kind = JobKind::kClaims;
+  job.name = std::move(name);
+  job.experiment = experiment;
+  job.block.keyword = job.block.name = kClaimsName;
+  job.inputs = std::move(inputs);
+  job.outputs = {stem + ".md", stem + ".csv"};
+  return job;
+}
+
+// The runs an experiment's claims read: those of the variants the claims name.
+std::vector<int> ClaimInputs(const lang::CheckedExperiment& experiment,
+                             const std::vector<int>& runs) {
+  std::set<std::string> named;
+  for (const lang::ComponentSpec& claim : experiment.claims) {
+    named.insert(claim.Reference("better"));
+    for (const std::string& other : claim.ReferenceList("than")) named.insert(other);
+  }
+  std::vector<int> inputs;
+  for (size_t i = 0; i < experiment.runs.size(); ++i)
+    if (named.count(experiment.runs[i].variant)) inputs.push_back(runs[i]);
+  return inputs;
+}
+
+// The claims of all experiments: one job over the experiments' claims jobs, if any.
+void AddClaimsOfAll(BatchPlan& plan, std::vector<int>& aggregates) {
+  std::vector<int> inputs;
+  for (int j : aggregates)
+    if (plan.jobs[j].kind == JobKind::kClaims) inputs.push_back(j);
+  if (inputs.empty()) return;
+  const std::string stem = (fs::path(plan.out) / kClaimsName).string();
+  aggregates.push_back(static_cast<int>(plan.jobs.size()));
+  plan.jobs.push_back(ClaimsJob(std::string(kClaimsName) + ".md", -1, inputs, stem));
+}
+
 void AddExperimentJobs(BatchPlan& plan, int e, const std::vector<int>& runs) {
   const lang::CheckedExperiment& experiment = *plan.experiments[e];
   const std::string folder = ExperimentFolder(plan.out, experiment.name);
@@ -107,6 +145,10 @@ void AddExperimentJobs(BatchPlan& plan, int e, const std::vector<int>& runs) {
       job.outputs.push_back((fs::path(folder) / (figure.name + extension)).string());
     plan.jobs.push_back(std::move(job));
   }
+  if (experiment.claims.empty()) return;
+  const std::string stem = (fs::path(folder) / kClaimsName).string();
+  plan.jobs.push_back(
+      ClaimsJob(experiment.name + "/" + kClaimsName, e, ClaimInputs(experiment, runs), stem));
 }
 
 }  // namespace
@@ -119,6 +161,8 @@ const char* JobKindName(JobKind kind) {
       return "table";
     case JobKind::kFigure:
       return "figure";
+    case JobKind::kClaims:
+      return "claims";
     case JobKind::kIndex:
       return "index";
   }
@@ -188,6 +232,7 @@ BatchPlan MakePlan(std::vector<const lang::CheckedExperiment*> experiments,
     AddExperimentJobs(plan, static_cast<int>(e), runs_of[e]);
     for (size_t j = first; j < plan.jobs.size(); ++j) aggregates.push_back(static_cast<int>(j));
   }
+  AddClaimsOfAll(plan, aggregates);
   Job index{JobKind::kIndex,
             "README.md",
             -1,

@@ -1,5 +1,6 @@
 // The plan of `srl batch`: every job that regenerates the results of a set of experiments
-// (one per run, one per table, one per figure, and the results index), in a fixed order.
+// (one per run, table and figure, one per experiment with claims, one for the claims of
+// all, and the results index), in a fixed order.
 #pragma once
 
 #include <string>
@@ -9,20 +10,26 @@
 
 namespace srl::runtime::batch {
 
-enum class JobKind { kRun, kTable, kFigure, kIndex };
-/// "run", "table", "figure", "index".
+enum class JobKind { kRun, kTable, kFigure, kClaims, kIndex };
+/// "run", "table", "figure", "claims", "index".
 const char* JobKindName(JobKind kind);
 
 struct Job {
   JobKind kind = JobKind::kRun;
-  /// The run name for runs, `<experiment>/<block>` for tables and figures, "README.md".
+  /// The run name for runs, `<experiment>/<block>` for tables and figures,
+  /// `<experiment>/claims` for an experiment's claims, "claims.md" for the claims of all,
+  /// "README.md" for the index.
   std::string name;
-  int experiment = -1;                 // index into BatchPlan::experiments; -1 for the index
+  /// Index into BatchPlan::experiments; -1 for the jobs over all experiments (the claims of
+  /// all and the index), which come last.
+  int experiment = -1;
   const lang::RunSpec* run = nullptr;  // runs only; points into the plan's experiments
-  /// The table or figure block (a default table when the experiment declares none).
+  /// The table or figure block (a default table when the experiment declares none); for
+  /// claims jobs a block `claims` without fields (the claims are the experiment's).
   lang::ComponentSpec block;
-  /// Indices of the jobs this one reads, in plan order: runs for tables and figures, the
-  /// tables and figures for the index.
+  /// Indices of the jobs this one reads, in plan order: runs for tables, figures and an
+  /// experiment's claims (the runs of the variants they name), the experiments' claims jobs
+  /// for the claims of all, every other aggregate for the index.
   std::vector<int> inputs;
   /// The files the job writes (runs: the run folder).
   std::vector<std::string> outputs;
@@ -37,7 +44,8 @@ struct BatchPlan {
   /// The experiments, sorted by file name; they must outlive the plan.
   std::vector<const lang::CheckedExperiment*> experiments;
   /// Every run of every experiment first (files sorted, runs in each experiment's order),
-  /// then each experiment's tables and figures, then the index.
+  /// then each experiment's tables, figures and claims, then the claims of all (when an
+  /// experiment has claims), then the index.
   std::vector<Job> jobs;
 
   /// Indices of the run jobs, in plan order (the order sharding counts in).
@@ -46,6 +54,8 @@ struct BatchPlan {
 
 /// The name of the table an experiment gets when it declares none.
 inline constexpr const char* kDefaultTableName = "results";
+/// The stem of the claims files, `<out>/<experiment>/claims.*` and `<out>/claims.*`.
+inline constexpr const char* kClaimsName = "claims";
 
 /// Builds the plan of `experiments` (sorted here by file name) writing under `out`.
 /// @throws std::invalid_argument when two experiments share a name or a figure's

@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "runtime/batch/claims_job.h"
 #include "runtime/batch/worker_process.h"
 #include "runtime/batch/worker_report.h"
 #include "runtime/core/atomic_file.h"
@@ -223,9 +224,9 @@ std::vector<JobState> InitialStates(const BatchPlan& plan) {
   return states;
 }
 
-// Runs one table, figure or the index; a failure is recorded, the batch goes on. Outputs
-// the system refuses to write (a full disk) are faults: nothing half-written stays, the
-// key is not written, and the next batch makes them.
+// Runs one table, figure, claims job or the index; a failure is recorded, the batch goes
+// on. Outputs the system refuses to write (a full disk) are faults: nothing half-written
+// stays, the key is not written, and the next batch makes them.
 void RunAggregate(const BatchPlan& plan, int j, const std::vector<JobState>& states,
                   Renderer& renderer, BatchObserver& observer, BatchSummary& summary,
                   std::vector<std::string>& failures, std::vector<std::string>& faults) {
@@ -240,6 +241,8 @@ void RunAggregate(const BatchPlan& plan, int j, const std::vector<JobState>& sta
   try {
     if (job.kind == JobKind::kIndex) {
       ExecuteIndex(plan, job, states, key);
+    } else if (job.kind == JobKind::kClaims) {
+      ExecuteClaims(plan, job, states, key);
     } else {
       ExecuteAggregate(plan, job, states, key, renderer);
     }
@@ -429,14 +432,15 @@ BatchSummary ExecuteBatch(const BatchPlan& plan, const BatchOptions& options, Re
     summary.warnings.push_back(plan.jobs[j].name + ": " + warning);
     observer.OnWarning(j, warning);
   }
-  // Tables and figures are made as soon as every run they read is done, so a long batch
-  // delivers each experiment's results when its runs end; the index comes last.
+  // An experiment's tables, figures and claims are made as soon as every run they read is
+  // done, so a long batch delivers each experiment's results when its runs end; the jobs over
+  // all experiments (the claims of all, the index) come last.
   std::vector<std::string> aggregate_failures, aggregate_faults;
   std::vector<bool> made(plan.jobs.size(), false);
   const auto make_ready = [&](const std::vector<bool>& pending) {
     for (size_t j = 0; options.aggregate && j < plan.jobs.size(); ++j) {
       const Job& job = plan.jobs[j];
-      if (job.kind == JobKind::kRun || job.kind == JobKind::kIndex || made[j]) continue;
+      if (job.kind == JobKind::kRun || job.experiment < 0 || made[j]) continue;
       if (StopSignal() != 0) return;
       if (std::any_of(job.inputs.begin(), job.inputs.end(), [&](int i) { return pending[i]; }))
         continue;
@@ -461,9 +465,10 @@ BatchSummary ExecuteBatch(const BatchPlan& plan, const BatchOptions& options, Re
   }
   if (StopSignal() == 0 && options.aggregate) {
     make_ready(executor.pending());
-    if (StopSignal() == 0) {
-      RunAggregate(plan, static_cast<int>(plan.jobs.size()) - 1, states, renderer, observer,
-                   summary, aggregate_failures, aggregate_faults);
+    for (size_t j = 0; j < plan.jobs.size() && StopSignal() == 0; ++j) {
+      if (plan.jobs[j].kind == JobKind::kRun || plan.jobs[j].experiment >= 0) continue;
+      RunAggregate(plan, static_cast<int>(j), states, renderer, observer, summary,
+                   aggregate_failures, aggregate_faults);
     }
   }
   summary.stop_signal = StopSignal();

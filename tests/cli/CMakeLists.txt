@@ -4,7 +4,8 @@ target_compile_definitions(srl_cli_tests PRIVATE SRL_BINARY="$<TARGET_FILE:srl>"
 add_dependencies(srl_cli_tests srl)
 
 # `srl batch` end to end: the job graph, crash safety, determinism, shards, dry-run text.
-srl_add_test(NAME srl_cli_batch_tests SOURCES batch_test.cc LIBS srl_report srl_core LABELS cli)
+srl_add_test(NAME srl_cli_batch_tests SOURCES batch_test.cc batch_claims_test.cc
+             LIBS srl_report srl_core LABELS cli)
 target_compile_definitions(srl_cli_batch_tests PRIVATE SRL_BINARY="$<TARGET_FILE:srl>")
 add_dependencies(srl_cli_batch_tests srl)
 
