@@ -11,6 +11,9 @@ namespace srl::runtime::batch {
 namespace {
 
 constexpr std::string_view kMarker = " out of memory: ";
+// Ends a streak: the stops before it were counted into a failure, and a retry asked for
+// (srl batch --retry-failed) starts with a clean count.
+constexpr std::string_view kRecordedMarker = " recorded as failed: ";
 
 }  // namespace
 
@@ -22,6 +25,9 @@ int ConsecutiveOutOfMemoryStops(std::string_view log_text) {
     if (line.rfind("== ", 0) == 0) {
       if (!last_start_ended_so) streak = 0;
       last_start_ended_so = false;
+    } else if (line.rfind("-- ", 0) == 0 && line.find(kRecordedMarker) != std::string::npos) {
+      streak = 0;
+      last_start_ended_so = true;
     } else if (line.rfind("-- ", 0) == 0 && line.find(kMarker) != std::string::npos) {
       if (!last_start_ended_so) ++streak;
       last_start_ended_so = true;
@@ -57,6 +63,8 @@ bool RecordOutOfMemoryStop(const std::string& folder, const std::string& message
           "; not tried again until srl batch --retry-failed",
       manifest->iterations_completed};
   WriteFileAtomically(manifest_path, ManifestJson(*manifest));
+  AppendToFile(log, "-- " + UtcNowIso8601() + std::string(kRecordedMarker) +
+                        manifest->failure->message + "\n");
   return true;
 }
 

@@ -67,9 +67,10 @@ class BatchFaultTest : public ::testing::Test {
     return disk_->mounted();
   }
 
-  Result Srl(const std::string& args) {
+  // `srl ARGS` in the scratch folder, after the shell commands `before` (a limit, say).
+  Result Srl(const std::string& args, const std::string& before = "") {
     const fs::path out = scratch_ / "stdout", err = scratch_ / "stderr";
-    const std::string command = "cd " + scratch_.string() + " && " + SRL_BINARY + " " + args +
+    const std::string command = "cd " + scratch_.string() + " && " + before + SRL_BINARY + " " + args +
                                 " >" + out.string() + " 2>" + err.string() + " </dev/null";
     const int status = std::system(command.c_str());
     Result result;
@@ -270,6 +271,34 @@ TEST_F(BatchFaultTest, ReadOnlyFileSystemIsNamedAndNothingIsRecordedAsFailed) {
   EXPECT_FALSE(fs::exists(out));
   ASSERT_TRUE(disk_->SetReadOnly(false));
   ExpectNextBatchCompletesAsUndisturbed(out);
+}
+
+// A run too large for the memory it may have (here `ulimit -v` below what 3 million random
+// features need): the first batch names it with its peak and leaves it not done, the second
+// records it as failed, the third leaves it alone, --retry-failed counts afresh.
+TEST_F(BatchFaultTest, OutOfMemoryIsTriedOnceMoreThenFailedUntilRetried) {
+  std::string big = Experiment();
+  big.replace(big.find("rff_features = 20"), 17, "rff_features = 3000000");
+  WriteFileAtomically((scratch_ / "big/one.srl").string(), big);
+  const auto batch = [&](const std::string& flags) {
+    return Srl("batch big --out res -j 2 --only a/seed-0 " + flags, "ulimit -v 2000000 && ");
+  };
+  Result r = batch("");
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  const std::regex named("srl batch: error: one/a/seed-0: not done: out of memory \\(peak [0-9]+ MiB\\)\n");
+  EXPECT_TRUE(std::regex_search(r.err, named)) << r.err;
+  r = batch("");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("one/a/seed-0: failed in memory at iteration 0: out of memory in 2 "
+                       "attempts in a row, the last: out of memory (peak "),
+            std::string::npos)
+      << r.err;
+  r = batch("");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("0 jobs executed"), std::string::npos) << r.err;
+  r = batch("--retry-failed");
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  EXPECT_TRUE(std::regex_search(r.err, named)) << r.err;
 }
 
 // Damaged files of a batch's run folders, on an ordinary disk.

@@ -65,6 +65,9 @@ TEST(OutOfMemoryTest, OnlyTheTrailingStartsThatEndedOutOfMemoryCount) {
   // A start that ended otherwise breaks the streak; one still going ends it.
   EXPECT_EQ(ConsecutiveOutOfMemoryStops(start + oom + start + progress + start + oom), 1);
   EXPECT_EQ(ConsecutiveOutOfMemoryStops(start + oom + start + oom + start + progress), 0);
+  // Stops counted into a failure do not count again when a retry is asked for.
+  const std::string recorded = "-- 2026-12-25T10:02:00Z recorded as failed: out of memory\n";
+  EXPECT_EQ(ConsecutiveOutOfMemoryStops(start + oom + start + oom + recorded + start + oom), 1);
 }
 
 TEST(OutOfMemoryTest, SecondStopInARowRecordsTheRunAsFailed) {
@@ -95,6 +98,7 @@ TEST(OutOfMemoryTest, SecondStopInARowRecordsTheRunAsFailed) {
             "out of memory in 2 attempts in a row, the last: out of memory (peak 9 MiB); not "
             "tried again until srl batch --retry-failed");
   EXPECT_EQ(failed->failure->iteration, 1);
+  EXPECT_EQ(ConsecutiveOutOfMemoryStops(ReadFile(log)), 0);
   fs::remove_all(folder);
 }
 
