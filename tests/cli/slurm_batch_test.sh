@@ -5,8 +5,12 @@
 #      aggregation job; the same tables, figures and curves byte for byte, each run once;
 #   2. `--shard auto` as srun steps of a 3-task job array: task K runs exactly the runs of
 #      `--shard K/3`; aggregated by an srun step, the same results again;
+#   2b. `--shard auto` in the 4 srun tasks of one job (SLURM_PROCID of SLURM_NTASKS): each
+#      run once, the same results;
 #   3. a task suspended mid-run, then requeued (as a preemption does): started again, it
 #      resumes its run from the checkpoint and ends with the uninterrupted run's curve.
+# The scratch folder's name has a space in it, and the emitted scripts are given absolute
+# output folders in it, so that every path the scripts pass on is quoted.
 # Exits 77 (a ctest skip) when no cluster can run here: not root, or slurm-wlm and munge are
 # not installed.
 #   slurm_batch_test.sh SRL_BINARY SOURCE_DIR
@@ -24,7 +28,7 @@ if [ "${1:-}" != --on-cluster ]; then
       exit 77
     fi
   done
-  scratch="$(mktemp -d "${TMPDIR:-/tmp}/srl-slurm-test.XXXXXX")"
+  scratch="$(mktemp -d "${TMPDIR:-/tmp}/srl slurm test.XXXXXX")"
   trap 'rm -rf "$scratch"' EXIT
   # The cluster lives as long as the test: slurm-local stops it however the test ends.
   status=0
@@ -108,7 +112,7 @@ runs="$(find local/runs -name curve.csv | wc -l)"
 phase "local batch: $runs runs"
 
 # 1. The job-array script.
-"$srl" batch experiments/tiny --out cluster --emit slurm >batch.sh
+"$srl" batch experiments/tiny --out "$PWD/cluster" --emit slurm >batch.sh
 grep -q "^#SBATCH --array=1-$runs\$" batch.sh || fail "batch.sh has no array of $runs tasks"
 submit batch.sh
 wait_for_jobs "$array" "$aggregation"
@@ -136,6 +140,20 @@ srun "$srl" batch experiments/tiny --out steps --quiet
 expect_same_results local steps
 expect_each_run_once steps
 phase "srun steps of a 3-task array"
+
+# 2b. --shard auto in the srun tasks of one job: task t of T runs the runs of --shard t+1/T.
+job="$(sbatch --parsable -n 4 --overcommit --output=tasks.log \
+  --wrap "srun \"$srl\" batch experiments/tiny --out \"$PWD/tasks\" --shard auto")"
+wait_for_jobs "$job"
+expect_completed "$job"
+executed="$(sed -n 's/^\[[0-9]*\/[0-9]*\] run \([^ ]*\) done$/\1/p' tasks.log | sort)"
+planned="$("$srl" batch experiments/tiny --out none --dry-run |
+  sed -n 's/^\* run \([^ ]*\) .*/\1/p' | sort)"
+[ "$executed" = "$planned" ] || fail "the 4 srun tasks ran [$executed]; the plan has [$planned]"
+"$srl" batch experiments/tiny --out tasks --quiet
+expect_same_results local tasks
+expect_each_run_once tasks
+phase "4 srun tasks of one job"
 
 # 3. Preempted and requeued: one run of 10 iterations, suspended once its curve has two
 # iterations, requeued while suspended (which holds it: released at once).
