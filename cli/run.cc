@@ -12,8 +12,10 @@
 #include "cli/load.h"
 #include "cli/progress.h"
 #include "cli/run_workers.h"
+#include "runtime/batch/aggregate.h"
 #include "runtime/batch/worker_report.h"
 #include "runtime/core/atomic_file.h"
+#include "runtime/report/figures.h"
 #include "runtime/report/summary_table.h"
 #include "runtime/run/run_key.h"
 #include "runtime/run/run_loop.h"
@@ -59,6 +61,36 @@ class ReportingPrinter : public ProgressPrinter {
 long PeakRssKib() {
   struct rusage usage = {};
   return getrusage(RUSAGE_SELF, &usage) == 0 ? usage.ru_maxrss : 0;
+}
+
+// The runs' curves by variant, in the experiment's order (the first run of each group).
+std::vector<runtime::batch::GroupCurves> GroupsOf(const std::vector<runtime::RunResult>& results) {
+  std::vector<runtime::batch::GroupCurves> groups;
+  for (const runtime::RunResult& result : results) {
+    // As srl batch labels them: the variant, without the experiment's name before it.
+    const size_t slash = result.group.find('/');
+    const std::string label =
+        slash == std::string::npos ? result.group : result.group.substr(slash + 1);
+    auto it = std::find_if(groups.begin(), groups.end(),
+                           [&](const auto& group) { return group.label == label; });
+    if (it == groups.end()) {
+      groups.push_back({label, {}, 0, 0, {}});
+      it = groups.end() - 1;
+    }
+    if (result.missing) {
+      ++it->missing;
+    } else if (result.failed) {
+      ++it->failed;
+      if (!result.records.empty()) it->failed_runs.push_back(result.records);
+    } else {
+      it->runs.push_back(result.records);
+    }
+  }
+  return groups;
+}
+
+std::string CurvesTitle(const lang::CheckedExperiment& experiment) {
+  return experiment.description.empty() ? experiment.name : experiment.description;
 }
 
 }  // namespace
@@ -204,6 +236,13 @@ int RunRun(const Invocation& in, const ParsedFlags& flags) {
   if (exact.empty()) {
     if (faults == 0) {
       runtime::WriteFileAtomically(summary, table);
+      const std::string figure =
+          (std::filesystem::path(out) / loaded.experiment->name / "curves").string();
+      runtime::WriteLineChart(
+          runtime::batch::CurvesChart(CurvesTitle(*loaded.experiment), GroupsOf(results)), figure);
+      in.err << "srl run: wrote " << summary << " and the learning curves " << figure
+             << ".png (.svg); each run's records are in " << out << "/"
+             << loaded.experiment->name << "/.../seed-<k>/\n";
     } else {
       in.err << "srl run: " << summary << " not written: " << faults << " of " << runs.size()
              << " runs stopped (the table above is partial)\n";

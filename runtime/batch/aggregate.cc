@@ -194,10 +194,9 @@ void ReportRenderer::GoalTable(const lang::CheckedExperiment& experiment,
                                          GoalTableLatex(rows, criterion, title));
 }
 
-void ReportRenderer::Curves(const lang::ComponentSpec& figure,
-                            const std::vector<GroupCurves>& groups, const std::string& stem) {
+LineChart CurvesChart(const std::string& title, const std::vector<GroupCurves>& groups) {
   LineChart chart;
-  chart.title = BlockText(figure, "title");
+  chart.title = title;
   // Each variant's mean policy in its own colour, dashed and without bars, beside it.
   for (size_t g = 0; g < groups.size(); ++g) {
     const GroupCurves& group = groups[g];
@@ -220,12 +219,18 @@ void ReportRenderer::Curves(const lang::ComponentSpec& figure,
         (group.failed ? ", " + std::to_string(group.failed) + " failed" : "");
     CurveSeries stochastic = SeriesFromRuns(group.label + " (" + runs + ")", group.runs);
     stochastic.style.colour_index = static_cast<int>(g);
-    CurveSeries mean = MeanPolicySeriesFromRuns(group.label + " (mean policy)", group.runs);
+    CurveSeries mean = MeanPolicySeriesFromRuns(
+        group.label + ", mean policy (dashed: no exploration)", group.runs);
     mean.style = {static_cast<int>(g), true, false};
     chart.series.push_back(std::move(stochastic));
     chart.series.push_back(std::move(mean));
   }
-  WriteLineChart(chart, stem);
+  return chart;
+}
+
+void ReportRenderer::Curves(const lang::ComponentSpec& figure,
+                            const std::vector<GroupCurves>& groups, const std::string& stem) {
+  WriteLineChart(CurvesChart(BlockText(figure, "title"), groups), stem);
 }
 
 void ReportRenderer::Latent(const lang::ComponentSpec& figure, const std::string& latent_csv,

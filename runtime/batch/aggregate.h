@@ -10,6 +10,7 @@
 #include "runtime/batch/freshness.h"
 #include "runtime/batch/plan.h"
 #include "runtime/report/diagnostics_figure.h"
+#include "runtime/report/figures.h"
 #include "runtime/report/goal_table.h"
 #include "runtime/report/summary_table.h"
 
@@ -24,6 +25,11 @@ struct GroupCurves {
   /// The curves of failed runs up to their failure (drawn, never tabulated).
   std::vector<std::vector<IterationRecord>> failed_runs;
 };
+
+/// The learning curves of `groups`, in order, each in its own colour: the stochastic
+/// policy's mean ± std over the completed runs, the mean policy dashed beside it, and what
+/// failed runs learned before they failed (no bars). Labels count the runs.
+LineChart CurvesChart(const std::string& title, const std::vector<GroupCurves>& groups);
 
 /// Writes tables and figures. Every output file is written atomically.
 class Renderer {
