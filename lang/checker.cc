@@ -141,6 +141,42 @@ void CheckFigureSeeds(const Instance& figure, const std::string& variant, int64_
   }
 }
 
+// The `variants` of a curves figure: each a variant of the experiment, each once, and no
+// more than 3 (a variant draws two series, its stochastic and its mean policy).
+void CheckFigureVariants(const Instance& figure, const ComponentSpec& spec,
+                         const std::vector<std::string>& variants, Context& context) {
+  const auto it = figure.settings.find("variants");
+  if (it == figure.settings.end() || it->second.bad || it->second.sweep) return;
+  const Setting& setting = it->second;
+  if (spec.Symbol("kind") != "curves") {
+    context.Error(setting.range, "'variants' selects the curves of a figure of kind 'curves'");
+    return;
+  }
+  const auto& names = std::get<std::vector<std::string>>(setting.options.front().value);
+  const std::vector<SourceRange> ranges =
+      setting.item_ranges.size() == names.size()
+          ? setting.item_ranges
+          : std::vector<SourceRange>(names.size(), setting.range);
+  if (names.empty()) context.Error(setting.range, "'variants' names no variant");
+  constexpr size_t kMaxCurveVariants = 3;
+  if (names.size() > kMaxCurveVariants) {
+    context.Error(setting.range,
+                  StrCat("a curves figure draws at most ", std::to_string(kMaxCurveVariants),
+                         " variants (6 series), not ", std::to_string(names.size()),
+                         ": split it into several figures"));
+  }
+  for (size_t i = 0; i < names.size(); ++i) {
+    const auto first = std::find(names.begin(), names.end(), names[i]) - names.begin();
+    if (static_cast<size_t>(first) != i) {
+      Diagnostic* d = context.Error(ranges[i], StrCat("'", names[i], "' is listed twice"));
+      if (d) d->notes.push_back({ranges[first], "first listed here"});
+    } else if (std::find(variants.begin(), variants.end(), names[i]) == variants.end()) {
+      Diagnostic* d = context.Error(ranges[i], StrCat("no variant named '", names[i], "'"));
+      check::SuggestNote(d, ranges[i], names[i], variants);
+    }
+  }
+}
+
 // A table or figure block; `variant_seeds` is the seed count of every variant.
 ComponentSpec MakeOutput(const Instance& instance, const std::vector<std::string>& variants,
                          const std::map<std::string, int64_t>& variant_seeds, Context& context) {
@@ -152,6 +188,7 @@ ComponentSpec MakeOutput(const Instance& instance, const std::vector<std::string
   ComponentSpec spec = check::MakeComponent(instance);
   if (instance.keyword != "figure") return spec;
   CheckVariantReference(instance, spec, "latent_of", "latent", variants, context);
+  CheckFigureVariants(instance, spec, variants, context);
   const std::string diagnosed =
       CheckVariantReference(instance, spec, "diagnostics_of", "diagnostics", variants, context);
   // Only an experiment without variants has an entry for "" (a missing reference is

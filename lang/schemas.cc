@@ -57,6 +57,14 @@ FieldSchema RequiredRefList(const KeyDecl& key, std::vector<std::string> targets
   field.reference_targets = std::move(targets);
   return field;
 }
+// A list of references that is empty unless written; docs show `absent_text` as its default.
+FieldSchema OptionalRefList(const KeyDecl& key, std::vector<std::string> targets,
+                            std::string absent_text) {
+  FieldSchema field = Typed(key, ValueType::kReferenceList, std::vector<std::string>{});
+  field.reference_targets = std::move(targets);
+  field.default_text = std::move(absent_text);
+  return field;
+}
 // An integer key that is absent unless written (docs show its default as "none").
 FieldSchema OptionalInteger(const KeyDecl& key) {
   FieldSchema field = Typed(key, ValueType::kInteger, int64_t{0});
@@ -154,6 +162,10 @@ std::vector<BlockSchema> LanguageBlocksAfter() {
                     "the variant whose runs are shown (kind diagnostics; without variants, the "
                     "experiment's runs)"),
             {"variant"}),
+        OptionalRefList(KeyDecl("variants",
+                                "the variants drawn, in this order (kind curves; at most 3, so "
+                                "that a panel has at most 6 series)"),
+                        {"variant"}, "all"),
         OptionalIntegerList(
             KeyDecl("seeds", "the seed indices shown, counted from 0 (kind diagnostics)")
                 .NonNegative(),

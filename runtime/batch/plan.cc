@@ -74,14 +74,29 @@ std::vector<int> DiagnosticsInputs(const lang::CheckedExperiment& experiment,
   return listed.empty() ? all : listed;
 }
 
-// The run jobs a figure reads: every run for curves; the first run of `latent_of` (or of the
+// The run jobs a figure reads: every run for curves (those of `variants` when it names some); the first run of `latent_of` (or of the
 // experiment, without variants) for a latent view; the chosen seeds of `diagnostics_of` for
 // diagnostics.
 std::vector<int> FigureInputs(const lang::CheckedExperiment& experiment,
                               const lang::ComponentSpec& figure, const std::vector<int>& runs) {
   const std::string& kind = figure.Symbol("kind");
   if (kind == "diagnostics") return DiagnosticsInputs(experiment, figure, runs);
-  if (kind != "latent") return runs;
+  if (kind != "latent") {
+    const auto it = figure.fields.find("variants");
+    const auto* chosen =
+        it == figure.fields.end() ? nullptr : std::get_if<std::vector<std::string>>(&it->second.value);
+    if (!chosen || chosen->empty()) return runs;
+    // The chosen variants' runs, variant by variant in the list's order.
+    std::vector<int> inputs;
+    for (const std::string& variant : *chosen) {
+      const size_t before = inputs.size();
+      for (size_t i = 0; i < experiment.runs.size(); ++i) {
+        if (experiment.runs[i].variant == variant) inputs.push_back(runs[i]);
+      }
+      if (inputs.size() == before) throw NoRunOf(experiment, figure, variant);
+    }
+    return inputs;
+  }
   const std::string variant = VariantOf(figure, "latent_of");
   for (size_t i = 0; i < experiment.runs.size(); ++i) {
     if (variant.empty() || experiment.runs[i].variant == variant) return {runs[i]};

@@ -330,6 +330,24 @@ TEST_F(CliTest, TactileTaskRunsEndToEnd) {
   EXPECT_EQ(std::count(curve.begin(), curve.end(), '\n'), 4) << curve;  // header + 3 rows
 }
 
+// Beside its summary a job draws its learning curves, and its last line says where both are.
+TEST_F(CliTest, RunDrawsTheLearningCurvesAndSaysWhereTheOutputsAre) {
+  const std::string out = (scratch_ / "curves").string();
+  const Result r = Srl("run experiments/tiny/pendulum_state.srl --quiet -j 1 --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string folder = out + "/tiny_pendulum_state";
+  EXPECT_TRUE(fs::exists(folder + "/curves.png"));
+  const std::string svg = Slurp(folder + "/curves.svg");
+  EXPECT_NE(svg.find(">tiny_pendulum_state (2 runs)</text>"), std::string::npos) << svg;
+  EXPECT_NE(svg.find(">tiny_pendulum_state, mean policy (dashed: no exploration)</text>"),
+            std::string::npos);
+  const std::string last = "srl run: wrote " + folder + "/summary.md and the learning curves " +
+                           folder + "/curves.png (.svg); each run's records are in " + folder +
+                           "/.../seed-<k>/\n";
+  ASSERT_GE(r.err.size(), last.size());
+  EXPECT_EQ(r.err.substr(r.err.size() - last.size()), last) << r.err;
+}
+
 TEST_F(CliTest, RunOfAMissingFileIsBadInput) {
   const Result r = Srl("run no/such/file.srl");
   EXPECT_EQ(r.exit_code, 2);

@@ -36,17 +36,18 @@ TEST(ExpandTest, EveryExperimentFileChecksCleanly) {
   EXPECT_GE(experiments, 9);
 }
 
-TEST(ExpandTest, Fig4ExpandsIntoEightVariantsTimesFiveSeeds) {
+TEST(ExpandTest, Fig4ExpandsIntoNineVariantsTimesTenSeeds) {
   testing::FrontendResult result = RunFrontend("experiments/fig4_encoders.srl");
   ASSERT_TRUE(result.experiment.has_value()) << result.diagnostics;
   const CheckedExperiment& fig4 = *result.experiment;
-  const std::vector<std::string> variants = {"raw",  "pca5",     "dae10",    "vae3",
-                                             "vae5", "vae3_dyn", "vae5_dyn", "vae5_retrained"};
+  const std::vector<std::string> variants = {"raw",      "pca5",     "dae10",
+                                             "vae3",     "vae5",     "vae3_dyn",
+                                             "vae5_dyn", "vae5_retrained", "vae5_dyn_retrained"};
   EXPECT_EQ(fig4.variants, variants);
-  ASSERT_EQ(fig4.runs.size(), 40u);
+  ASSERT_EQ(fig4.runs.size(), 90u);
   std::vector<std::string> expected_names;
   for (const std::string& v : variants) {
-    for (int k = 0; k < 5; ++k)
+    for (int k = 0; k < 10; ++k)
       expected_names.push_back("fig4_encoders/" + v + "/seed-" + std::to_string(k));
   }
   std::vector<std::string> names;
@@ -54,13 +55,15 @@ TEST(ExpandTest, Fig4ExpandsIntoEightVariantsTimesFiveSeeds) {
   EXPECT_EQ(names, expected_names);
   EXPECT_EQ(fig4.runs[0].Only("learner").Reference("features"), "pixels");
   EXPECT_EQ(fig4.runs[0].Only("encoder").type, "raw");
-  EXPECT_EQ(fig4.runs[5].Only("encoder").Integer("components"), 5);
-  EXPECT_EQ(fig4.runs[10].Only("encoder").Integer("latent"), 10);
-  EXPECT_DOUBLE_EQ(fig4.runs[10].Only("encoder").Number("corruption"), 0.2);
-  EXPECT_EQ(fig4.runs[15].Only("encoder").Integer("latent"), 3);
-  EXPECT_EQ(fig4.runs[25].Only("encoder").Symbol("dynamics"), "linear");
-  EXPECT_EQ(fig4.runs[35].Only("encoder").Symbol("retrain"), "each_iteration");
-  EXPECT_FALSE(fig4.runs[35].Only("encoder").Bool("shared"));
+  EXPECT_EQ(fig4.runs[10].Only("encoder").Integer("components"), 5);
+  EXPECT_EQ(fig4.runs[20].Only("encoder").Integer("latent"), 10);
+  EXPECT_DOUBLE_EQ(fig4.runs[20].Only("encoder").Number("corruption"), 0.2);
+  EXPECT_EQ(fig4.runs[30].Only("encoder").Integer("latent"), 3);
+  EXPECT_EQ(fig4.runs[50].Only("encoder").Symbol("dynamics"), "linear");
+  EXPECT_EQ(fig4.runs[70].Only("encoder").Symbol("retrain"), "each_iteration");
+  EXPECT_FALSE(fig4.runs[70].Only("encoder").Bool("shared"));
+  EXPECT_EQ(fig4.runs[80].Only("encoder").Symbol("dynamics"), "linear");
+  EXPECT_EQ(fig4.runs[80].Only("encoder").Symbol("retrain"), "each_iteration");
   EXPECT_EQ(fig4.runs[0].iterations, 20);
 }
 
@@ -69,16 +72,16 @@ TEST(ExpandTest, SeedsDependOnTheSeedIndexOnly) {
   ASSERT_TRUE(result.experiment.has_value());
   const std::vector<RunSpec>& runs = result.experiment->runs;
   std::set<uint64_t> distinct;
-  for (int k = 0; k < 5; ++k) {
+  for (int k = 0; k < 10; ++k) {
     distinct.insert(runs[k].seed);
     EXPECT_EQ(runs[k].seed_index, k);
     EXPECT_EQ(runs[k].seed, DeriveRunSeed(1, k));
-    EXPECT_EQ(runs[k].seed, runs[5 + k].seed);  // the same streams in every variant
+    EXPECT_EQ(runs[k].seed, runs[10 + k].seed);  // the same streams in every variant
   }
-  EXPECT_EQ(distinct.size(), 5u);
+  EXPECT_EQ(distinct.size(), 10u);
   // Same variant: one configuration; different variants: different configurations.
-  EXPECT_EQ(runs[0].canonical_config, runs[4].canonical_config);
-  EXPECT_NE(runs[0].canonical_config, runs[5].canonical_config);
+  EXPECT_EQ(runs[0].canonical_config, runs[9].canonical_config);
+  EXPECT_NE(runs[0].canonical_config, runs[10].canonical_config);
 }
 
 TEST(ExpandTest, SweepsMultiplyInWrittenOrder) {

@@ -73,7 +73,7 @@ TEST(SchemaDocsTest, KeysAreTheAgreedList) {
         "policy_step", "warm_start"}},
       {"evaluate", {"rollouts", "seed", "policy"}},
       {"table", {"kind", "metric", "within", "min_steps", "title", "paper"}},
-      {"figure", {"kind", "title", "latent_of", "diagnostics_of", "seeds", "paper"}},
+      {"figure", {"kind", "title", "latent_of", "diagnostics_of", "variants", "seeds", "paper"}},
       {"claim", {"paper", "better", "than", "metric", "after", "title"}},
       {"variant", {}},
   };

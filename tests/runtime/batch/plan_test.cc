@@ -74,6 +74,23 @@ TEST_F(PlanTest, DiagnosticsFigureReadsTheChosenSeedsOfItsVariant) {
   EXPECT_EQ(all.inputs, (std::vector<int>{0, 1, 2, 3}));
 }
 
+TEST_F(PlanTest, CurvesFigureReadsTheRunsOfItsVariantsInTheirOrder) {
+  const auto& e = Load("a.srl", TwoVariantExperiment("cur", 2,
+                                                     "figure ba {\n  kind = curves\n"
+                                                     "  variants = [b, a]\n}\n"
+                                                     "figure b {\n  kind = curves\n"
+                                                     "  variants = [b]\n}\n"
+                                                     "figure all {\n  kind = curves\n}\n"));
+  const BatchPlan plan = MakePlan({&e}, "out");
+  // Runs 0-1 are a's seeds, 2-3 b's; then the default table and the three figures.
+  ASSERT_EQ(plan.jobs[5].name, "cur/ba");
+  EXPECT_EQ(plan.jobs[5].inputs, (std::vector<int>{2, 3, 0, 1}));
+  ASSERT_EQ(plan.jobs[6].name, "cur/b");
+  EXPECT_EQ(plan.jobs[6].inputs, (std::vector<int>{2, 3}));
+  ASSERT_EQ(plan.jobs[7].name, "cur/all");
+  EXPECT_EQ(plan.jobs[7].inputs, (std::vector<int>{0, 1, 2, 3}));
+}
+
 TEST_F(PlanTest, DiagnosticsFigureWithoutVariantsReadsTheExperimentsRuns) {
   std::string text = TwoVariantExperiment("solo", 3);
   text.erase(text.find("variant a"));  // no variants: runs solo/seed-0 .. solo/seed-2
