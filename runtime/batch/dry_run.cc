@@ -3,19 +3,27 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
 #include <sstream>
 
 #include "runtime/kinds/catalog.h"
+#include "runtime/report/manifest.h"
 
 namespace srl::runtime::batch {
 namespace {
 
 // Cost model constants (docs/batch.md, "Cost model"): rough figures of one core of the
 // development machine; a world's and a sensor's cost per step are their kinds' (catalog).
-// One NP-REPS update on a window of 1500 samples (docs/learner.md, "Measurements"); the
-// dense linear algebra grows with the cube of the window.
-constexpr double kUpdateAt1500S = 28.0;
-constexpr double kEncoderMacS = 1e-9;  // one multiply-add of a training pass, forward + back
+// One NP-REPS update on a window of 1500 samples; the dense linear algebra grows with the
+// cube of the window. Calibrated on the records of results/: a run on raw images (1500
+// samples a window) takes a median 147 s for 20 updates and 16,000 simulated steps.
+constexpr double kUpdateAt1500S = 5.0;
+// One multiply-add of an encoder's training pass, forward and back: the VAE 5 retrained at
+// each update takes about 100 s more than the one trained once (results/runs/fig4_encoders).
+constexpr double kEncoderMacS = 8e-11;
 
 int64_t IntegerOr(const lang::ComponentSpec& block, const char* key, int64_t fallback) {
   const auto it = block.fields.find(key);
@@ -57,6 +65,19 @@ double EncoderMacsPerSample(const lang::RunSpec& run) {
   return macs;
 }
 
+// Whether an encoder of the run is trained again at every update.
+bool Retrained(const lang::RunSpec& run) {
+  for (const lang::ComponentSpec& c : run.components) {
+    if (c.keyword != "encoder") continue;
+    const auto it = c.fields.find("retrain");
+    if (it == c.fields.end()) continue;
+    if (const auto* schedule = std::get_if<std::string>(&it->second.value)) {
+      if (*schedule != "once") return true;  // each_iteration, all_data
+    }
+  }
+  return false;
+}
+
 std::string Approximate(double seconds) {
   char text[32];
   const long s = static_cast<long>(seconds + 0.5);
@@ -67,6 +88,31 @@ std::string Approximate(double seconds) {
   else
     std::snprintf(text, sizeof(text), "~%lds", std::max(s, 1L));
   return text;
+}
+
+// The wall seconds of the completed runs of each configuration (its canonical text), from
+// their manifests, copies left out: once some seeds of a configuration have run, they
+// estimate the others better than the model does.
+std::map<std::string, std::vector<double>> RecordedSeconds(const BatchPlan& plan,
+                                                           const std::vector<JobState>& states) {
+  std::map<std::string, std::vector<double>> recorded;
+  for (size_t j = 0; j < plan.jobs.size(); ++j) {
+    const Job& job = plan.jobs[j];
+    if (job.kind != JobKind::kRun || states[j].freshness != Freshness::kFresh) continue;
+    std::ifstream in(std::filesystem::path(job.outputs.front()) / "manifest.json");
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::string error;
+    const std::optional<Manifest> manifest = ParseManifestJson(text, &error);
+    if (!manifest || !manifest->copied_from.empty() || manifest->wall_seconds <= 0) continue;
+    recorded[job.run->canonical_config].push_back(manifest->wall_seconds);
+  }
+  return recorded;
+}
+
+double Median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  const size_t n = values.size();
+  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
 std::string StateText(const JobState& state) {
@@ -101,9 +147,12 @@ double EstimatedSeconds(const lang::RunSpec& run) {
       ExpectedRolloutSteps(run) *
       static_cast<double>(std::max(learner.Integer("initial_rollouts"),
                                    learner.Integer("rollouts") * IntegerOr(learner, "keep", 1)));
-  const double update_s = kUpdateAt1500S * std::pow(window / 1500.0, 3) +
-                          window * EncoderMacsPerSample(run) * kEncoderMacS;
-  return SimulatedSteps(run) * step_s + run.iterations * update_s;
+  // An encoder is trained once on the initial roll-outs, and again at each update only when
+  // it is retrained.
+  const double encoder_s = window * EncoderMacsPerSample(run) * kEncoderMacS;
+  const double trainings = Retrained(run) ? run.iterations + 1.0 : 1.0;
+  return SimulatedSteps(run) * step_s +
+         run.iterations * kUpdateAt1500S * std::pow(window / 1500.0, 3) + trainings * encoder_s;
 }
 
 std::string DryRunText(const BatchPlan& plan, const BatchOptions& options) {
@@ -111,6 +160,7 @@ std::string DryRunText(const BatchPlan& plan, const BatchOptions& options) {
   std::ostringstream out;
   int to_execute = 0, runs_to_execute = 0, copies = 0;
   double total_s = 0.0;
+  const std::map<std::string, std::vector<double>> recorded = RecordedSeconds(plan, states);
   for (size_t j = 0; j < plan.jobs.size(); ++j) {
     const Job& job = plan.jobs[j];
     const bool execute = WillExecute(plan, static_cast<int>(j), states, options);
@@ -125,8 +175,14 @@ std::string DryRunText(const BatchPlan& plan, const BatchOptions& options) {
       out << "  copy of " << plan.jobs[source].name;
       if (execute) ++copies;
     } else if (job.kind == JobKind::kRun) {
-      const double cost = EstimatedSeconds(*job.run);
+      const auto measured = recorded.find(job.run->canonical_config);
+      const double cost =
+          measured == recorded.end() ? EstimatedSeconds(*job.run) : Median(measured->second);
       out << "  " << Approximate(cost);
+      if (measured != recorded.end()) {
+        const size_t n = measured->second.size();
+        out << " (median of " << n << " recorded run" << (n == 1 ? "" : "s") << ")";
+      }
       if (execute) total_s += cost, ++runs_to_execute;
     }
     out << "\n";

@@ -25,7 +25,9 @@ double SimulatedSteps(const lang::RunSpec& run);
 double EstimatedSeconds(const lang::RunSpec& run);
 
 /// One line per job, `<kind> <name>  <state>[ (<reason>)]  [~cost]`, marking the jobs that
-/// would execute with `*`, then a totals line. Deterministic (no times of day).
+/// would execute with `*`, then a totals line. A run's cost is the median wall time of the
+/// completed runs of its configuration (other seeds) recorded in their manifests, "(median
+/// of N recorded runs)", or else EstimatedSeconds. Deterministic (no times of day).
 std::string DryRunText(const BatchPlan& plan, const BatchOptions& options);
 
 }  // namespace srl::runtime::batch

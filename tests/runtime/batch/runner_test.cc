@@ -334,6 +334,28 @@ TEST_F(RunnerTest, DamagedRunFolderIsNotTrustedAndSaidSo) {
 }
 
 // Workers that stand in for srl: shell scripts that end as the system may end a real one.
+// Once seeds of a configuration have run, their recorded wall time estimates the others.
+TEST_F(RunnerTest, DryRunEstimatesFromTheRecordedRunsOfTheSameConfiguration) {
+  const auto& e = Load("a.srl", TwoVariantExperiment("est", 3));
+  const BatchPlan plan = MakePlan({&e}, (scratch_ / "out").string());
+  options_.selected_runs = plan.RunJobs();
+  for (const auto& [k, seconds] : {std::pair{0, 100.0}, std::pair{1, 140.0}}) {
+    const Job& job = plan.jobs[k];
+    WriteCompletedRun(*job.run, job.outputs.front());
+    Manifest manifest = testing::CompletedManifest(*job.run);
+    manifest.wall_seconds = seconds;
+    WriteFileAtomically(job.outputs.front() + "/manifest.json", ManifestJson(manifest));
+  }
+  const std::string text = DryRunText(plan, options_);
+  EXPECT_NE(text.find("* run est/a/seed-2  missing  ~2m00s (median of 2 recorded runs)\n"),
+            std::string::npos)
+      << text;
+  // Variant b has no record: the model's estimate, without a note.
+  const size_t b = text.find("* run est/b/seed-0  missing  ~");
+  ASSERT_NE(b, std::string::npos) << text;
+  EXPECT_EQ(text.substr(b, text.find('\n', b) - b).find("median"), std::string::npos) << text;
+}
+
 class WorkerFaultTest : public RunnerTest {
  protected:
   // A worker running `body` with $fd the report's file descriptor.
