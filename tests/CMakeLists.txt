@@ -35,6 +35,7 @@ set(SRL_TEST_DIRS
     runtime/run
     runtime/batch
     cli
+    results
     learning)
 foreach(dir IN LISTS SRL_TEST_DIRS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)

@@ -1,0 +1,1 @@
+srl_add_module_tests(NAME srl_results_tests LIBS srl_report)
