@@ -197,9 +197,8 @@ std::string AggregateKey(const BatchPlan& plan, const Job& job,
     }
   }
   if (job.kind == JobKind::kIndex) {
-    // The index quotes the hand-written findings: a changed text redraws it.
-    std::string findings;
-    if (TryRead(FindingsFile(plan), &findings)) text << "findings=" << lang::Fnv1a64(findings);
+    // The index links the hand-written findings when there are some.
+    if (fs::exists(FindingsFile(plan))) text << "findings=linked";
   }
   return lang::HashHex(lang::Fnv1a64(text.str()));
 }

@@ -1,4 +1,5 @@
-// results/README.md: the index of every table, figure and claims file of a batch.
+// results/README.md: the index of every figure, table and claims file of a batch, figures
+// first; it links the hand-written findings.md.
 #include <filesystem>
 #include <sstream>
 
@@ -54,8 +55,15 @@ void ExperimentSection(const BatchPlan& plan, int e, const std::vector<JobState>
   out << "From `" << experiment.file << "`: " << runs << " runs";
   if (failed > 0) out << ", " << failed << " failed";
   if (missing > 0) out << ", " << missing << " not run yet";
-  out << " (run folders under `runs/" << experiment.name << "/`).\n\n"
-      << "| output | title | paper |\n| --- | --- | --- |\n";
+  out << " (run folders under `runs/" << experiment.name << "/`).\n";
+  // The figures first, then every output with its title and what the paper reported.
+  for (const Job& job : plan.jobs) {
+    if (job.experiment != e || job.kind != JobKind::kFigure) continue;
+    const std::string title = BlockText(job.block, "title");
+    out << "\n![" << (title.empty() ? job.block.name : title) << "](" << experiment.name << "/"
+        << job.block.name << ".svg)\n";
+  }
+  out << "\n| output | title | paper |\n| --- | --- | --- |\n";
   for (const Job& job : plan.jobs) {
     if (job.experiment != e || job.kind == JobKind::kRun) continue;
     const std::string base = experiment.name + "/" + job.block.name;
@@ -73,12 +81,6 @@ void ExperimentSection(const BatchPlan& plan, int e, const std::vector<JobState>
     }
     out << "| " << links << " | " << Cell(title) << " | " << Cell(paper) << " |\n";
   }
-  for (const Job& job : plan.jobs) {
-    if (job.experiment != e || job.kind != JobKind::kFigure) continue;
-    const std::string title = BlockText(job.block, "title");
-    out << "\n![" << (title.empty() ? job.block.name : title) << "](" << experiment.name << "/"
-        << job.block.name << ".svg)\n";
-  }
 }
 
 }  // namespace
@@ -90,16 +92,11 @@ std::string IndexText(const BatchPlan& plan, const std::vector<JobState>& run_st
       << "); do not edit: run `srl batch` again to regenerate.\n"
          "Each table gives, per variant, mean ± sample std over seeds; \"paper\" is what the\n"
          "paper reported for it.\n";
-  std::string findings;
-  try {
-    if (fs::exists(FindingsFile(plan))) findings = ReadFile(FindingsFile(plan));
-  } catch (const std::exception&) {
-    findings.clear();  // unreadable: the index goes without
-  }
-  if (!findings.empty()) {
-    out << "\n## Findings\n\n(From `findings.md`, written by hand from the tables below.)\n\n"
-        << findings;
-    if (findings.back() != '\n') out << "\n";
+  // The interpretation is written by hand beside the generated files; the index links it
+  // rather than copying it, so that nothing here is stale.
+  if (fs::exists(FindingsFile(plan))) {
+    out << "\nWhat the runs show, claim by claim, with the numbers of the tables below: "
+           "[findings.md](findings.md) (written by hand).\n";
   }
   for (const Job& job : plan.jobs) {
     if (job.kind != JobKind::kClaims || job.experiment >= 0) continue;

@@ -241,7 +241,8 @@ TEST_F(BatchFaultTest, FullDiskDuringTheIndexKeepsTheOldIndexThenTheNextBatchRed
   Result r = Srl("batch exp --out " + out.string() + " -j 2 --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string old_index = ReadFile((out / "README.md").string());
-  // New findings make the index stale; the disk has no room for it.
+  // Findings, new beside the results, make the index stale (it links them); the disk has no
+  // room for it.
   WriteFileAtomically((out / "findings.md").string(), findings);
   disk_->LeaveFree(0);
   r = Srl("batch exp --out " + out.string());
@@ -254,7 +255,8 @@ TEST_F(BatchFaultTest, FullDiskDuringTheIndexKeepsTheOldIndexThenTheNextBatchRed
   ExpectNothingHalfWrittenAndNothingFailed(out);
   disk_->RemoveFiller();
   ExpectNextBatchCompletesAsUndisturbed(out);
-  EXPECT_NE(ReadFile((out / "README.md").string()).find(findings), std::string::npos);
+  EXPECT_NE(ReadFile((out / "README.md").string()).find("[findings.md](findings.md)"),
+            std::string::npos);
 }
 
 TEST_F(BatchFaultTest, ReadOnlyFileSystemIsNamedAndNothingIsRecordedAsFailed) {

@@ -213,18 +213,19 @@ TEST_F(BatchCliTest, NoRunsTabulatesWhatIsDoneAndCountsTheRest) {
   EXPECT_NE(Srl("batch exp --no-runs --shard 1/2").exit_code, 0);
 }
 
-TEST_F(BatchCliTest, IndexQuotesTheHandWrittenFindingsAndFollowsTheirEdits) {
-  fs::create_directories(scratch_ / "res");
-  WriteFileAtomically((scratch_ / "res/findings.md").string(), "Variant a learns.\n");
+// The index links the hand-written findings, figures first, and copies none of their text.
+TEST_F(BatchCliTest, IndexLinksTheHandWrittenFindingsAndShowsFiguresFirst) {
   ASSERT_EQ(Srl("batch exp/one.srl --out res --no-runs").exit_code, 0);
   std::string readme = ReadFile((scratch_ / "res/README.md").string());
-  EXPECT_NE(readme.find("## Findings"), std::string::npos) << readme;
-  EXPECT_NE(readme.find("Variant a learns.\n"), std::string::npos) << readme;
-  EXPECT_NE(readme.find("4 runs, 4 not run yet"), std::string::npos) << readme;
-  WriteFileAtomically((scratch_ / "res/findings.md").string(), "Variant b learns too.\n");
+  EXPECT_EQ(readme.find("findings.md"), std::string::npos) << readme;
+  EXPECT_LT(readme.find("![Learning curves](one/curves.svg)"), readme.find("| output |"))
+      << readme;
+  WriteFileAtomically((scratch_ / "res/findings.md").string(), "Variant a learns.\n");
   ASSERT_EQ(Srl("batch exp/one.srl --out res --no-runs").exit_code, 0);
   readme = ReadFile((scratch_ / "res/README.md").string());
-  EXPECT_NE(readme.find("Variant b learns too."), std::string::npos) << readme;
+  EXPECT_NE(readme.find("[findings.md](findings.md)"), std::string::npos) << readme;
+  EXPECT_EQ(readme.find("Variant a learns."), std::string::npos) << readme;
+  EXPECT_NE(readme.find("4 runs, 4 not run yet"), std::string::npos) << readme;
 }
 
 TEST_F(BatchCliTest, QuickProfileRunsOneSeedOfOneUpdateWithTheSameSettingsInItsWorkers) {
