@@ -63,34 +63,8 @@ long PeakRssKib() {
   return getrusage(RUSAGE_SELF, &usage) == 0 ? usage.ru_maxrss : 0;
 }
 
-// The runs' curves by variant, in the experiment's order (the first run of each group).
-std::vector<runtime::batch::GroupCurves> GroupsOf(const std::vector<runtime::RunResult>& results) {
-  std::vector<runtime::batch::GroupCurves> groups;
-  for (const runtime::RunResult& result : results) {
-    // As srl batch labels them: the variant, without the experiment's name before it.
-    const size_t slash = result.group.find('/');
-    const std::string label =
-        slash == std::string::npos ? result.group : result.group.substr(slash + 1);
-    auto it = std::find_if(groups.begin(), groups.end(),
-                           [&](const auto& group) { return group.label == label; });
-    if (it == groups.end()) {
-      groups.push_back({label, {}, 0, 0, {}});
-      it = groups.end() - 1;
-    }
-    if (result.missing) {
-      ++it->missing;
-    } else if (result.failed) {
-      ++it->failed;
-      if (!result.records.empty()) it->failed_runs.push_back(result.records);
-    } else {
-      it->runs.push_back(result.records);
-    }
-  }
-  return groups;
-}
-
 std::string CurvesTitle(const lang::CheckedExperiment& experiment) {
-  return experiment.description.empty() ? experiment.name : experiment.description;
+  return "Learning curves of " + experiment.name;
 }
 
 }  // namespace
@@ -238,8 +212,9 @@ int RunRun(const Invocation& in, const ParsedFlags& flags) {
       runtime::WriteFileAtomically(summary, table);
       const std::string figure =
           (std::filesystem::path(out) / loaded.experiment->name / "curves").string();
-      runtime::WriteLineChart(
-          runtime::batch::CurvesChart(CurvesTitle(*loaded.experiment), GroupsOf(results)), figure);
+      const runtime::LineChart chart = runtime::batch::CurvesChart(
+          CurvesTitle(*loaded.experiment), runtime::batch::CurvesOf(*loaded.experiment, results));
+      runtime::WriteLineChart(chart, figure);
       in.err << "srl run: wrote " << summary << " and the learning curves " << figure
              << ".png (.svg); each run's records are in " << out << "/"
              << loaded.experiment->name << "/.../seed-<k>/\n";

@@ -64,13 +64,20 @@ std::string GroupLabel(const std::string& experiment, const std::string& group) 
   return group;
 }
 
-std::vector<GroupCurves> CurvesOf(const std::string& experiment,
+}  // namespace
+
+std::vector<GroupCurves> CurvesOf(const lang::CheckedExperiment& experiment,
                                   const std::vector<RunResult>& results) {
   std::vector<GroupCurves> groups;
   std::map<std::string, size_t> index;
   for (const RunResult& result : results) {
     auto [it, added] = index.emplace(result.group, groups.size());
-    if (added) groups.push_back({GroupLabel(experiment, result.group), {}, 0, 0, {}});
+    if (added) {
+      // Without variants the one group is the experiment: its description says what it is.
+      const bool whole = result.group == experiment.name && !experiment.description.empty();
+      groups.push_back({whole ? experiment.description : GroupLabel(experiment.name, result.group),
+                        {}, 0, 0, {}});
+    }
     GroupCurves& group = groups[it->second];
     if (result.missing) {
       ++group.missing;
@@ -83,6 +90,8 @@ std::vector<GroupCurves> CurvesOf(const std::string& experiment,
   }
   return groups;
 }
+
+namespace {
 
 // The runs of a diagnostics figure, labelled by seed: a failed run is drawn up to its failure,
 // a run not done yet is a legend entry without a line.
@@ -269,7 +278,7 @@ void ExecuteAggregate(const BatchPlan& plan, const Job& job,
     renderer.Diagnostics(job.block, DiagnosticsOf(plan, job, InputResults(plan, job, run_states)),
                          stem);
   } else {
-    renderer.Curves(job.block, CurvesOf(experiment.name, InputResults(plan, job, run_states)),
+    renderer.Curves(job.block, CurvesOf(experiment, InputResults(plan, job, run_states)),
                     stem);
   }
   WriteKey(plan, job, key);

@@ -26,6 +26,12 @@ struct GroupCurves {
   std::vector<std::vector<IterationRecord>> failed_runs;
 };
 
+/// The runs of `results` by group, in the order of their first run: labelled by variant (the
+/// group without the experiment's name), or by the experiment's description when the group
+/// is the experiment itself (no variants); failed runs' curves kept when they have an update.
+std::vector<GroupCurves> CurvesOf(const lang::CheckedExperiment& experiment,
+                                  const std::vector<RunResult>& results);
+
 /// The learning curves of `groups`, in order, each in its own colour: the stochastic
 /// policy's mean ± std over the completed runs, the mean policy dashed beside it, and what
 /// failed runs learned before they failed (no bars). Labels count the runs.
