@@ -264,7 +264,10 @@ StepResult Pendulum::Step(const Eigen::Ref<const Eigen::VectorXd>& state,
     throw NumericalError(kStage, text.str());
   }
   const double clipped = std::clamp(action[0], -config_.max_torque_nm, config_.max_torque_nm);
-  const double executed = clipped + Normal(noise, 0.0, config_.control_noise_nm);
+  double executed = clipped + Normal(noise, 0.0, config_.control_noise_nm);
+  if (config_.clip_noisy_torque) {
+    executed = std::clamp(executed, -config_.max_torque_nm, config_.max_torque_nm);
+  }
   StepResult result;
   result.reward = Reward(state, clipped);
   result.next_state = Integrate(state, executed, config_.dt_s);

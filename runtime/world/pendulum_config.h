@@ -59,6 +59,10 @@ struct PendulumConfig {
   double dt_s = 0.05;
   /// sqrt(1 / dt) at dt = 0.05 s, to the six digits every experiment has been run with.
   double control_noise_nm = 4.47214;
+  /// Clip the noisy torque to max_torque as well, so that the executed torque never exceeds
+  /// it (the order of the papers' group's toolbox, PendulumPeriodic.m:55); off: the noise is
+  /// added to the clipped torque and not clipped again.
+  bool clip_noisy_torque = false;
   double reset_probability = 0.02;
   int max_steps = 1000;
   PendulumStart start = PendulumStart::kHanging;
@@ -105,6 +109,11 @@ struct PendulumConfig {
           .In(Dimension::Torque())
           .NonNegative(),
       control_noise_nm);
+    v(KeyDecl("clip_noisy_torque",
+              "clip the noisy torque to max_torque too, so the executed torque never exceeds it "
+              "(the toolbox's order); false: the noise is added after the clip")
+          .HashedWhenSet(),
+      clip_noisy_torque);
     v(KeyDecl("reset_probability", "probability of ending the roll-out after each step")
           .Fraction()
           .Unit(),

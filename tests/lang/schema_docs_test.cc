@@ -50,7 +50,7 @@ TEST(SchemaDocsTest, KeysAreTheAgreedList) {
       {"experiment", {"seeds", "seed", "iterations", "description"}},
       {"world pendulum",
        {"length", "mass", "friction", "gravity", "max_torque", "dt", "control_noise",
-        "reset_probability", "max_steps", "start", "start_angle_std", "wrap", "angle_weight",
+        "clip_noisy_torque", "reset_probability", "max_steps", "start", "start_angle_std", "wrap", "angle_weight",
         "velocity_weight", "action_weight", "method", "rtol", "atol"}},
       {"world tactile",
        {"reset_probability", "control_window", "substep_rate", "max_increment", "initial_tilt",

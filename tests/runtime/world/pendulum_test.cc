@@ -324,6 +324,29 @@ TEST(PendulumTest, InitialStatesFollowTheStartDistribution) {
   }
 }
 
+// At the torque limit, half the noise pushes beyond it; clip_noisy_torque keeps the executed
+// torque within the limit (replayed draws: the same noise either way).
+TEST(PendulumTest, NoisyTorqueIsClippedOnlyWhenAsked) {
+  PendulumConfig clipped_config;
+  clipped_config.clip_noisy_torque = true;
+  const Pendulum plain{PendulumConfig{}}, clipped{clipped_config};
+  Rng a(9), b(9), replay(9);
+  const Eigen::Vector2d state(kPi, 0.0);
+  int beyond = 0;
+  for (int i = 0; i < 200; ++i) {
+    const double eps = Normal(replay, 0.0, PendulumConfig{}.control_noise_nm);
+    const StepResult r = plain.Step(state, Eigen::VectorXd::Constant(1, 45.0), a);
+    const StepResult c = clipped.Step(state, Eigen::VectorXd::Constant(1, 45.0), b);
+    EXPECT_DOUBLE_EQ(r.executed_action[0], 30.0 + eps);
+    EXPECT_DOUBLE_EQ(c.executed_action[0], std::min(30.0 + eps, 30.0));
+    EXPECT_EQ(c.clipped_action[0], 30.0);
+    EXPECT_EQ(c.reward, r.reward);  // the reward charges the clipped command either way
+    if (r.executed_action[0] > 30.0) ++beyond;
+  }
+  EXPECT_GT(beyond, 70);
+  EXPECT_LT(beyond, 130);
+}
+
 TEST(PendulumTest, ControlNoiseHasConfiguredStd) {
   const Pendulum pendulum{PendulumConfig{}};
   Rng noise(4);
