@@ -9,6 +9,7 @@
 
 #include "runtime/learn/kernels.h"
 #include "runtime/learn/nelder_mead.h"
+#include "runtime/learn/quasi_newton.h"
 
 namespace srl::runtime::learn {
 namespace {
@@ -91,6 +92,20 @@ Eigen::VectorXd EmbeddingCvObjective::Clamp(const Eigen::VectorXd& theta) const 
   return out;
 }
 
+Eigen::VectorXd EmbeddingCvObjective::LowerBound() const {
+  Eigen::VectorXd lower =
+      Eigen::VectorXd::Constant(parameter_count(), -options_.log_multiplier_bound);
+  lower[parameter_count() - 1] = std::log(options_.lambda_min);
+  return lower;
+}
+
+Eigen::VectorXd EmbeddingCvObjective::UpperBound() const {
+  Eigen::VectorXd upper =
+      Eigen::VectorXd::Constant(parameter_count(), options_.log_multiplier_bound);
+  upper[parameter_count() - 1] = std::log(options_.lambda_max);
+  return upper;
+}
+
 EmbeddingParameters EmbeddingCvObjective::Decode(const Eigen::VectorXd& theta) const {
   const Eigen::VectorXd t = Clamp(theta);
   EmbeddingParameters p;
@@ -103,9 +118,15 @@ EmbeddingParameters EmbeddingCvObjective::Decode(const Eigen::VectorXd& theta) c
   return p;
 }
 
+// The fold's error and, if `gradient` is given, its derivatives by the components' log
+// multipliers and by log lambda (docs/algorithms.md 3.2.1). Notation: A = K + lambda I with
+// K = exp(-1/2 sum_c s_c D_c), s_c = exp(-2 theta_c), the cross kernel C = exp(-1/2 sum_c s_c
+// C_c), G = K_s(E, X'_A), W = A^{-1} G^T, R = K_s(E, X'_T) - W^T C, error = ||R||_F^2.
+// Then d error = 2 <M, dA> - 2 <P, dC> with P = W R and M = W (A^{-1} C R^T)^T, and
+// dK/dtheta_c = K o s_c D_c, dC/dtheta_c = C o s_c C_c, dA/dlog lambda = lambda I.
 double EmbeddingCvObjective::FoldError(const Fold& fold,
                                        const Eigen::VectorXd& inverse_sq_multipliers,
-                                       double lambda) const {
+                                       double lambda, Eigen::VectorXd* gradient) const {
   Eigen::MatrixXd k_train = inverse_sq_multipliers[0] * fold.train_train[0];
   Eigen::MatrixXd k_cross = inverse_sq_multipliers[0] * fold.train_test[0];
   for (size_t c = 1; c < fold.train_train.size(); ++c) {
@@ -114,13 +135,32 @@ double EmbeddingCvObjective::FoldError(const Fold& fold,
   }
   k_train = (-0.5 * k_train).array().exp().matrix();
   k_cross = (-0.5 * k_cross).array().exp().matrix();
-  k_train.diagonal().array() += lambda;
-  Eigen::LLT<Eigen::MatrixXd> llt(k_train);
+  // The factorisation gets K + lambda I; K itself is kept for the gradient.
+  const Eigen::LLT<Eigen::MatrixXd> llt(
+      k_train + lambda * Eigen::MatrixXd::Identity(k_train.rows(), k_train.cols()));
   if (llt.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
   // E = || K_s(E, X'_T) - K_s(E, X'_A) (Ksa_AA + lambda I)^{-1} Ksa_AT ||_F^2.
   const Eigen::MatrixXd weights = llt.solve(fold.eval_train.transpose());  // nA x |E|
   Eigen::MatrixXd residual = fold.eval_test;
   residual.noalias() -= weights.transpose() * k_cross;
+  if (gradient != nullptr) {
+    Eigen::MatrixXd cross_residual(k_cross.rows(), residual.rows());  // C R^T, nA x |E|
+    cross_residual.noalias() = k_cross * residual.transpose();
+    const Eigen::MatrixXd solved = llt.solve(cross_residual);  // A^{-1} C R^T
+    Eigen::MatrixXd m(k_train.rows(), k_train.cols());
+    m.noalias() = weights * solved.transpose();
+    Eigen::MatrixXd p(k_cross.rows(), k_cross.cols());
+    p.noalias() = weights * residual;
+    const Eigen::MatrixXd m_k = m.cwiseProduct(k_train);
+    const Eigen::MatrixXd p_c = p.cwiseProduct(k_cross);
+    const Eigen::Index components = static_cast<Eigen::Index>(fold.train_train.size());
+    for (Eigen::Index c = 0; c < components; ++c) {
+      (*gradient)[c] += 2.0 * inverse_sq_multipliers[c] *
+                        (m_k.cwiseProduct(fold.train_train[c]).sum() -
+                         p_c.cwiseProduct(fold.train_test[c]).sum());
+    }
+    (*gradient)[components] += 2.0 * lambda * m.trace();
+  }
   return residual.squaredNorm();
 }
 
@@ -129,7 +169,28 @@ double EmbeddingCvObjective::operator()(const Eigen::VectorXd& theta) const {
   Eigen::VectorXd inverse_sq(state_groups_ + 1);
   for (int c = 0; c <= state_groups_; ++c) inverse_sq[c] = std::exp(-2.0 * t[c]);
   const double lambda = std::exp(t[state_groups_ + 1]);
-  return FoldError(folds_[0], inverse_sq, lambda) + FoldError(folds_[1], inverse_sq, lambda);
+  return FoldError(folds_[0], inverse_sq, lambda, nullptr) +
+         FoldError(folds_[1], inverse_sq, lambda, nullptr);
+}
+
+double EmbeddingCvObjective::ValueAndGradient(const Eigen::VectorXd& theta,
+                                              Eigen::VectorXd* gradient) const {
+  const Eigen::VectorXd t = Clamp(theta);
+  Eigen::VectorXd inverse_sq(state_groups_ + 1);
+  for (int c = 0; c <= state_groups_; ++c) inverse_sq[c] = std::exp(-2.0 * t[c]);
+  const double lambda = std::exp(t[state_groups_ + 1]);
+  gradient->setZero(parameter_count());
+  const double value = FoldError(folds_[0], inverse_sq, lambda, gradient) +
+                       FoldError(folds_[1], inverse_sq, lambda, gradient);
+  if (!std::isfinite(value)) {
+    gradient->setZero();
+    return std::numeric_limits<double>::infinity();
+  }
+  // Clamp(theta) is constant in a coordinate strictly outside the box.
+  for (Eigen::Index k = 0; k < theta.size(); ++k) {
+    if (theta[k] != t[k]) (*gradient)[k] = 0.0;
+  }
+  return value;
 }
 
 EmbeddingCvResult CrossValidateEmbedding(const Eigen::MatrixXd& x, const Eigen::MatrixXd& actions,
@@ -152,18 +213,34 @@ EmbeddingCvResult CrossValidateEmbedding(const Eigen::MatrixXd& x, const Eigen::
   }
   const Eigen::VectorXd start =
       options.start.size() == 0 ? objective.Start() : objective.Clamp(options.start);
-  NelderMeadOptions nm;
-  nm.max_evaluations = options.max_evaluations;
-  nm.initial_step = options.initial_step;
-  nm.value_tolerance = options.value_tolerance;
-  nm.point_tolerance = options.point_tolerance;
-  const NelderMeadResult best = MinimiseNelderMead(
-      [&](const Eigen::VectorXd& theta) { return objective(theta); }, start, nm);
   EmbeddingCvResult result;
-  result.theta = objective.Clamp(best.point);
+  if (options.search == CvSearch::kQuasiNewton) {
+    QuasiNewtonOptions qn;
+    qn.max_evaluations = options.max_evaluations;
+    qn.initial_step = options.initial_step;
+    qn.gradient_tolerance = options.gradient_tolerance;
+    qn.value_tolerance = options.value_change_tolerance;
+    const QuasiNewtonResult best = MinimiseQuasiNewton(
+        [&](const Eigen::VectorXd& theta, Eigen::VectorXd* gradient) {
+          return objective.ValueAndGradient(theta, gradient);
+        },
+        start, objective.LowerBound(), objective.UpperBound(), qn);
+    result.theta = objective.Clamp(best.point);
+    result.error = best.value;
+    result.evaluations = best.evaluations;
+  } else {
+    NelderMeadOptions nm;
+    nm.max_evaluations = options.max_evaluations;
+    nm.initial_step = options.initial_step;
+    nm.value_tolerance = options.value_tolerance;
+    nm.point_tolerance = options.point_tolerance;
+    const NelderMeadResult best = MinimiseNelderMead(
+        [&](const Eigen::VectorXd& theta) { return objective(theta); }, start, nm);
+    result.theta = objective.Clamp(best.point);
+    result.error = best.value;
+    result.evaluations = best.evaluations;
+  }
   result.parameters = objective.Decode(result.theta);
-  result.error = best.value;
-  result.evaluations = best.evaluations;
   return result;
 }
 

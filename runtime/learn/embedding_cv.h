@@ -1,5 +1,6 @@
 // Two-fold cross-validation by roll-out of the k_sa bandwidths and lambda of the transition
-// embedding (docs/algorithms.md 3.2), minimising E_A->T + E_T->A with Nelder-Mead in log space.
+// embedding (docs/algorithms.md 3.2), minimising E_A->T + E_T->A in log space, by Nelder-Mead or
+// by box-constrained BFGS on its analytic gradient.
 #pragma once
 
 #include <Eigen/Core>
@@ -7,11 +8,23 @@
 #include <cstdint>
 #include <vector>
 
+#include "runtime/core/enum_names.h"
 #include "runtime/learn/embedding.h"
 
 namespace srl::runtime::learn {
 
+/// How the CV is minimised: Nelder-Mead on values (the default), or quasi-Newton (BFGS on the
+/// analytic gradient, in the box of Clamp, as the papers' toolbox does with `fminunc`).
+enum class CvSearch {
+  kNelderMead,
+  kQuasiNewton,
+};
+constexpr std::array<Spelling<CvSearch>, 2> Spellings(CvSearch) {
+  return {{{CvSearch::kNelderMead, "nelder_mead"}, {CvSearch::kQuasiNewton, "quasi_newton"}}};
+}
+
 struct EmbeddingCvOptions {
+  CvSearch search = CvSearch::kNelderMead;
   int evaluation_representers = 300;
   int max_evaluations = 150;
   double lambda_min = 1e-6;
@@ -23,10 +36,17 @@ struct EmbeddingCvOptions {
   double point_tolerance = 1e-2;
   /// Bandwidth multipliers stay within exp(+-bound) of the median rule.
   double log_multiplier_bound = 6.0;
-  /// Where Nelder-Mead starts: empty = Start() (the median rule and lambda_start); a theta of
+  /// Quasi-Newton stops when the projected gradient's max-norm is below
+  /// gradient_tolerance * max(1, error) (per log unit: a 1 % change of any parameter changes
+  /// the error by under 1e-6 of itself, to first order), or when a step lowers the error by
+  /// less than value_change_tolerance * max(1, error).
+  double gradient_tolerance = 1e-4;
+  double value_change_tolerance = 1e-9;
+  /// Where the search starts: empty = Start() (the median rule and lambda_start); a theta of
   /// parameter_count() entries (a previous optimum) is clamped into the box and used instead.
   Eigen::VectorXd start;
-  /// Edge of the initial simplex along each coordinate (log units).
+  /// Edge of the initial simplex along each coordinate (log units); for quasi-Newton, the
+  /// max-norm of its first step (steepest descent, before any curvature is known).
   double initial_step = 0.7;
 };
 
@@ -54,6 +74,14 @@ class EmbeddingCvObjective {
   EmbeddingParameters Decode(const Eigen::VectorXd& theta) const;
   /// E_A->T + E_T->A at Clamp(theta); +infinity if a fold's Cholesky fails.
   double operator()(const Eigen::VectorXd& theta) const;
+  /// The same value, and its gradient by theta in *gradient (docs/algorithms.md 3.2.1), from
+  /// the same factorisation per fold. Coordinates of theta strictly outside the box get 0 (the
+  /// clamped objective is constant there); on the box and inside it, the gradient of the
+  /// error at Clamp(theta), one-sided at a bound. A failed Cholesky: +infinity, gradient 0.
+  double ValueAndGradient(const Eigen::VectorXd& theta, Eigen::VectorXd* gradient) const;
+  /// The box Clamp projects into, in theta's coordinates.
+  Eigen::VectorXd LowerBound() const;
+  Eigen::VectorXd UpperBound() const;
 
  private:
   struct Fold {
@@ -62,8 +90,9 @@ class EmbeddingCvObjective {
     Eigen::MatrixXd eval_train;                // k_s(E, X'_A), |E| x nA
     Eigen::MatrixXd eval_test;                 // k_s(E, X'_T), |E| x nT
   };
-  double FoldError(const Fold& fold, const Eigen::VectorXd& inverse_sq_multipliers,
-                   double lambda) const;
+  // Adds the fold's gradient to *gradient unless it is null.
+  double FoldError(const Fold& fold, const Eigen::VectorXd& inverse_sq_multipliers, double lambda,
+                   Eigen::VectorXd* gradient) const;
 
   int state_groups_;
   std::vector<int> state_group_;
@@ -77,6 +106,7 @@ struct EmbeddingCvResult {
   EmbeddingParameters parameters;
   Eigen::VectorXd theta;
   double error = 0.0;
+  /// Objective evaluations: values for Nelder-Mead, value-and-gradient pairs for quasi-Newton.
   int evaluations = 0;
 };
 

@@ -122,6 +122,7 @@ EmbeddingCvOptions CvOptions(const NpRepsConfig& config, const SearchOptimum& pr
   EmbeddingCvOptions cv;
   cv.evaluation_representers = config.cv_representers;
   cv.max_evaluations = config.cv_evaluations;
+  cv.search = config.cv_search;
   cv.lambda_min = config.lambda_min;
   cv.lambda_max = config.lambda_max;
   if (config.warm_start == WarmStart::kOn && Fits(previous.cv_theta, parameters)) {
@@ -203,6 +204,10 @@ std::optional<PolicyStep> ParsePolicyStep(std::string_view text) {
 std::string_view ToString(PolicyKind kind) { return EnumName(kind); }
 std::optional<PolicyKind> ParsePolicyKind(std::string_view text) {
   return EnumFromName<PolicyKind>(text);
+}
+std::string_view ToString(CvSearch search) { return EnumName(search); }
+std::optional<CvSearch> ParseCvSearch(std::string_view text) {
+  return EnumFromName<CvSearch>(text);
 }
 std::string_view ToString(StateKernelRule rule) { return EnumName(rule); }
 std::optional<StateKernelRule> ParseStateKernelRule(std::string_view text) {

@@ -16,6 +16,7 @@
 #include "runtime/core/enum_names.h"
 #include "runtime/learn/dual.h"
 #include "runtime/learn/embedding.h"
+#include "runtime/learn/embedding_cv.h"
 #include "runtime/learn/kernels.h"
 #include "runtime/learn/policy_step.h"
 #include "runtime/learn/rff_policy.h"
@@ -60,6 +61,9 @@ constexpr std::array<Spelling<WarmStart>, 2> Spellings(WarmStart) {
 /// warm_start = off | on.
 std::string_view ToString(WarmStart start);
 std::optional<WarmStart> ParseWarmStart(std::string_view text);
+/// cv_search = nelder_mead | quasi_newton.
+std::string_view ToString(CvSearch search);
+std::optional<CvSearch> ParseCvSearch(std::string_view text);
 /// state_kernel = median | bellman_cv.
 std::string_view ToString(StateKernelRule rule);
 std::optional<StateKernelRule> ParseStateKernelRule(std::string_view text);
@@ -77,6 +81,7 @@ struct NpRepsConfig {
   StateKernelRule state_kernel = StateKernelRule::kMedian;
   int cv_representers = 300;
   int cv_evaluations = 150;
+  CvSearch cv_search = CvSearch::kNelderMead;
   double lambda_min = 1e-6;
   double lambda_max = 10.0;
   double ridge = 1e-6;  // rho on ||alpha||^2
@@ -125,8 +130,17 @@ struct NpRepsConfig {
       state_kernel);
     v(KeyDecl("cv_representers", "representers evaluated by the embedding cross-validation").Min(1),
       cv_representers);
-    v(KeyDecl("cv_evaluations", "Nelder-Mead evaluations of the embedding cross-validation").Min(1),
+    v(KeyDecl("cv_evaluations",
+              "evaluations of the embedding cross-validation's search, at most (value-and-"
+              "gradient pairs with cv_search = quasi_newton)")
+          .Min(1),
       cv_evaluations);
+    v(KeyDecl("cv_search",
+              "minimiser of the embedding cross-validation: nelder_mead (on values) or "
+              "quasi_newton (box-constrained BFGS on the analytic gradient, like the papers' "
+              "toolbox)")
+          .HashedWhenSet(),
+      cv_search);
     v(KeyDecl("lambda_min", "lower bound of the embedding regulariser").Positive(), lambda_min);
     v(KeyDecl("lambda_max", "upper bound of the embedding regulariser").Positive(), lambda_max);
     v(KeyDecl("ridge", "ridge rho on the value-function weights alpha").NonNegative(), ridge);

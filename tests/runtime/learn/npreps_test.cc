@@ -106,6 +106,24 @@ TEST(NpRepsTest, SameSeedGivesBitIdenticalResult) {
   EXPECT_FALSE(a.policy->Mean(batch.x) == c.policy->Mean(batch.x));
 }
 
+// cv_search: the default is Nelder-Mead (what every recorded run did); quasi_newton is the
+// option, reaching at least the same CV error with fewer evaluations.
+TEST(NpRepsTest, CvSearchDefaultsToNelderMead) {
+  const SampleBatch batch = LinearBatch(1, 8, 20);
+  NpRepsConfig config = SmallConfig();
+  const UpdateReport by_default = NpRepsUpdate(config, batch, kLimit, 42).report;
+  config.cv_search = CvSearch::kNelderMead;
+  const UpdateReport simplex = NpRepsUpdate(config, batch, kLimit, 42).report;
+  EXPECT_EQ(by_default.cv_evaluations, simplex.cv_evaluations);
+  EXPECT_EQ(by_default.cv_error, simplex.cv_error);
+  EXPECT_TRUE(by_default.optimum.cv_theta == simplex.optimum.cv_theta);
+  EXPECT_TRUE(by_default.weights == simplex.weights);
+  config.cv_search = CvSearch::kQuasiNewton;
+  const UpdateReport bfgs = NpRepsUpdate(config, batch, kLimit, 42).report;
+  EXPECT_LT(bfgs.cv_evaluations, simplex.cv_evaluations);
+  EXPECT_LE(bfgs.cv_error, simplex.cv_error * (1.0 + 1e-6));
+}
+
 // warm_start = on changes nothing without a previous optimum (the first update of a run);
 // with one, both searches start from it; warm_start = off ignores it.
 TEST(NpRepsTest, WarmStartUsesThePreviousOptimaOnlyWhenOn) {
@@ -398,12 +416,13 @@ TEST(NpRepsTest, ConfigValidatesAndNamesParse) {
   std::vector<std::string> keys;
   config.Visit([&](const lang::KeyDecl& key, auto&) { keys.push_back(key.name()); });
   EXPECT_EQ(keys, (std::vector<std::string>{
-                      "epsilon",        "initial_rollouts", "rollouts",       "keep",
-                      "representers",   "state_bandwidth",  "state_kernel",   "cv_representers",
-                      "cv_evaluations", "lambda_min",       "lambda_max",     "ridge",
-                      "hessian",        "rff_features",     "policy_fit",     "initial_std",
-                      "noise_floor",    "policy_target",    "policy_weights", "policy_mean",
-                      "policy_prior",   "policy",           "policy_step",    "warm_start"}));
+                      "epsilon",        "initial_rollouts", "rollouts",      "keep",
+                      "representers",   "state_bandwidth",  "state_kernel",  "cv_representers",
+                      "cv_evaluations", "cv_search",        "lambda_min",    "lambda_max",
+                      "ridge",          "hessian",          "rff_features",  "policy_fit",
+                      "initial_std",    "noise_floor",      "policy_target", "policy_weights",
+                      "policy_mean",    "policy_prior",     "policy",        "policy_step",
+                      "warm_start"}));
   EXPECT_EQ(ParsePolicyTarget(ToString(PolicyTarget::kSampled)), PolicyTarget::kSampled);
   EXPECT_EQ(ParsePolicyWeightScale(ToString(PolicyWeightScale::kMax)), PolicyWeightScale::kMax);
   EXPECT_EQ(ParsePolicyTarget("unclipped"), std::nullopt);
@@ -425,6 +444,9 @@ TEST(NpRepsTest, ConfigValidatesAndNamesParse) {
   EXPECT_EQ(ParseWarmStart(ToString(WarmStart::kOff)), WarmStart::kOff);
   EXPECT_EQ(ParseWarmStart("true"), std::nullopt);
   EXPECT_EQ(NpRepsConfig{}.warm_start, WarmStart::kOn);
+  EXPECT_EQ(ParseCvSearch(ToString(CvSearch::kQuasiNewton)), CvSearch::kQuasiNewton);
+  EXPECT_EQ(ParseCvSearch("nelder_mead"), CvSearch::kNelderMead);
+  EXPECT_EQ(ParseCvSearch("bfgs"), std::nullopt);
   EXPECT_EQ(ParseStateKernelRule(ToString(StateKernelRule::kBellmanCv)),
             StateKernelRule::kBellmanCv);
   EXPECT_EQ(ParseStateKernelRule("median"), StateKernelRule::kMedian);

@@ -155,6 +155,17 @@ TEST_F(RunLoopTest, TheBoundedStepEntersTheRunKeyOnlyWhenSet) {
   EXPECT_NE(RunConfigHash(bounded), RunConfigHash(plain));
 }
 
+// cv_search came after the records too: at its default (nelder_mead) the run key is unchanged.
+TEST_F(RunLoopTest, TheCvSearchEntersTheRunKeyOnlyWhenSet) {
+  const lang::RunSpec plain = LoadRun();
+  EXPECT_EQ(plain.canonical_config.find("cv_search"), std::string::npos);
+  EXPECT_EQ(LoadRun({"learner.cv_search=nelder_mead"}).canonical_config,
+            plain.canonical_config);
+  const lang::RunSpec quasi_newton = LoadRun({"learner.cv_search=quasi_newton"});
+  EXPECT_NE(quasi_newton.canonical_config.find("cv_search = quasi_newton"), std::string::npos);
+  EXPECT_NE(RunConfigHash(quasi_newton), RunConfigHash(plain));
+}
+
 TEST_F(RunLoopTest, SameSeedGivesBitIdenticalCurves) {
   const lang::RunSpec run = LoadRun({"experiment.iterations=3"});
   NullObserver observer;
