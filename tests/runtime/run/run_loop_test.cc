@@ -159,8 +159,7 @@ TEST_F(RunLoopTest, TheBoundedStepEntersTheRunKeyOnlyWhenSet) {
 TEST_F(RunLoopTest, TheCvSearchEntersTheRunKeyOnlyWhenSet) {
   const lang::RunSpec plain = LoadRun();
   EXPECT_EQ(plain.canonical_config.find("cv_search"), std::string::npos);
-  EXPECT_EQ(LoadRun({"learner.cv_search=nelder_mead"}).canonical_config,
-            plain.canonical_config);
+  EXPECT_EQ(LoadRun({"learner.cv_search=nelder_mead"}).canonical_config, plain.canonical_config);
   const lang::RunSpec quasi_newton = LoadRun({"learner.cv_search=quasi_newton"});
   EXPECT_NE(quasi_newton.canonical_config.find("cv_search = quasi_newton"), std::string::npos);
   EXPECT_NE(RunConfigHash(quasi_newton), RunConfigHash(plain));
