@@ -1,7 +1,7 @@
-// The statistics of claims against values obtained by independent means (SciPy is not at
-// hand): closed forms of special cases, printed tables, a numerical integration of the t
-// density, hand enumeration and a brute-force enumeration of sign patterns. Each constant
-// says where it comes from.
+// The statistics of claims against values obtained by independent means: SciPy's, closed
+// forms of special cases, printed tables, a numerical integration of the t density, hand
+// enumeration and a brute-force enumeration of sign patterns. Each constant says where it
+// comes from.
 #include "runtime/report/paired_tests.h"
 
 #include <gtest/gtest.h>
@@ -91,6 +91,25 @@ TEST(PairedTestsTest, PairedTTest) {
   EXPECT_EQ(PairedTTestP({0, 0, 0}), 1.0);
   EXPECT_TRUE(std::isnan(PairedTTestP({1})));
   EXPECT_TRUE(std::isnan(PairedTTestP({})));
+}
+
+// SciPy 1.10.1 (Debian 12's python3-scipy), no ties and no zero differences:
+//   python3 -c "import scipy.stats as st; d = [...]; print(repr(st.ttest_1samp(d, 0.0).pvalue),
+//               repr(st.wilcoxon(d, method='exact').pvalue))"
+TEST(PairedTestsTest, BothTestsMatchSciPy) {
+  struct Case {
+    std::vector<double> d;
+    double t_p, wilcoxon_p;
+  };
+  const std::vector<Case> cases = {
+      {{2.1, -0.4, 3.3, 1.7, -1.2, 4.8, 0.9, 2.6, -0.7, 3.9}, 0.026727938094107874, 0.037109375},
+      {{-3.1, -0.2, -5.5, 1.4, -2.2, -4.0, -0.9, 0.6}, 0.07800688965593398, 0.109375},
+      {{12.5, 30.1, -7.3, 22.8, 18.4}, 0.07324740893012793, 0.125},
+  };
+  for (const Case& c : cases) {
+    EXPECT_NEAR(PairedTTestP(c.d), c.t_p, 1e-12 * c.t_p);
+    EXPECT_NEAR(WilcoxonSignedRankP(c.d), c.wilcoxon_p, 1e-15);
+  }
 }
 
 TEST(PairedTestsTest, WilcoxonByHandEnumeration) {
