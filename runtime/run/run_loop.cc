@@ -399,7 +399,9 @@ Manifest StartingManifest(const lang::RunSpec& run, const RunOptions& options) {
   manifest.canonical_config = run.canonical_config;
   manifest.iterations_planned = run.iterations;
   FillBuildInfo(manifest);
-  manifest.algorithm_version = kAlgorithmVersion;
+  // Built, then moved in: assigning the literal trips GCC 12's -Wrestrict false positive
+  // (PR 105329) in the portable build.
+  manifest.algorithm_version = std::string(kAlgorithmVersion);
   manifest.host = HostName();
   manifest.started_at = UtcNowIso8601();
   return manifest;
