@@ -38,6 +38,10 @@ endif()
 if(SRL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    # libstdc++'s <regex> warns on its own text under the sanitizers (gcc12_sanitized_regex.h).
+    add_compile_options("SHELL:-include ${PROJECT_SOURCE_DIR}/cmake/gcc12_sanitized_regex.h")
+  endif()
 endif()
 add_link_options(LINKER:--as-needed)
 
