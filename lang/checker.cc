@@ -153,10 +153,7 @@ void CheckFigureVariants(const Instance& figure, const ComponentSpec& spec,
     return;
   }
   const auto& names = std::get<std::vector<std::string>>(setting.options.front().value);
-  const std::vector<SourceRange> ranges =
-      setting.item_ranges.size() == names.size()
-          ? setting.item_ranges
-          : std::vector<SourceRange>(names.size(), setting.range);
+  const std::vector<SourceRange> ranges = check::NameRanges(setting, names.size());
   if (names.empty()) context.Error(setting.range, "'variants' names no variant");
   constexpr size_t kMaxCurveVariants = 3;
   if (names.size() > kMaxCurveVariants) {
@@ -170,9 +167,8 @@ void CheckFigureVariants(const Instance& figure, const ComponentSpec& spec,
     if (static_cast<size_t>(first) != i) {
       Diagnostic* d = context.Error(ranges[i], StrCat("'", names[i], "' is listed twice"));
       if (d) d->notes.push_back({ranges[first], "first listed here"});
-    } else if (std::find(variants.begin(), variants.end(), names[i]) == variants.end()) {
-      Diagnostic* d = context.Error(ranges[i], StrCat("no variant named '", names[i], "'"));
-      check::SuggestNote(d, ranges[i], names[i], variants);
+    } else {
+      check::IsVariant(names[i], ranges[i], variants, context);
     }
   }
 }

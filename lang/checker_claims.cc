@@ -22,10 +22,6 @@ std::vector<std::string> NamesOf(const Setting& setting) {
   if (const auto* reference = std::get_if<Reference>(&value.value)) return {reference->name};
   return std::get<std::vector<std::string>>(value.value);
 }
-std::vector<SourceRange> NameRanges(const Setting& setting, size_t count) {
-  if (setting.item_ranges.size() == count) return setting.item_ranges;
-  return std::vector<SourceRange>(count, setting.range);  // one name, written without brackets
-}
 
 // Required keys are written, nothing is swept, every value converted.
 bool KeysComplete(const Instance& claim, Context& context) {
@@ -43,13 +39,6 @@ bool KeysComplete(const Instance& claim, Context& context) {
   return ok;
 }
 
-bool IsVariant(const std::string& name, SourceRange range, const std::vector<std::string>& variants,
-               Context& context) {
-  if (std::find(variants.begin(), variants.end(), name) != variants.end()) return true;
-  Diagnostic* d = context.Error(range, StrCat("no variant named '", name, "'"));
-  SuggestNote(d, range, name, variants);
-  return false;
-}
 
 // `than`: variants, each once, none of them `better` (a variant is not compared with itself).
 bool CheckThan(const Setting& than, const Setting* better, const std::vector<std::string>& variants,
@@ -112,6 +101,19 @@ std::string SweptKeys(const std::vector<RunSpec>& runs, const std::string& varia
 }
 
 }  // namespace
+
+std::vector<SourceRange> NameRanges(const Setting& setting, size_t count) {
+  if (setting.item_ranges.size() == count) return setting.item_ranges;
+  return std::vector<SourceRange>(count, setting.range);  // one name, written without brackets
+}
+
+bool IsVariant(const std::string& name, SourceRange range, const std::vector<std::string>& variants,
+               Context& context) {
+  if (std::find(variants.begin(), variants.end(), name) != variants.end()) return true;
+  Diagnostic* d = context.Error(range, StrCat("no variant named '", name, "'"));
+  SuggestNote(d, range, name, variants);
+  return false;
+}
 
 std::vector<ComponentSpec> CheckClaims(const Collected& collected,
                                        const CheckedExperiment& experiment, Context& context) {

@@ -93,6 +93,12 @@ class Context {
 };
 
 /// "did you mean 'x'?" note, when a close candidate exists.
+/// Where each of `count` names of a reference (list) setting was written: its items' ranges,
+/// or the setting's range for each when it was written without brackets.
+std::vector<SourceRange> NameRanges(const Setting& setting, size_t count);
+/// True when `name` is one of `variants`; otherwise an error at `range` with a suggestion.
+bool IsVariant(const std::string& name, SourceRange range, const std::vector<std::string>& variants,
+               Context& context);
 void SuggestNote(Diagnostic* diagnostic, SourceRange range, const std::string& word,
                  const std::vector<std::string>& candidates);
 /// The source text of a range (empty for invalid ranges).
